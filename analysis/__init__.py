@@ -1,0 +1,1 @@
+"""Analysis of vesicle runs and sweeps: inclination, regimes, shape catalog, extrapolation, figures."""
