@@ -1,0 +1,79 @@
+# The default sweep of vesicle-sweeps (`snakemake` from the repository root).
+# Validated against workflow/schemas/config.schema.yaml (every key there has a description; unknown
+# keys are errors). Parameter names and meanings: docs/interfaces.md. Workflow: docs/workflow.md.
+#
+# Sized for a 2-core machine: about 10-15 minutes in all. It yields results/sweep.nc, the shape
+# catalog results/catalog/ and the phase-diagram figures results/figures/. The resolution is
+# coarse (interface width 0.2 R): the numbers show the trends, not converged values (those need the
+# ε -> 0 extrapolation of the paper, with ε as a sweep axis).
+
+# Named sweeps. Each is a grid (Cartesian product) over any of the four sweep axes
+# reduced_volume, capillary_number, viscosity_ratio, interface_width, plus fixed parameters.
+# An axis is a number, a list, or a range {start, stop, num, spacing: linear|log} (both ends
+# included). Axes not in `grid` come from the sweep's `parameters`, then the top-level
+# `parameters`, then the solver's defaults. The grid spacing follows the interface width
+# (h = ε / width_to_spacing) unless grid_points is set.
+sweeps:
+  # Relaxation without flow (capillary_number 0) from a prolate start: the equilibrium shapes of
+  # the catalog, and the initial states of the shear sweep below.
+  equilibrium:
+    description: Equilibrium shapes on the prolate branch for three reduced volumes.
+    grid:
+      reduced_volume: [0.8, 0.9, 0.95]
+    parameters:
+      capillary_number: 0.0    # no flow
+      viscosity_ratio: 1.0     # irrelevant at rest; 1 selects the direct Stokes solver
+      initial_shape: prolate
+      end_time: 2.0            # τ_κ of relaxation (the slow bending modes relax in ~1 τ_κ)
+
+  # Simple shear at one capillary number for a few viscosity ratios: tank-treading at λ = 1 and
+  # towards tumbling / swinging as λ grows. Each run starts from the equilibrium shape of the
+  # same reduced volume (seed_from), so the DAG runs `equilibrium` first.
+  shear_viscosity_ratio:
+    description: Shear flow, small sweep in the viscosity ratio from equilibrium shapes.
+    grid:
+      reduced_volume: [0.9]
+      viscosity_ratio: {start: 1.0, stop: 9.0, num: 3}   # 1, 5, 9
+    parameters:
+      capillary_number: 1.0    # shear rate γ = 1 / τ_κ
+      end_time: 4.0            # τ_κ of shear (a few rotations of the membrane)
+    # Initial state: the final state of the run of `equilibrium` with the same seed_match values.
+    seed_from: equilibrium
+    seed_match: [reduced_volume, interface_width]
+    # Include the runs in results/sweep.nc (default true).
+    in_sweep_dataset: true
+    # Scheduler resources per run; omit to use the estimate from resource_model below.
+    # resources: {mem_mb: 2000, runtime: 30}
+
+# Fixed parameters shared by all sweeps; a sweep's `parameters` and grid override them.
+# Omitted keys take the solver's documented defaults (see the schema); null ones are derived.
+parameters:
+  interface_width: 0.2       # ε in R: coarse but cheap; grid spacing h = ε / width_to_spacing
+  width_to_spacing: 1.2      # ε/h, the paper's ratio
+  box_length: 4.0            # L in R (periodic box; recorded in every run file)
+  grid_points: null          # null: N = L / h rounded up to an FFT-friendly size
+  time_step: null            # null: the solver picks dt from its stability limits
+  tension_stiffness: 500.0   # T in κ/R²
+  output_interval: 0.02      # τ_κ between time-series samples
+  snapshot_interval: 0.5     # τ_κ between φ snapshots
+
+# How each simulation job runs.
+simulate:
+  threads: 1                 # per run; 2 cores -> two runs side by side
+  command: null              # null: the `vesicle` entry point of the running Python environment
+  timeout_minutes: null      # null: no limit (set below a cluster's time limit, see the schema)
+
+# Numba's compiled-kernel cache shared by all jobs; null keeps Numba's default location
+# (next to the solver's sources). NUMBA_CACHE_DIR in the environment takes precedence.
+numba_cache_dir: null
+
+# Constants of the scheduler's resource estimate per simulation (mem_mb, runtime); measured on
+# the project's 2-core machine. Only the scheduler (cluster profiles) uses them.
+resource_model:
+  default_box_length: 4.0        # L assumed when box_length is null
+  base_mem_mb: 400               # interpreter, Numba, FFTW
+  bytes_per_point: 1200          # all fields and buffers per grid point
+  startup_seconds: 5             # imports, cache load, FFT planning, output
+  seconds_per_point_step: 2.0e-6 # one time step per grid point on one thread
+  steps_per_time_at_32: 1000     # time steps per τ_κ at N = 32 (∝ N)
+  runtime_safety_factor: 2.0     # margin on the runtime estimate

@@ -1,0 +1,73 @@
+# Sweep-level products: the sweep dataset, the equilibrium shape catalog and the figures.
+
+
+rule aggregate:
+    """Combine the per-run summaries into results/sweep.nc (dims: the four sweep axes)."""
+    input:
+        expand(SUMMARY, run_id=SWEEP_RUNS),
+    output:
+        "results/sweep.nc",
+    threads: 1
+    resources:
+        mem_mb=2000,
+        runtime=30,
+    log:
+        "logs/aggregate.log",
+    benchmark:
+        "benchmarks/aggregate.tsv"
+    conda:
+        "../envs/vesicle.yaml"
+    script:
+        "../scripts/aggregate.py"
+
+
+rule catalog:
+    """Build the equilibrium shape catalog from the runs with capillary_number = 0."""
+    input:
+        outcomes=expand(OUTCOME, run_id=CATALOG_RUNS),
+    output:
+        report(
+            directory("results/catalog"),
+            patterns=["{name}.png"],
+            caption="../report/catalog.rst",
+            category="Equilibrium shapes",
+        ),
+    params:
+        run_files=expand(RUN_FILE, run_id=CATALOG_RUNS),
+    threads: 1
+    resources:
+        mem_mb=2000,
+        runtime=30,
+    log:
+        "logs/catalog.log",
+    benchmark:
+        "benchmarks/catalog.tsv"
+    conda:
+        "../envs/vesicle.yaml"
+    script:
+        "../scripts/catalog.py"
+
+
+rule figures:
+    """Draw the phase diagrams and parameter-dependence figures of the sweep dataset."""
+    input:
+        "results/sweep.nc",
+    output:
+        report(
+            directory("results/figures"),
+            patterns=["{name}.png"],
+            caption="../report/figures.rst",
+            category="Phase diagrams",
+        ),
+    threads: 1
+    resources:
+        mem_mb=2000,
+        runtime=30,
+    log:
+        "logs/figures.log",
+    benchmark:
+        "benchmarks/figures.tsv"
+    conda:
+        "../envs/vesicle.yaml"
+    script:
+        "../scripts/figures.py"

@@ -1,0 +1,149 @@
+# Configuration, run table, wildcard constraints and the input/parameter functions of the rules.
+# Everything here is evaluated once when Snakemake parses the workflow (and again in each cluster
+# job, which re-parses it): keep it cheap, in particular never import the solver (Numba) here.
+
+import importlib.util
+import os
+import sys
+from pathlib import Path
+
+from snakemake.exceptions import WorkflowError
+from snakemake.utils import min_version, validate
+
+min_version("8.10")
+
+# The run-table helper is plain Python next to the adapters, so that the tests can import it.
+sys.path.insert(0, str(Path(workflow.basedir) / "workflow" / "scripts"))
+import runtable  # noqa: E402
+
+# ---------------------------------------------------------------------------------------------
+# Configuration
+# ---------------------------------------------------------------------------------------------
+# A bad config stops here, before any job is planned. First a pass that lists every violation
+# as one line naming the key (Snakemake's message prints the whole sub-schema, and its
+# default-filling validator fails with a Python error when a key holds a value of another type);
+# then snakemake.utils.validate, which also fills the schema's defaults into `config`.
+CONFIG_SCHEMA = str(Path(workflow.basedir) / "workflow" / "schemas" / "config.schema.yaml")
+_errors = runtable.config_errors(config, CONFIG_SCHEMA)
+if _errors:
+    raise WorkflowError(
+        "Invalid configuration (schema workflow/schemas/config.schema.yaml):\n  "
+        + "\n  ".join(_errors)
+    )
+validate(config, "../schemas/config.schema.yaml")
+
+try:
+    RUNS = runtable.build_run_table(config)
+except runtable.RunTableError as error:
+    raise WorkflowError(f"Invalid configuration: {error}") from None
+
+SIMULATE = config["simulate"]
+RESOURCE_MODEL = config["resource_model"]
+
+# One compiled-kernel cache for all jobs; a user's own NUMBA_CACHE_DIR wins.
+if config["numba_cache_dir"]:
+    os.environ.setdefault("NUMBA_CACHE_DIR", os.path.abspath(config["numba_cache_dir"]))
+# The post-deploy script of the conda environment installs the project from here.
+os.environ.setdefault("VESICLE_SWEEPS_ROOT", str(Path(workflow.basedir).resolve()))
+
+
+wildcard_constraints:
+    run_id=runtable.RUN_ID_PATTERN,
+
+
+# ---------------------------------------------------------------------------------------------
+# Paths (DATA_MODEL.md). The run file is written by the solver and is not a declared output: a
+# solver that dies without writing one must not stop the sweep (see docs/workflow.md).
+# ---------------------------------------------------------------------------------------------
+RUN_FILE = runtable.RUN_FILE
+RUN_CONFIG = "results/configs/{run_id}.yaml"
+OUTCOME = "results/outcomes/{run_id}.json"
+SUMMARY = "results/summaries/{run_id}.nc"
+WARM_CACHE_FLAG = "results/.warm_cache.done"
+
+#: Runs that are points of results/sweep.nc, and runs of the equilibrium shape catalog.
+SWEEP_RUNS = RUNS.index[RUNS["in_sweep_dataset"]].tolist()
+CATALOG_RUNS = RUNS.index[RUNS["capillary_number"] == 0].tolist()
+
+
+def final_targets():
+    """Return the products of the workflow that the config has data for."""
+    targets = []
+    if SWEEP_RUNS:
+        targets += ["results/sweep.nc", "results/figures"]
+    if CATALOG_RUNS:
+        targets.append("results/catalog")
+    return targets
+
+
+# ---------------------------------------------------------------------------------------------
+# Per-run functions (wildcards -> values)
+# ---------------------------------------------------------------------------------------------
+def run_row(wildcards):
+    try:
+        return RUNS.loc[wildcards.run_id]
+    except KeyError:
+        raise WorkflowError(
+            f"run {wildcards.run_id} is not in the run table of this config"
+        ) from None
+
+
+def run_parameters(wildcards):
+    """Return the complete solver parameters of a run (a dict with sorted keys)."""
+    return dict(run_row(wildcards)["parameters"])
+
+
+def seed_outcome(wildcards):
+    """Return the outcome record of the run this run starts from (none when not seeded)."""
+    seed = run_row(wildcards)["seed_run_id"]
+    return [] if seed is None else [OUTCOME.format(run_id=seed)]
+
+
+def simulate_mem_mb(wildcards, threads):
+    row = run_row(wildcards)
+    if row["mem_mb"] is not None:
+        return int(row["mem_mb"])
+    return runtable.estimate_resources(row["parameters"], threads, RESOURCE_MODEL)["mem_mb"]
+
+
+def simulate_runtime(wildcards, threads):
+    """Return the scheduler's wall-time limit in minutes (above the adapter's own timeout)."""
+    row = run_row(wildcards)
+    if row["runtime"] is not None:
+        minutes = int(row["runtime"])
+    else:
+        minutes = runtable.estimate_resources(row["parameters"], threads, RESOURCE_MODEL)["runtime"]
+    if SIMULATE["timeout_minutes"] is not None:
+        minutes = max(minutes, int(SIMULATE["timeout_minutes"]) + 5)
+    return minutes
+
+
+def solver_sources():
+    """Return the solver's Python sources, so that the kernel cache is re-warmed after a change.
+
+    find_spec locates the installed package without importing it (no Numba at parse time).
+    """
+    spec = importlib.util.find_spec("vesiclecore")
+    if spec is None or not spec.submodule_search_locations:
+        return []
+    return sorted(str(p) for d in spec.submodule_search_locations for p in Path(d).glob("*.py"))
+
+
+def warm_cache_cases():
+    """Return one small case per distinct solver code path of the sweep (sorted, canonical).
+
+    Numba compiles per code path (Stokes solver, bending force, flow or no flow), not per grid size
+    or parameter value, so one tiny run of each path fills the cache that every simulation then
+    loads. Only the path-defining values are kept, so that editing a sweep value does not re-warm.
+    """
+    cases = set()
+    for params in RUNS["parameters"]:
+        cases.add(
+            (
+                ("bending_force", params.get("bending_force", "helfrich")),
+                ("capillary_number", 0.0 if params["capillary_number"] == 0 else 0.5),
+                ("stokes_solver", params.get("stokes_solver", "auto")),
+                ("viscosity_ratio", 1.0 if params["viscosity_ratio"] == 1 else 2.0),
+            )
+        )
+    return [dict(case) for case in sorted(cases)]

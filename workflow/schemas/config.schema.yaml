@@ -1,0 +1,315 @@
+$schema: "https://json-schema.org/draft/2020-12/schema"
+title: vesicle-sweeps workflow configuration
+description: >
+  Named parameter sweeps of the phase-field vesicle solver. Validated by workflow/rules/common.smk
+  before any job is planned; unknown keys are errors (additionalProperties: false) so that a typo
+  never silently falls back to a default. Parameter names and meanings: docs/interfaces.md.
+type: object
+additionalProperties: false
+required: [sweeps]
+
+properties:
+  sweeps:
+    description: >
+      Named sweeps. Each is a grid over any of the four sweep axes plus fixed parameters. The same
+      parameter point requested by two sweeps is simulated once.
+    type: object
+    minProperties: 1
+    propertyNames:
+      pattern: "^[A-Za-z][A-Za-z0-9_]*$"
+    additionalProperties:
+      $ref: "#/$defs/sweep"
+
+  parameters:
+    description: >
+      Fixed solver parameters shared by every sweep (a sweep's own `parameters` and its grid
+      override them). Defaults are the solver's documented defaults (docs/interfaces.md); they are
+      filled in here so that every run file records, and every run id hashes, the complete set.
+    default: {}
+    allOf:
+      - $ref: "#/$defs/parameters"
+    # Only the defaults live here; types, bounds and descriptions are in $defs/parameters.
+    # Parameters whose solver default is null (derived by the solver) have no default here.
+    properties:
+      reduced_volume: {default: 0.9}
+      capillary_number: {default: 0.0}
+      viscosity_ratio: {default: 1.0}
+      interface_width: {default: 0.1}
+      width_to_spacing: {default: 1.2}
+      end_time: {default: 1.0}
+      tension_stiffness: {default: 500.0}
+      spontaneous_curvature: {default: 0.0}
+      suratman_number: {default: 0.01}
+      phase_field_relaxation_time: {default: 0.2}
+      tension_diffusion_time: {default: 400.0}
+      initial_shape: {default: prolate}
+      stokes_solver: {default: auto}
+      bending_force: {default: helfrich}
+      output_interval: {default: 0.01}
+      snapshot_interval: {default: 0.25}
+
+  simulate:
+    description: How each simulation job runs.
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      threads:
+        description: >
+          Threads per simulation (Numba and FFTW). On a small machine several 1-thread runs in
+          parallel use the cores better than one multi-threaded run (PERFORMANCE_NOTES.md).
+        type: integer
+        minimum: 1
+        default: 1
+      command:
+        description: >
+          Solver command line prefix; null runs the `vesicle` entry point installed next to the
+          Python interpreter that runs Snakemake (or the one on PATH).
+        type: [string, "null"]
+        default: null
+      timeout_minutes:
+        description: >
+          Stop a simulation after this many minutes and record it as failed (the sweep goes on).
+          null: no limit. On a cluster set it below the partition's time limit, because a job the
+          scheduler kills leaves no record and its point is then missing from the sweep.
+        type: [number, "null"]
+        exclusiveMinimum: 0
+        default: null
+
+  numba_cache_dir:
+    description: >
+      Directory of Numba's compiled-kernel cache shared by all jobs (NUMBA_CACHE_DIR). null keeps
+      Numba's default (next to the solver's sources, shared by every working directory). An
+      environment variable NUMBA_CACHE_DIR set by the user takes precedence.
+    type: [string, "null"]
+    default: null
+
+  resource_model:
+    description: >
+      Constants of the per-simulation resource estimate (mem_mb, runtime in minutes) that the
+      scheduler sees; measured with the solver on the project's 2-core machine. A sweep's
+      `resources` overrides the estimate.
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      default_box_length:
+        description: Box side L in R assumed when box_length is null (the solver derives it).
+        type: number
+        exclusiveMinimum: 0
+        default: 4.0
+      base_mem_mb:
+        description: Memory of the interpreter, Numba and FFTW before any field is allocated.
+        type: number
+        minimum: 0
+        default: 400
+      bytes_per_point:
+        description: Memory per grid point over all fields, scratch arrays and FFT buffers.
+        type: number
+        minimum: 0
+        default: 1200
+      startup_seconds:
+        description: Imports, cache loading, FFT planning and output, per run.
+        type: number
+        minimum: 0
+        default: 5
+      seconds_per_point_step:
+        description: Wall time of one time step per grid point on one thread.
+        type: number
+        exclusiveMinimum: 0
+        default: 2.0e-6
+      steps_per_time_at_32:
+        description: Time steps per unit of time (τ_κ) at N = 32; scaled like N (dt ∝ h).
+        type: number
+        exclusiveMinimum: 0
+        default: 1000
+      runtime_safety_factor:
+        description: Factor on the estimated runtime (scheduler limits must not kill good runs).
+        type: number
+        minimum: 1
+        default: 2.0
+
+$defs:
+  sweep:
+    type: object
+    additionalProperties: false
+    properties:
+      description:
+        description: What the sweep is for (free text, shown nowhere else).
+        type: string
+      grid:
+        description: >
+          Axes to sweep: each a number, a list of numbers, or a range {start, stop, num[, spacing]}
+          (both ends included). The grid is the Cartesian product of the axes given.
+        type: object
+        additionalProperties: false
+        properties:
+          reduced_volume:
+            description: Reduced volume τ in (0, 1].
+            oneOf:
+              - &reduced_volume {type: number, exclusiveMinimum: 0, maximum: 1}
+              - {type: array, minItems: 1, items: *reduced_volume}
+              - allOf:
+                  - $ref: "#/$defs/range"
+                  - properties: {start: *reduced_volume, stop: *reduced_volume}
+          capillary_number:
+            description: Capillary number C_κ ≥ 0 (0 = no flow, equilibrium shapes).
+            oneOf:
+              - &capillary_number {type: number, minimum: 0}
+              - {type: array, minItems: 1, items: *capillary_number}
+              - allOf:
+                  - $ref: "#/$defs/range"
+                  - properties: {start: *capillary_number, stop: *capillary_number}
+          viscosity_ratio:
+            description: Viscosity ratio λ = η_in/η_out > 0.
+            oneOf:
+              - &viscosity_ratio {type: number, exclusiveMinimum: 0}
+              - {type: array, minItems: 1, items: *viscosity_ratio}
+              - allOf:
+                  - $ref: "#/$defs/range"
+                  - properties: {start: *viscosity_ratio, stop: *viscosity_ratio}
+          interface_width:
+            description: >
+              Interface width ε in R > 0. The grid spacing follows it (h = ε / width_to_spacing)
+              unless grid_points is set.
+            oneOf:
+              - &interface_width {type: number, exclusiveMinimum: 0}
+              - {type: array, minItems: 1, items: *interface_width}
+              - allOf:
+                  - $ref: "#/$defs/range"
+                  - properties: {start: *interface_width, stop: *interface_width}
+      parameters:
+        description: Fixed parameters of this sweep; override the top-level `parameters`.
+        $ref: "#/$defs/parameters"
+      seed_from:
+        description: >
+          Name of a sweep whose runs provide the initial state (seed_run) of this sweep's runs:
+          the seed of a run is the run of that sweep with the same `seed_match` values. The seed
+          run is an ordinary dependency in the DAG.
+        type: [string, "null"]
+      seed_match:
+        description: Parameters a seed run must share with the run it seeds.
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items:
+          enum: [reduced_volume, capillary_number, viscosity_ratio, interface_width,
+                 initial_shape, spontaneous_curvature, tension_stiffness]
+      in_sweep_dataset:
+        description: >
+          Whether this sweep's runs are points of results/sweep.nc (its dims are the four axes, so
+          two sweeps that put different runs at the same point cannot both be in it).
+        type: boolean
+        default: true
+      resources:
+        description: Scheduler resources per simulation, overriding the estimate.
+        type: object
+        additionalProperties: false
+        properties:
+          mem_mb: {description: Memory in MB., type: integer, minimum: 1}
+          runtime: {description: Wall time in minutes., type: integer, minimum: 1}
+
+  range:
+    description: Evenly spaced values from start to stop, both included.
+    type: object
+    additionalProperties: false
+    required: [start, stop, num]
+    properties:
+      start: {type: number}
+      stop: {type: number}
+      num: {description: Number of values., type: integer, minimum: 1, maximum: 1000}
+      spacing:
+        description: linear (numpy.linspace, the default) or log (numpy.geomspace).
+        enum: [linear, log]
+
+  parameters:
+    description: Solver parameters (docs/interfaces.md), same names as in the run files.
+    type: object
+    additionalProperties: false
+    properties:
+      reduced_volume:
+        description: Target reduced volume τ of the initial shape.
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1
+      capillary_number:
+        description: C_κ = η_out γ R³/κ; the shear rate in code units.
+        type: number
+        minimum: 0
+      viscosity_ratio:
+        description: λ = η_in/η_out.
+        type: number
+        exclusiveMinimum: 0
+      interface_width:
+        description: ε in R.
+        type: number
+        exclusiveMinimum: 0
+      grid_points:
+        description: N per side; null derives it from box_length and width_to_spacing.
+        type: [integer, "null"]
+        minimum: 8
+        maximum: 1024
+      width_to_spacing:
+        description: ε/h when the grid is derived.
+        type: number
+        exclusiveMinimum: 0
+        maximum: 10
+      box_length:
+        description: Box side L in R; null lets the solver choose it from the initial shape.
+        type: [number, "null"]
+        exclusiveMinimum: 0
+      time_step:
+        description: dt in τ_κ; null lets the solver choose it from the stability limits.
+        type: [number, "null"]
+        exclusiveMinimum: 0
+      end_time:
+        description: Simulated time in τ_κ.
+        type: number
+        exclusiveMinimum: 0
+      tension_stiffness:
+        description: T in κ/R² (penalty rate of local area change).
+        type: number
+        exclusiveMinimum: 0
+      spontaneous_curvature:
+        description: c0 in 1/R.
+        type: number
+      suratman_number:
+        description: Su = ε_v κ/(η_out² R), inertia of the flow relaxation.
+        type: number
+        exclusiveMinimum: 0
+      phase_field_relaxation_time:
+        description: τ_φ = 1/ε_φ in τ_κ.
+        type: number
+        exclusiveMinimum: 0
+      tension_diffusion_time:
+        description: R²/D_σ in τ_κ.
+        type: number
+        exclusiveMinimum: 0
+      initial_shape:
+        description: Initial shape with the target reduced volume and V = 4π/3.
+        enum: [prolate, oblate, sphere, ellipsoid]
+      initial_axis_ratios:
+        description: "[b/a, c/a] of an ellipsoid initial shape."
+        type: [array, "null"]
+        minItems: 2
+        maxItems: 2
+        items: {type: number, exclusiveMinimum: 0}
+      seed_run:
+        description: >
+          Path of a run file (outside this workflow) to start from; within the workflow use a
+          sweep's seed_from instead, which also makes the seed a dependency.
+        type: [string, "null"]
+      stokes_solver:
+        description: Stokes solver; direct needs viscosity_ratio = 1.
+        enum: [auto, direct, relaxation]
+      bending_force:
+        description: Helfrich form (Eq. 8) or variational form (Eq. A13).
+        enum: [helfrich, variational]
+      output_interval:
+        description: τ_κ between time-series samples.
+        type: number
+        exclusiveMinimum: 0
+      snapshot_interval:
+        description: τ_κ between φ snapshots.
+        type: number
+        exclusiveMinimum: 0
