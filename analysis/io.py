@@ -1,0 +1,60 @@
+"""Every file the analysis writes goes through here, atomically (STYLE.md, habit 8).
+
+Each writer produces a temporary file in the destination directory and renames it into place with
+:func:`os.replace`, so a reader (or a Snakemake rule that dies half-way) never sees a partial file.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import os
+import uuid
+from pathlib import Path
+
+__all__ = ["atomic_path", "write_netcdf", "write_csv", "save_figure"]
+
+
+@contextlib.contextmanager
+def atomic_path(path):
+    """Yield a temporary path next to ``path``; on success rename it to ``path``, else delete it."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    # A unique name, created by the writer itself so that it gets the user's umask permissions.
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.{uuid.uuid4().hex[:12]}.tmp")
+    try:
+        yield tmp
+        os.replace(tmp, path)
+    except BaseException:
+        with contextlib.suppress(FileNotFoundError):
+            tmp.unlink()
+        raise
+
+
+def write_netcdf(ds, path, encoding: dict | None = None) -> Path:
+    """Write an xarray Dataset to netCDF-4 atomically; return the path."""
+    path = Path(path)
+    with atomic_path(path) as tmp:
+        ds.to_netcdf(tmp, engine="netcdf4", format="NETCDF4", encoding=encoding or {})
+    return path
+
+
+def write_csv(frame, path) -> Path:
+    """Write a pandas DataFrame to CSV (no index) atomically; return the path."""
+    path = Path(path)
+    with atomic_path(path) as tmp:
+        frame.to_csv(tmp, index=False)
+    return path
+
+
+def save_figure(fig, path_stem, formats=("png", "svg"), dpi: int = 150) -> list:
+    """Save a matplotlib figure as ``path_stem.<fmt>`` for each format, atomically."""
+    stem = Path(path_stem)
+    if stem.suffix.lower() in {".png", ".svg", ".pdf"}:
+        stem = stem.with_suffix("")
+    paths = []
+    for fmt in formats:
+        path = stem.with_name(f"{stem.name}.{fmt}")
+        with atomic_path(path) as tmp:
+            fig.savefig(tmp, format=fmt, dpi=dpi)
+        paths.append(path)
+    return paths
