@@ -1,0 +1,156 @@
+"""The ``vesicle`` command line.
+
+    vesicle run [--config FILE.yaml] [--<parameter> VALUE ...] --output PATH.nc
+    vesicle warmup                  compile (and cache) every kernel on a tiny grid
+    vesicle bench [--json]          performance figures (see docs/performance.md)
+
+Every parameter of :class:`vesiclecore.config.SimulationParameters` is an option
+(``--reduced-volume 0.9``); options override the YAML file. Exit status: 0 completed, 1 the run
+failed (the run file holds the reason), 2 bad input, 3 interrupted (a checkpoint was written).
+Failures print one line ``vesicle: error: <reason>`` on stderr.
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import json
+import logging
+import sys
+from pathlib import Path
+
+import yaml
+
+__all__ = ["main", "build_parser"]
+
+EXIT_FAILED, EXIT_BAD_INPUT, EXIT_INTERRUPTED = 1, 2, 3
+
+
+def _parameter_fields():
+    from vesiclecore.config import SimulationParameters
+
+    return dataclasses.fields(SimulationParameters)
+
+
+def _parse_value(text: str):
+    """Parse an option value with YAML rules (numbers, true/false, null, [lists])."""
+    return yaml.safe_load(text)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="vesicle", description=__doc__.split("\n")[0])
+    parser.add_argument("-v", "--verbose", action="store_true", help="log at DEBUG level")
+    commands = parser.add_subparsers(dest="command", required=True)
+
+    run = commands.add_parser("run", help="run one simulation and write its run file")
+    run.add_argument("--config", type=Path, help="YAML file of parameters")
+    run.add_argument("--output", "-o", type=Path, required=True, help="run file to write (.nc)")
+    run.add_argument("--no-resume", action="store_true",
+                     help="ignore an existing checkpoint of this run")
+    group = run.add_argument_group("parameters (override the YAML file)")
+    for f in _parameter_fields():
+        group.add_argument(
+            "--" + f.name.replace("_", "-"), dest=f.name, type=_parse_value, default=None,
+            metavar="VALUE", help=f"({f.type}; default {f.default!r})",
+        )
+
+    commands.add_parser("warmup", help="compile and cache all kernels on a tiny grid")
+
+    bench = commands.add_parser("bench", help="measure the time step against the machine's floor")
+    bench.add_argument("--json", action="store_true", help="print one JSON object")
+    bench.add_argument("--sizes", type=lambda s: [int(v) for v in s.split(",")],
+                       default=None, help="grid sizes, e.g. 32,48,64,96,128")
+    bench.add_argument("--repeats", type=int, default=5)
+    bench.add_argument("--threads", type=int, default=None)
+    return parser
+
+
+def _load_parameters(args):
+    from vesiclecore.config import SimulationParameters
+
+    values = {}
+    if args.config is not None:
+        try:
+            text = args.config.read_text()
+        except OSError as error:
+            raise ValueError(f"--config {args.config}: cannot read ({error.strerror})") from None
+        try:
+            loaded = yaml.safe_load(text) or {}
+        except yaml.YAMLError as error:
+            raise ValueError(f"--config {args.config}: not valid YAML ({error})") from None
+        if not isinstance(loaded, dict):
+            raise ValueError(f"--config {args.config}: expected a mapping of parameter names")
+        values.update(loaded)
+    for f in _parameter_fields():
+        value = getattr(args, f.name)
+        if value is not None:
+            values[f.name] = value
+    return SimulationParameters.from_mapping(values)
+
+
+def _run(args) -> int:
+    from vesiclecore.simulation import RunInterrupted, Simulation
+
+    try:
+        parameters = _load_parameters(args)
+        simulation = Simulation(parameters, args.output)
+    except ValueError as error:
+        print(f"vesicle: error: {error}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    try:
+        result = simulation.run(resume=not args.no_resume)
+    except RunInterrupted as error:
+        print(f"vesicle: error: {error}; resume by running the same command", file=sys.stderr)
+        return EXIT_INTERRUPTED
+    if result.status != "completed":
+        print(f"vesicle: error: run failed: {result.failure_reason}", file=sys.stderr)
+        return EXIT_FAILED
+    return 0
+
+
+def _warmup() -> int:
+    import time
+
+    from vesiclecore.config import SimulationParameters
+    from vesiclecore.simulation import Simulation
+
+    start = time.perf_counter()
+    for ratio, bending in ((1.0, "helfrich"), (2.0, "variational")):
+        parameters = SimulationParameters(
+            reduced_volume=0.95, capillary_number=0.5, viscosity_ratio=ratio, interface_width=0.3,
+            grid_points=16, box_length=4.0, end_time=0.002, output_interval=0.001,
+            bending_force=bending, fftw_planning="estimate",
+        )
+        Simulation(parameters).run()
+    print(f"kernels compiled and cached in {time.perf_counter() - start:.1f} s", file=sys.stderr)
+    return 0
+
+
+def _bench(args) -> int:
+    from vesiclecore.benchmark import run_benchmark
+
+    report = run_benchmark(sizes=args.sizes, repeats=args.repeats, threads=args.threads,
+                           progress=not args.json)
+    if args.json:
+        print(json.dumps(report, indent=2))
+    return 0
+
+
+def main(argv=None) -> int:
+    args = build_parser().parse_args(argv)
+    logging.basicConfig(
+        level=logging.DEBUG if args.verbose else logging.INFO,
+        format="%(asctime)s %(levelname)s %(name)s: %(message)s",
+        stream=sys.stderr,
+    )
+    if args.command == "run":
+        return _run(args)
+    if args.command == "warmup":
+        return _warmup()
+    if args.command == "bench":
+        return _bench(args)
+    return EXIT_BAD_INPUT
+
+
+if __name__ == "__main__":
+    sys.exit(main())

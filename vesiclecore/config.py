@@ -1,0 +1,386 @@
+"""Simulation parameters: one frozen dataclass, validated at construction.
+
+Units (PHYSICS.md): lengths in R (radius of the sphere of equal volume), viscosities in η_out,
+energies in κ, times in τ_κ = η_out R³/κ. Every error names the parameter, its value and what is
+allowed. The library never reads YAML itself: :meth:`SimulationParameters.from_mapping` takes a
+plain mapping (from a YAML file, a workflow's ``params:`` or a notebook) and rejects unknown keys.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import difflib
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass
+from typing import Any
+
+from vesiclecore.grid import Grid, fft_friendly_size
+
+__all__ = ["SimulationParameters", "TimeStepLimits", "time_step_limits", "interface_half_width"]
+
+INITIAL_SHAPES = ("prolate", "oblate", "sphere", "ellipsoid")
+STOKES_SOLVERS = ("auto", "direct", "relaxation")
+BENDING_FORCES = ("helfrich", "variational")
+FFTW_PLANNING = ("measure", "estimate", "patient")
+TIME_INTEGRATORS = ("rk4",)
+#: smallest accepted ε/h: below it the tanh profile is not resolved and the curvature is wrong
+MIN_WIDTH_TO_SPACING = 0.8
+#: RK4's stability limit on the negative real axis is ≈ 2.785/rate
+RK4_REAL_STABILITY = 2.785
+#: automatic dt is this fraction of the tightest stability estimate
+TIME_STEP_SAFETY = 0.5
+
+
+def interface_half_width(interface_width: float) -> float:
+    """Return the half-thickness 3.5 √2 ε of the interface zone (|φ| < 0.998, δ_shape > 2e-3 of
+    its maximum): a box must hold the shape plus this zone on both sides, or the periodic images
+    of the membrane interact."""
+    return 3.5 * math.sqrt(2.0) * interface_width
+
+
+@dataclass(frozen=True)
+class TimeStepLimits:
+    """Explicit-stability estimates of RK4 for the stiff processes (PHYSICS.md, item 5), in τ_κ."""
+
+    tension: float
+    bending: float
+    advection: float
+    phase_field: float
+
+    @property
+    def tightest(self) -> float:
+        return min(self.tension, self.bending, self.advection, self.phase_field)
+
+    @property
+    def limiting_process(self) -> str:
+        values = dataclasses.asdict(self)
+        return min(values, key=values.get)
+
+
+def time_step_limits(
+    spacing: float,
+    tension_stiffness: float,
+    viscosity_ratio: float,
+    interface_width: float,
+    phase_field_relaxation_time: float,
+    box_length: float,
+    capillary_number: float,
+) -> TimeStepLimits:
+    """Return the RK4 stability estimates for a grid of spacing h.
+
+    Central differences resolve wavenumbers up to q ≈ 1/h. A membrane mode relaxes at
+    ≈ T q/(η_in + η_out) under tension and ≈ κ q³/(2(η_in + η_out)) under bending; the phase
+    field diffuses at ε_φ ε² λ_max with λ_max = 16/(3h²) the largest eigenvalue of the 19-point
+    Laplacian; advection by |v| ≲ γ L/2 + 1 has the RK4 imaginary-axis limit 2√2 h/|v|.
+    """
+    q = 1.0 / spacing
+    viscosity_sum = 1.0 + viscosity_ratio
+    tension_rate = tension_stiffness * q / viscosity_sum
+    bending_rate = q**3 / (2.0 * viscosity_sum)
+    diffusion_rate = interface_width**2 * (16.0 / 3.0) * q * q / phase_field_relaxation_time
+    speed = capillary_number * box_length / 2.0 + 1.0
+    return TimeStepLimits(
+        tension=RK4_REAL_STABILITY / tension_rate,
+        bending=RK4_REAL_STABILITY / bending_rate,
+        advection=2.0 * math.sqrt(2.0) * spacing / speed,
+        phase_field=RK4_REAL_STABILITY / diffusion_rate,
+    )
+
+
+def _check_positive(name, value, allow_zero=False):
+    if not isinstance(value, int | float) or isinstance(value, bool) or not math.isfinite(value):
+        raise ValueError(f"{name} = {value!r}: must be a finite number")
+    if value < 0 or (value == 0 and not allow_zero):
+        bound = ">= 0" if allow_zero else "> 0"
+        raise ValueError(f"{name} = {value!r}: must be {bound}")
+
+
+def _check_choice(name, value, choices):
+    if value not in choices:
+        raise ValueError(f"{name} = {value!r}: must be one of {', '.join(choices)}")
+
+
+@dataclass(frozen=True)
+class SimulationParameters:
+    """All inputs of one simulation (names as in DATA_MODEL.md and docs/interfaces.md).
+
+    Sweep axes: ``reduced_volume`` τ ∈ (0, 1], ``capillary_number`` C_κ ≥ 0 (shear rate γ = C_κ),
+    ``viscosity_ratio`` λ = η_in/η_out > 0, ``interface_width`` ε > 0 (R).
+    """
+
+    reduced_volume: float = 0.9
+    capillary_number: float = 0.0
+    viscosity_ratio: float = 1.0
+    interface_width: float = 0.1
+    grid_points: int | None = None
+    width_to_spacing: float = 1.2
+    box_length: float | None = None
+    time_step: float | None = None
+    end_time: float = 1.0
+    tension_stiffness: float = 500.0
+    spontaneous_curvature: float = 0.0
+    suratman_number: float = 0.01
+    phase_field_relaxation_time: float = 0.2
+    tension_diffusion_time: float = 400.0
+    initial_shape: str = "prolate"
+    initial_axis_ratios: tuple[float, float] | None = None
+    initial_inclination: float = 0.0
+    seed_run: str | None = None
+    stokes_solver: str = "auto"
+    stokes_tolerance: float = 1e-8
+    bending_force: str = "helfrich"
+    time_integrator: str = "rk4"
+    output_interval: float = 0.01
+    snapshot_interval: float = 0.25
+    threads: int = 1
+    fftw_planning: str = "measure"
+    check_time_step: bool = True
+    max_area_drift: float = 0.05
+    max_volume_drift: float = 0.05
+    max_local_stretch_limit: float = 1e3
+    stop_when_settled: bool = False
+    settle_tolerance: float = 1e-3
+    settle_window: float = 2.0
+    checkpoint_interval: float | None = None
+    checkpoint_wall_seconds: float = 600.0
+
+    # ------------------------------------------------------------------ validation
+    def __post_init__(self):
+        tau = self.reduced_volume
+        if not isinstance(tau, int | float) or isinstance(tau, bool) or not math.isfinite(tau):
+            raise ValueError(f"reduced_volume = {tau!r}: must be a number in (0, 1]")
+        if not 0.0 < tau <= 1.0:
+            raise ValueError(
+                f"reduced_volume = {tau!r}: must be in (0, 1] (1 is a sphere; "
+                "no closed surface has a larger reduced volume)"
+            )
+        _check_positive("capillary_number", self.capillary_number, allow_zero=True)
+        for name in (
+            "viscosity_ratio",
+            "interface_width",
+            "width_to_spacing",
+            "end_time",
+            "tension_stiffness",
+            "suratman_number",
+            "phase_field_relaxation_time",
+            "tension_diffusion_time",
+            "output_interval",
+            "snapshot_interval",
+            "stokes_tolerance",
+            "max_area_drift",
+            "max_volume_drift",
+            "max_local_stretch_limit",
+            "settle_tolerance",
+            "settle_window",
+            "checkpoint_wall_seconds",
+        ):
+            _check_positive(name, getattr(self, name))
+        if not isinstance(self.spontaneous_curvature, int | float) or not math.isfinite(
+            self.spontaneous_curvature
+        ):
+            raise ValueError(f"spontaneous_curvature = {self.spontaneous_curvature!r}: must be a number")
+        if not isinstance(self.initial_inclination, int | float) or not math.isfinite(
+            self.initial_inclination
+        ):
+            raise ValueError(f"initial_inclination = {self.initial_inclination!r}: must be a number (rad)")
+        if self.interface_width > 0.5:
+            raise ValueError(
+                f"interface_width = {self.interface_width!r}: must be <= 0.5 R "
+                "(wider interfaces do not describe a membrane)"
+            )
+        if self.stokes_tolerance >= 1e-2:
+            raise ValueError(f"stokes_tolerance = {self.stokes_tolerance!r}: must be < 1e-2")
+        _check_choice("initial_shape", self.initial_shape, INITIAL_SHAPES)
+        _check_choice("stokes_solver", self.stokes_solver, STOKES_SOLVERS)
+        _check_choice("bending_force", self.bending_force, BENDING_FORCES)
+        _check_choice("fftw_planning", self.fftw_planning, FFTW_PLANNING)
+        _check_choice("time_integrator", self.time_integrator, TIME_INTEGRATORS)
+        if self.stokes_solver == "direct" and self.viscosity_ratio != 1.0:
+            raise ValueError(
+                f"stokes_solver = 'direct' with viscosity_ratio = {self.viscosity_ratio!r}: the "
+                "direct solve needs viscosity_ratio = 1; use 'relaxation' or 'auto'"
+            )
+        if self.initial_shape == "ellipsoid":
+            ratios = self.initial_axis_ratios
+            if ratios is None or len(ratios) != 2:
+                raise ValueError(
+                    f"initial_axis_ratios = {ratios!r}: initial_shape = 'ellipsoid' needs [b/a, c/a]"
+                )
+            b_a, c_a = ratios
+            if not (0.0 < c_a <= b_a <= 1.0) or c_a == 1.0:
+                raise ValueError(
+                    f"initial_axis_ratios = {list(ratios)!r}: need 0 < c/a <= b/a <= 1, not both 1"
+                )
+        for name in ("check_time_step", "stop_when_settled"):
+            if not isinstance(getattr(self, name), bool):
+                raise ValueError(f"{name} = {getattr(self, name)!r}: must be true or false")
+        if not isinstance(self.threads, int) or isinstance(self.threads, bool) or self.threads < 1:
+            raise ValueError(f"threads = {self.threads!r}: must be an integer >= 1")
+        if self.grid_points is not None:
+            n = self.grid_points
+            if not isinstance(n, int) or isinstance(n, bool) or n < 8 or n % 2 or n > 512:
+                raise ValueError(f"grid_points = {n!r}: must be an even integer in [8, 512]")
+        if self.box_length is not None:
+            _check_positive("box_length", self.box_length)
+        if self.time_step is not None:
+            _check_positive("time_step", self.time_step)
+            if self.time_step > self.end_time:
+                raise ValueError(
+                    f"time_step = {self.time_step!r}: must not exceed end_time = {self.end_time!r}"
+                )
+        if self.checkpoint_interval is not None:
+            _check_positive("checkpoint_interval", self.checkpoint_interval)
+        if self.seed_run is not None and not isinstance(self.seed_run, str):
+            raise ValueError(f"seed_run = {self.seed_run!r}: must be a path to a run file")
+        if self.seed_run is None:
+            self._check_grid()
+
+    def _check_grid(self):
+        """Check that the grid resolves the interface and the box holds the initial shape."""
+        h = self.grid_spacing
+        ratio = self.interface_width / h
+        if ratio < MIN_WIDTH_TO_SPACING - 1e-12:
+            raise ValueError(
+                f"interface_width = {self.interface_width!r}: under-resolved by grid spacing "
+                f"h = {h:.4g} (eps/h = {ratio:.3g}, must be >= {MIN_WIDTH_TO_SPACING}); "
+                "refine grid_points or widen the interface"
+            )
+        needed = self.minimum_box_length()
+        if self.resolved_box_length < needed - 1e-12:
+            raise ValueError(
+                f"box_length = {self.resolved_box_length:.4g}: too small for the initial "
+                f"{self.initial_shape} (longest axis {2 * self.initial_semi_axes().max():.4g} R "
+                f"plus the interface zone); must be >= {needed:.4g}"
+            )
+        if self.time_step is not None and self.check_time_step:
+            limit = self.time_step_limits()
+            if self.time_step > limit.tightest:
+                raise ValueError(
+                    f"time_step = {self.time_step!r}: beyond the stable range of RK4 on this grid "
+                    f"(must be <= {limit.tightest:.3g}, limited by {limit.limiting_process}); "
+                    "leave time_step unset to choose it automatically"
+                )
+
+    # ------------------------------------------------------------------ derived quantities
+    def initial_semi_axes(self):
+        """Semi-axes (x, y, z) of the initial ellipsoid with V = 4π/3 (see :mod:`vesiclecore.shapes`)."""
+        from vesiclecore.shapes import semi_axes_for
+
+        return semi_axes_for(self.initial_shape, self.reduced_volume, self.initial_axis_ratios)
+
+    def minimum_box_length(self) -> float:
+        """Smallest box that holds the initial shape and its interface zone on both sides."""
+        return 2.0 * float(self.initial_semi_axes().max()) + 2.0 * interface_half_width(
+            self.interface_width
+        )
+
+    @property
+    def resolved_box_length(self) -> float:
+        """Box side L in R: given, or N h with N the FFT-friendly size that holds the shape."""
+        if self.box_length is not None:
+            return float(self.box_length)
+        h = self.interface_width / self.width_to_spacing
+        if self.grid_points is not None:
+            return self.grid_points * h
+        target = max(4.0, self.minimum_box_length() + 0.5)
+        return fft_friendly_size(math.ceil(target / h)) * h
+
+    @property
+    def resolved_grid_points(self) -> int:
+        if self.grid_points is not None:
+            return int(self.grid_points)
+        h = self.interface_width / self.width_to_spacing
+        return fft_friendly_size(math.ceil(self.resolved_box_length / h - 1e-9))
+
+    @property
+    def grid_spacing(self) -> float:
+        return self.resolved_box_length / self.resolved_grid_points
+
+    def grid(self) -> Grid:
+        return Grid(self.resolved_grid_points, self.resolved_box_length)
+
+    def time_step_limits(self, spacing: float | None = None, box_length: float | None = None):
+        return time_step_limits(
+            spacing if spacing is not None else self.grid_spacing,
+            self.tension_stiffness,
+            self.viscosity_ratio,
+            self.interface_width,
+            self.phase_field_relaxation_time,
+            box_length if box_length is not None else self.resolved_box_length,
+            self.capillary_number,
+        )
+
+    def resolved_time_step(self, spacing: float | None = None, box_length: float | None = None):
+        """dt in τ_κ: given, or a safety fraction of the tightest stability estimate; rounded
+        down so that an integer number of steps fits into ``output_interval``."""
+        if self.time_step is not None:
+            return float(self.time_step)
+        dt = TIME_STEP_SAFETY * self.time_step_limits(spacing, box_length).tightest
+        steps = math.ceil(self.output_interval / dt)
+        return self.output_interval / steps
+
+    @property
+    def shear_rate(self) -> float:
+        """γ in 1/τ_κ (C_κ = η_out γ R³/κ with R = η_out = κ = 1)."""
+        return float(self.capillary_number)
+
+    @property
+    def tension_diffusivity(self) -> float:
+        """D_σ = R²/τ_σ in R²/τ_κ (Eq. C13 regularisation)."""
+        return 1.0 / self.tension_diffusion_time
+
+    @property
+    def uses_direct_stokes(self) -> bool:
+        return self.stokes_solver == "direct" or (
+            self.stokes_solver == "auto" and self.viscosity_ratio == 1.0
+        )
+
+    # ------------------------------------------------------------------ conversion
+    @classmethod
+    def field_names(cls) -> list[str]:
+        return [f.name for f in dataclasses.fields(cls)]
+
+    @classmethod
+    def from_mapping(cls, mapping: Mapping[str, Any]) -> SimulationParameters:
+        """Build parameters from a mapping; unknown keys are errors (with a suggestion)."""
+        if not isinstance(mapping, Mapping):
+            raise ValueError(f"parameters: expected a mapping of names to values, got {mapping!r}")
+        names = cls.field_names()
+        values = {}
+        for key, value in mapping.items():
+            if key not in names:
+                close = difflib.get_close_matches(str(key), names, n=1)
+                hint = f"; did you mean {close[0]!r}?" if close else ""
+                raise ValueError(f"{key}: unknown parameter{hint} (known: {', '.join(names)})")
+            values[key] = _coerce(key, value)
+        return cls(**values)
+
+    def to_dict(self) -> dict[str, Any]:
+        """Return the parameters as plain values (None for unset ones)."""
+        out = {}
+        for name in self.field_names():
+            value = getattr(self, name)
+            out[name] = list(value) if isinstance(value, tuple) else value
+        return out
+
+    def replace(self, **changes) -> SimulationParameters:
+        return dataclasses.replace(self, **changes)
+
+
+_FLOAT_FIELDS = {
+    f.name
+    for f in dataclasses.fields(SimulationParameters)
+    if f.type in ("float", "float | None")
+}
+
+
+def _coerce(key, value):
+    """Accept ints for floats (YAML writes 1 for 1.0) and lists for the axis-ratio pair."""
+    if key in _FLOAT_FIELDS and isinstance(value, int) and not isinstance(value, bool):
+        return float(value)
+    if key == "initial_axis_ratios" and isinstance(value, list):
+        return tuple(float(v) for v in value)
+    if key == "grid_points" and isinstance(value, float) and value.is_integer():
+        return int(value)
+    return value

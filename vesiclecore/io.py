@@ -1,0 +1,215 @@
+"""Run files: one CF-style netCDF file per simulation (DATA_MODEL.md, docs/interfaces.md).
+
+The only module that opens files. Every write goes to a temporary name in the target directory and
+is renamed over the target (``os.replace``), so a kill at any moment leaves either the previous
+complete file or the new complete file. Reading checks that the file is a run file of a compatible
+version and names the file in every error.
+"""
+
+from __future__ import annotations
+
+import datetime as _dt
+import math
+import os
+import tempfile
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+
+import numpy as np
+import xarray as xr
+
+from vesiclecore.grid import Grid
+
+__all__ = [
+    "RUN_FILE_VERSION",
+    "RunFileError",
+    "SERIES_VARIABLES",
+    "write_run_file",
+    "open_run_file",
+    "load_state",
+    "atomic_write_dataset",
+]
+
+#: bumped when the layout changes incompatibly; readers refuse newer major versions
+RUN_FILE_VERSION = 1
+SWEEP_AXES = ("reduced_volume", "capillary_number", "viscosity_ratio", "interface_width")
+
+#: name → (long_name, units) of the time series (dim ``time``)
+SERIES_VARIABLES = {
+    "volume": ("volume enclosed by the phi = 0 surface", "R3"),
+    "area": ("area of the phi = 0 surface", "R2"),
+    "reduced_volume_measured": ("reduced volume of the phi = 0 surface", "1"),
+    "diffuse_volume": ("diffuse volume integral of (1 - phi)/2", "R3"),
+    "diffuse_area": ("diffuse area integral of |grad phi|/2", "R2"),
+    "bending_energy": ("Helfrich bending energy", "kappa"),
+    "inclination_angle": ("inclination angle of the long axis in the flow-gradient plane", "rad"),
+    "inclination_angle_unwrapped": ("inclination angle unwrapped in time", "rad"),
+    "max_local_stretch": ("largest |surface divergence of v| on the membrane", "1/tau_kappa"),
+    "tension_mean": ("membrane-averaged tension sigma", "kappa/R2"),
+    "velocity_max": ("largest disturbance velocity |u|", "R/tau_kappa"),
+}
+SWEEP_AXIS_ATTRS = {
+    "reduced_volume": ("reduced volume tau", "1"),
+    "capillary_number": ("capillary number C_kappa", "1"),
+    "viscosity_ratio": ("viscosity ratio lambda = eta_in/eta_out", "1"),
+    "interface_width": ("interface width epsilon", "R"),
+}
+
+
+class RunFileError(ValueError):
+    """A file that is missing, truncated, foreign or of an incompatible version."""
+
+
+def _attribute_value(value):
+    """Return a netCDF-storable attribute value (None → omitted by the caller)."""
+    if isinstance(value, bool):
+        return np.int8(value)
+    if isinstance(value, list | tuple):
+        return np.asarray(value, dtype=float)
+    return value
+
+
+def atomic_write_dataset(dataset: xr.Dataset, path: str | os.PathLike, encoding=None) -> Path:
+    """Write ``dataset`` to ``path`` through a temporary file in the same directory and a rename."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    os.close(fd)
+    try:
+        dataset.to_netcdf(tmp, engine="netcdf4", format="NETCDF4", encoding=encoding)
+        with open(tmp, "rb+") as handle:  # the rename must not overtake the data on disk
+            os.fsync(handle.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+    return path
+
+
+def write_run_file(
+    path: str | os.PathLike,
+    *,
+    parameters: Mapping[str, object],
+    grid: Grid,
+    series: Mapping[str, Sequence[float]],
+    times: Sequence[float],
+    semi_axes: np.ndarray,
+    snapshot_times: Sequence[float],
+    snapshots: Sequence[np.ndarray],
+    phi_final: np.ndarray,
+    sigma_final: np.ndarray,
+    u_final: np.ndarray,
+    attributes: Mapping[str, object],
+) -> Path:
+    """Write one run file atomically; see docs/interfaces.md for the layout."""
+    coords = grid.coordinates
+    data_vars = {}
+    for name, (long_name, units) in SERIES_VARIABLES.items():
+        values = np.asarray(series.get(name, []), dtype=np.float64)
+        data_vars[name] = ("time", values, {"long_name": long_name, "units": units})
+    data_vars["semi_axes"] = (
+        ("time", "axis"),
+        np.asarray(semi_axes, dtype=np.float64).reshape(len(times), 3),
+        {"long_name": "principal semi-axes of the gyration ellipsoid, descending", "units": "R"},
+    )
+    stacked = (
+        np.stack([np.asarray(s, dtype=np.float32) for s in snapshots])
+        if len(snapshots)
+        else np.zeros((0,) + grid.shape, dtype=np.float32)
+    )
+    data_vars["phi"] = (
+        ("snapshot", "z", "y", "x"),
+        stacked,
+        {"long_name": "phase field (-1 inside, +1 outside)", "units": "1"},
+    )
+    data_vars["phi_final"] = (
+        ("z", "y", "x"),
+        np.asarray(phi_final, dtype=np.float64),
+        {"long_name": "phase field of the final state", "units": "1"},
+    )
+    data_vars["sigma_final"] = (
+        ("z", "y", "x"),
+        np.asarray(sigma_final, dtype=np.float64),
+        {"long_name": "membrane tension field of the final state", "units": "kappa/R2"},
+    )
+    data_vars["u_final"] = (
+        ("component", "z", "y", "x"),
+        np.asarray(u_final, dtype=np.float64),
+        {"long_name": "periodic disturbance velocity of the final state", "units": "R/tau_kappa"},
+    )
+    coordinates = {
+        "time": ("time", np.asarray(times, dtype=np.float64),
+                 {"long_name": "time", "units": "tau_kappa", "axis": "T"}),
+        "axis": ("axis", np.arange(3), {"long_name": "principal axis index (descending semi-axis)"}),
+        "snapshot_time": ("snapshot", np.asarray(snapshot_times, dtype=np.float64),
+                          {"long_name": "time of the phase-field snapshot", "units": "tau_kappa"}),
+        "component": ("component", np.array(["x", "y", "z"]),
+                      {"long_name": "velocity component"}),
+        "x": ("x", coords, {"long_name": "flow direction", "units": "R", "axis": "X"}),
+        "y": ("y", coords, {"long_name": "shear-gradient direction", "units": "R", "axis": "Y"}),
+        "z": ("z", coords, {"long_name": "vorticity direction", "units": "R", "axis": "Z"}),
+    }
+    for name in SWEEP_AXES:
+        long_name, units = SWEEP_AXIS_ATTRS[name]
+        coordinates[name] = ((), float(parameters[name]), {"long_name": long_name, "units": units})
+    attrs = {"Conventions": "CF-1.10", "title": "vesicle phase-field run",
+             "run_file_version": RUN_FILE_VERSION}
+    for source in (parameters, attributes):
+        for key, value in source.items():
+            if value is not None:
+                attrs[key] = _attribute_value(value)
+    dataset = xr.Dataset(data_vars, coords=coordinates, attrs=attrs)
+    grid_encoding = {"zlib": True, "complevel": 1}
+    encoding = {name: {"_FillValue": None} for name in list(SERIES_VARIABLES) + ["semi_axes"]}
+    encoding.update({name: dict(grid_encoding) for name in
+                     ("phi", "phi_final", "sigma_final", "u_final")})
+    for name in ("time", "snapshot_time", "x", "y", "z") + SWEEP_AXES:
+        encoding[name] = {"_FillValue": None}
+    return atomic_write_dataset(dataset, path, encoding=encoding)
+
+
+def open_run_file(path: str | os.PathLike) -> xr.Dataset:
+    """Open a run file (loaded into memory) after checking that it is one, naming it in errors."""
+    path = Path(path)
+    if not path.exists():
+        raise RunFileError(f"{path}: run file does not exist")
+    try:
+        with xr.open_dataset(path, engine="netcdf4") as dataset:
+            dataset = dataset.load()
+    except Exception as error:
+        raise RunFileError(
+            f"{path}: not a readable netCDF run file (truncated or corrupt?): {error}"
+        ) from error
+    version = dataset.attrs.get("run_file_version")
+    if version is None or "status" not in dataset.attrs:
+        raise RunFileError(f"{path}: not a vesicle run file (no run_file_version/status attributes)")
+    if int(version) > RUN_FILE_VERSION:
+        raise RunFileError(
+            f"{path}: run_file_version = {int(version)} is newer than this software "
+            f"understands ({RUN_FILE_VERSION}); upgrade vesicle-sweeps"
+        )
+    missing = [name for name in ("phi_final", "sigma_final", "u_final") if name not in dataset]
+    if missing:
+        raise RunFileError(f"{path}: run file lacks {', '.join(missing)}")
+    return dataset
+
+
+def load_state(path: str | os.PathLike):
+    """Return (dataset, φ, σ, u) of the final (or last checkpointed) state of a run file."""
+    dataset = open_run_file(path)
+    phi = np.ascontiguousarray(dataset["phi_final"].values, dtype=np.float64)
+    sigma = np.ascontiguousarray(dataset["sigma_final"].values, dtype=np.float64)
+    u = np.ascontiguousarray(dataset["u_final"].values, dtype=np.float64)
+    if not (np.isfinite(phi).all() and np.isfinite(sigma).all() and np.isfinite(u).all()):
+        raise RunFileError(f"{path}: the stored state holds NaN or Inf")
+    return dataset, phi, sigma, u
+
+
+def utc_now() -> str:
+    """Return the current UTC time in ISO 8601."""
+    return _dt.datetime.now(_dt.UTC).replace(microsecond=0).isoformat()
+
+
+def finite_or_nan(value: float) -> float:
+    return float(value) if math.isfinite(value) else float("nan")

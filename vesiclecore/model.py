@@ -1,0 +1,234 @@
+"""The right-hand side of the phase-field vesicle model: one evaluation per Runge–Kutta stage.
+
+Given the phase field φ and the tension σ = T ξ, :meth:`VesicleModel.rates` evaluates, in order:
+
+1. ∇φ, |∇φ|, n̂, gate f, δ_shape (C14, C16)                       — one stencil pass over φ
+2. ĉ = −∇·n̂ (regularised) and Ĝ (Eqs. 2, 9)                      — one stencil pass over n̂
+3. Δ_s ĉ (Eq. 10)                                                  — two stencil passes
+4. F = F_c + F_σ (Eqs. 8 or A13, 7) and ∇σ                        — one stencil pass over σ
+5. u from the Stokes solver (C8–C9), v = γ y x̂ + u                 — FFTs
+6. ∇_s·v, then ∂φ/∂t (C11) and ∂σ/∂t (Eq. 12 with C13)            — one fused stencil pass
+
+∂φ/∂t = −v·∇φ + ε_φ [φ(1 − φ²) + ε² (∇²φ + ĉ |∇φ|)]                                 (C11)
+∂σ/∂t = −v·∇σ + T f ∇_s·v + D_σ ∇²σ,   ∇_s·v = (1 − n̂n̂):∇v                      (12, C13)
+
+The fields of the last evaluation stay available on the model (``mean_curvature``,
+``surface_delta``, ``surface_divergence``, ...) for diagnostics. Units: R, τ_κ, κ, η_out.
+"""
+
+from __future__ import annotations
+
+import numba
+import numpy as np
+
+from vesiclecore._runtime import jit_parallel
+from vesiclecore.config import SimulationParameters
+from vesiclecore.forces import membrane_force, variational_bending_force
+from vesiclecore.geometry import curvatures, laplace_beltrami, normal_field
+from vesiclecore.grid import Grid
+from vesiclecore.operators import grad_at, lap_at, neighbour_tables
+from vesiclecore.stokes import StokesSolver
+
+__all__ = ["VesicleModel"]
+
+
+@jit_parallel
+def _rates_kernel(
+    phi,
+    sigma,
+    grad_phi,
+    grad_sigma,
+    normal,
+    absgrad,
+    gate,
+    mean,
+    u,
+    y,
+    shear_rate,
+    relaxation_rate,
+    width_squared,
+    tension_stiffness,
+    tension_diffusivity,
+    h,
+    plus,
+    minus,
+    surface_divergence,
+    dphi,
+    dsigma,
+):
+    n = phi.shape[0]
+    inv12h = 1.0 / (12.0 * h)
+    inv6h2 = 1.0 / (6.0 * h * h)
+    for i in numba.prange(n):
+        ip, im = plus[i], minus[i]
+        for j in range(n):
+            jp, jm = plus[j], minus[j]
+            applied = shear_rate * y[j]
+            for k in range(n):
+                km, kp = minus[k], plus[k]
+                nx, ny, nz = normal[0, i, j, k], normal[1, i, j, k], normal[2, i, j, k]
+                # ∇_s·v = (1 − n̂n̂):∇u + the applied part −γ n_x n_y (∂_y v_x = γ)
+                ax = grad_at(u[0], i, im, ip, j, jm, jp, k, km, kp, inv12h)
+                ay = grad_at(u[1], i, im, ip, j, jm, jp, k, km, kp, inv12h)
+                az = grad_at(u[2], i, im, ip, j, jm, jp, k, km, kp, inv12h)
+                div = ax[0] + ay[1] + az[2]
+                nn = (
+                    nx * (nx * ax[0] + ny * ax[1] + nz * ax[2])
+                    + ny * (nx * ay[0] + ny * ay[1] + nz * ay[2])
+                    + nz * (nx * az[0] + ny * az[1] + nz * az[2])
+                )
+                sdiv = div - nn - shear_rate * nx * ny
+                surface_divergence[i, j, k] = sdiv
+                vx = u[0, i, j, k] + applied
+                vy = u[1, i, j, k]
+                vz = u[2, i, j, k]
+                p = phi[i, j, k]
+                adv_phi = vx * grad_phi[0, i, j, k] + vy * grad_phi[1, i, j, k] + vz * grad_phi[
+                    2, i, j, k
+                ]
+                lap_phi = lap_at(phi, i, im, ip, j, jm, jp, k, km, kp, inv6h2)
+                dphi[i, j, k] = -adv_phi + relaxation_rate * (
+                    p * (1.0 - p * p) + width_squared * (lap_phi + mean[i, j, k] * absgrad[i, j, k])
+                )
+                adv_sigma = (
+                    vx * grad_sigma[0, i, j, k]
+                    + vy * grad_sigma[1, i, j, k]
+                    + vz * grad_sigma[2, i, j, k]
+                )
+                lap_sigma = lap_at(sigma, i, im, ip, j, jm, jp, k, km, kp, inv6h2)
+                dsigma[i, j, k] = (
+                    -adv_sigma
+                    + tension_stiffness * gate[i, j, k] * sdiv
+                    + tension_diffusivity * lap_sigma
+                )
+
+
+class VesicleModel:
+    """Evaluate the rates of (φ, σ) for one parameter set on one grid; owns all scratch fields."""
+
+    def __init__(self, parameters: SimulationParameters, grid: Grid):
+        self.parameters = parameters
+        self.grid = grid
+        shape = grid.shape
+        self.grad_phi = np.zeros((3,) + shape)
+        self.absgrad = np.zeros(shape)
+        self.normal = np.zeros((3,) + shape)
+        self.gate = np.zeros(shape)
+        self.surface_delta = np.zeros(shape)
+        self.mean_curvature = np.zeros(shape)
+        self.gaussian_curvature = np.zeros(shape)
+        self.laplace_beltrami_mean = np.zeros(shape)
+        self.grad_sigma = np.zeros((3,) + shape)
+        self.surface_divergence = np.zeros(shape)
+        self._work = np.zeros((3,) + shape)
+        self._plus, self._minus = neighbour_tables(grid.points)
+        self._y = np.ascontiguousarray(grid.coordinates)
+        self.stokes = StokesSolver(
+            grid,
+            viscosity_inside=parameters.viscosity_ratio,
+            viscosity_outside=1.0,
+            shear_rate=parameters.shear_rate,
+            threads=parameters.threads,
+            planning=parameters.fftw_planning,
+            tolerance=parameters.stokes_tolerance,
+        )
+        self._direct = parameters.uses_direct_stokes
+        self.evaluations = 0
+
+    @property
+    def velocity(self) -> np.ndarray:
+        """The periodic disturbance velocity u of the last evaluation (3, N, N, N), R/τ_κ."""
+        return self.stokes.velocity
+
+    def geometry(self, phi: np.ndarray) -> None:
+        """Compute n̂, |∇φ|, f, δ_shape, ĉ, Ĝ and Δ_s ĉ for φ (steps 1–3)."""
+        h = self.grid.spacing
+        p = self.parameters
+        normal_field(
+            phi,
+            h,
+            p.interface_width,
+            self.grad_phi,
+            self.absgrad,
+            self.normal,
+            self.gate,
+            self.surface_delta,
+        )
+        curvatures(self.normal, h, self.mean_curvature, self.gaussian_curvature)
+        if p.bending_force == "helfrich":
+            laplace_beltrami(
+                self.mean_curvature, self.normal, h, self._work, self.laplace_beltrami_mean
+            )
+
+    def forces(self, sigma: np.ndarray) -> np.ndarray:
+        """Fill the Stokes solver's force buffer with F_c + F_σ (step 4) and return it."""
+        h = self.grid.spacing
+        p = self.parameters
+        force = self.stokes.force
+        helfrich = p.bending_force == "helfrich"
+        membrane_force(
+            sigma,
+            self.grad_phi,
+            self.normal,
+            self.gate,
+            self.surface_delta,
+            self.mean_curvature,
+            self.gaussian_curvature,
+            self.laplace_beltrami_mean,
+            h,
+            self.grad_sigma,
+            force,
+            spontaneous_curvature=p.spontaneous_curvature,
+            include_bending=helfrich,
+        )
+        if not helfrich:
+            variational_bending_force(
+                self.mean_curvature,
+                self.absgrad,
+                self.grad_phi,
+                self.normal,
+                self.gate,
+                h,
+                p.interface_width,
+                self._work,
+                force,
+                spontaneous_curvature=p.spontaneous_curvature,
+            )
+        return force
+
+    def solve_flow(self, phi: np.ndarray) -> np.ndarray:
+        """Solve for u from the force buffer (step 5), warm-starting the contrast solve."""
+        if self._direct:
+            return self.stokes.solve_uniform()
+        return self.stokes.solve_contrast(phi, self.grad_phi, initial_guess=self.stokes.velocity)
+
+    def rates(self, phi, sigma, dphi, dsigma) -> None:
+        """Fill dphi = ∂φ/∂t and dsigma = ∂σ/∂t at the state (φ, σ)."""
+        p = self.parameters
+        self.geometry(phi)
+        self.forces(sigma)
+        u = self.solve_flow(phi)
+        _rates_kernel(
+            phi,
+            sigma,
+            self.grad_phi,
+            self.grad_sigma,
+            self.normal,
+            self.absgrad,
+            self.gate,
+            self.mean_curvature,
+            u,
+            self._y,
+            p.shear_rate,
+            1.0 / p.phase_field_relaxation_time,
+            p.interface_width**2,
+            p.tension_stiffness,
+            p.tension_diffusivity,
+            self.grid.spacing,
+            self._plus,
+            self._minus,
+            self.surface_divergence,
+            dphi,
+            dsigma,
+        )
+        self.evaluations += 1

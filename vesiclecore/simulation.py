@@ -1,0 +1,423 @@
+"""One simulation: initial state, time loop, diagnostics, health checks, checkpoints, run file.
+
+The loop counts integer steps: samples are taken every ``output_interval`` (an integer number of
+steps), snapshots every ``snapshot_interval``, so that a resumed run samples exactly the same times
+as an uninterrupted one. Trouble (NaN/Inf, area or volume drift, runaway local stretch, a Stokes
+solve that does not converge) stops the run with ``status = failed``, its reason, time and step,
+and the last good state in the run file.
+
+Checkpoints go to ``<output>.checkpoint.nc`` (not the run file, which a workflow manager may delete
+before rerunning a job): periodically and on SIGTERM/SIGINT. A run whose checkpoint exists and
+matches its parameters resumes from it; the checkpoint is removed when the run file is written.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+import signal
+import sys
+import time as _time
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from vesiclecore import __version__
+from vesiclecore._runtime import get_threads, set_threads
+from vesiclecore.config import SimulationParameters
+from vesiclecore.diagnostics import Sample, measure
+from vesiclecore.grid import Grid
+from vesiclecore.integrator import RK4Stepper
+from vesiclecore.io import RunFileError, load_state, utc_now, write_run_file
+from vesiclecore.model import VesicleModel
+from vesiclecore.shapes import ellipsoid_phase_field
+from vesiclecore.stokes import StokesConvergenceError
+
+__all__ = ["Simulation", "RunResult", "checkpoint_path", "RunInterrupted"]
+
+log = logging.getLogger(__name__)
+
+#: parameters that may differ between a checkpoint and the run that resumes it
+_RESUME_IGNORED = {"threads", "checkpoint_interval", "checkpoint_wall_seconds", "end_time"}
+_PROGRESS_SECONDS = 10.0
+
+
+class RunInterrupted(Exception):
+    """SIGTERM/SIGINT arrived; a checkpoint was written."""
+
+
+class _Failure(Exception):
+    """The numerical state became unhealthy."""
+
+
+@dataclass(frozen=True)
+class RunResult:
+    status: str
+    failure_reason: str | None
+    steps_taken: int
+    time: float
+    wall_time_seconds: float
+    output_path: Path | None
+
+
+def checkpoint_path(output_path: str | Path) -> Path:
+    """Return the checkpoint file that belongs to a run file."""
+    output_path = Path(output_path)
+    return output_path.with_name(output_path.name + ".checkpoint.nc")
+
+
+class Simulation:
+    """Set up and run one simulation of the phase-field vesicle model."""
+
+    def __init__(self, parameters: SimulationParameters, output_path: str | Path | None = None):
+        self.parameters = parameters
+        self.output_path = Path(output_path) if output_path is not None else None
+        set_threads(parameters.threads)
+        seed = None
+        if parameters.seed_run is not None:
+            seed = self._load_seed(parameters)
+            self.grid = Grid(int(seed[0].attrs["grid_points"]), float(seed[0].attrs["box_length"]))
+        else:
+            self.grid = parameters.grid()
+        self.time_step = parameters.resolved_time_step(self.grid.spacing, self.grid.box_length)
+        if parameters.seed_run is not None and parameters.time_step is not None:
+            limits = parameters.time_step_limits(self.grid.spacing, self.grid.box_length)
+            if parameters.check_time_step and parameters.time_step > limits.tightest:
+                raise ValueError(
+                    f"time_step = {parameters.time_step!r}: beyond the stable range of RK4 on the "
+                    f"seed grid (must be <= {limits.tightest:.3g}, limited by "
+                    f"{limits.limiting_process})"
+                )
+        self.steps_per_output = max(1, round(parameters.output_interval / self.time_step))
+        self.steps_per_snapshot = max(
+            self.steps_per_output,
+            self.steps_per_output * round(parameters.snapshot_interval / parameters.output_interval),
+        )
+        self.total_steps = max(1, round(parameters.end_time / self.time_step))
+        self.model = VesicleModel(parameters, self.grid)
+        self.stepper = RK4Stepper(self.model)
+        if seed is not None:
+            _dataset, phi, sigma, u = seed
+            self.phi, self.sigma = phi.copy(), sigma.copy()
+            self.model.velocity[...] = u
+        else:
+            self.phi = ellipsoid_phase_field(
+                self.grid.coordinates,
+                parameters.initial_semi_axes(),
+                parameters.interface_width,
+                parameters.initial_inclination,
+            )
+            self.sigma = np.zeros(self.grid.shape)
+        self.step_index = 0
+        self.samples: list[Sample] = []
+        self.unwrapped: list[float] = []
+        self.snapshot_times: list[float] = []
+        self.snapshots: list[np.ndarray] = []
+        self.settled_at: float | None = None
+        self._interrupt = False
+
+    # ------------------------------------------------------------------ set-up helpers
+    @staticmethod
+    def _load_seed(parameters):
+        try:
+            seed = load_state(parameters.seed_run)
+        except RunFileError as error:
+            raise ValueError(f"seed_run = {parameters.seed_run!r}: {error}") from None
+        attrs = seed[0].attrs
+        if attrs.get("status") != "completed":
+            raise ValueError(
+                f"seed_run = {parameters.seed_run!r}: its status is {attrs.get('status')!r}, "
+                "a seed must be a completed run"
+            )
+        seed_width = float(attrs["interface_width"])
+        if not math.isclose(seed_width, parameters.interface_width, rel_tol=1e-9):
+            raise ValueError(
+                f"seed_run = {parameters.seed_run!r}: its interface_width = {seed_width:g} differs "
+                f"from interface_width = {parameters.interface_width:g}"
+            )
+        for name, value in (("grid_points", parameters.grid_points),
+                            ("box_length", parameters.box_length)):
+            if value is not None and not math.isclose(float(attrs[name]), float(value)):
+                raise ValueError(
+                    f"{name} = {value!r}: differs from the seed run's {name} = {attrs[name]}"
+                )
+        return seed
+
+    @property
+    def time(self) -> float:
+        return self.step_index * self.time_step
+
+    def _resume_from_checkpoint(self) -> bool:
+        """Continue from this run's checkpoint if there is a compatible one."""
+        if self.output_path is None:
+            return False
+        path = checkpoint_path(self.output_path)
+        if not path.exists():
+            return False
+        try:
+            dataset, phi, sigma, u = load_state(path)
+        except RunFileError as error:
+            log.warning("ignoring unusable checkpoint: %s", error)
+            return False
+        stored = {k: v for k, v in dataset.attrs.items()}
+        mine = self._attributes_of_parameters()
+        mismatched = [
+            k for k, v in mine.items()
+            if k not in _RESUME_IGNORED and not _same_attribute(stored.get(k), v)
+        ]
+        if mismatched or int(stored.get("grid_points", -1)) != self.grid.points:
+            log.warning("ignoring checkpoint %s: parameters differ (%s)", path, ", ".join(mismatched))
+            return False
+        self.phi, self.sigma = phi.copy(), sigma.copy()
+        self.model.velocity[...] = u
+        self.step_index = int(stored["steps_taken"])
+        times = dataset["time"].values
+        axes = dataset["semi_axes"].values
+        for index, t in enumerate(times):
+            values = {name: float(dataset[name].values[index]) for name in (
+                "volume", "area", "reduced_volume_measured", "diffuse_volume", "diffuse_area",
+                "bending_energy", "inclination_angle", "max_local_stretch", "tension_mean",
+                "velocity_max")}
+            self.samples.append(Sample(time=float(t), semi_axes=tuple(axes[index]), **values))
+        self.unwrapped = [float(v) for v in dataset["inclination_angle_unwrapped"].values]
+        self.snapshot_times = [float(v) for v in dataset["snapshot_time"].values]
+        self.snapshots = [s.astype(np.float32) for s in dataset["phi"].values]
+        log.info("resuming from checkpoint %s at t = %.6g (step %d)", path, self.time,
+                 self.step_index)
+        return True
+
+    # ------------------------------------------------------------------ the loop
+    def run(self, resume: bool = True) -> RunResult:
+        """Run to ``end_time`` (or until settled / failed) and write the run file."""
+        p = self.parameters
+        wall_start = _time.perf_counter()
+        resumed = resume and self._resume_from_checkpoint()
+        previous = {sig: signal.getsignal(sig) for sig in (signal.SIGTERM, signal.SIGINT)}
+        for sig in previous:
+            signal.signal(sig, self._on_signal)
+        status, reason = "completed", None
+        good = self._copy_state()
+        last_checkpoint_wall = _time.perf_counter()
+        last_progress = _time.perf_counter()
+        checkpoint_steps = (
+            max(1, round(p.checkpoint_interval / self.time_step))
+            if p.checkpoint_interval is not None else None
+        )
+        log.info(
+            "run: tau=%g C_kappa=%g lambda=%g eps=%g N=%d L=%.4g h=%.4g dt=%.3g steps=%d%s",
+            p.reduced_volume, p.capillary_number, p.viscosity_ratio, p.interface_width,
+            self.grid.points, self.grid.box_length, self.grid.spacing, self.time_step,
+            self.total_steps, " (resumed)" if resumed else "",
+        )
+        try:
+            while True:
+                step = self.step_index
+                on_sample = step % self.steps_per_output == 0 or step == self.total_steps
+                already_recorded = bool(self.samples) and math.isclose(
+                    self.samples[-1].time, self.time, abs_tol=1e-12)
+                if on_sample and not already_recorded:
+                    self.stepper.prepare(self.phi, self.sigma)
+                    self._record_sample(step)
+                    good = self._copy_state()
+                    if self._settled():
+                        self.settled_at = self.time
+                        log.info("settled at t = %.6g: stopping", self.time)
+                        break
+                if step >= self.total_steps:
+                    break
+                if self._interrupt:
+                    self._write_checkpoint()
+                    raise RunInterrupted(f"interrupted at t = {self.time:.6g} (step {step})")
+                self.stepper.step(self.phi, self.sigma, self.time_step)
+                self.step_index += 1
+                if not (math.isfinite(float(self.phi.sum())) and math.isfinite(float(self.sigma.sum()))):
+                    raise _Failure(f"NaN or Inf in the fields at t = {self.time:.6g} "
+                                   f"(step {self.step_index})")
+                now = _time.perf_counter()
+                if (checkpoint_steps is not None and self.step_index % checkpoint_steps == 0) or (
+                    now - last_checkpoint_wall > p.checkpoint_wall_seconds
+                ):
+                    self._write_checkpoint()
+                    last_checkpoint_wall = now
+                if now - last_progress > _PROGRESS_SECONDS:
+                    self._progress(wall_start)
+                    last_progress = now
+        except (_Failure, StokesConvergenceError) as error:
+            status, reason = "failed", str(error)
+            if isinstance(error, StokesConvergenceError):
+                reason = f"{error} at t = {self.time:.6g} (step {self.step_index})"
+            log.error("run failed: %s", reason)
+            self._restore_state(good)
+        finally:
+            for sig, handler in previous.items():
+                signal.signal(sig, handler)
+        wall = _time.perf_counter() - wall_start
+        if status == "completed" and (not self.snapshot_times or
+                                      not math.isclose(self.snapshot_times[-1], self.time)):
+            self._record_snapshot()
+        path = self._write_run_file(status, reason, wall) if self.output_path else None
+        if self.output_path is not None:
+            checkpoint_path(self.output_path).unlink(missing_ok=True)
+        log.info("run %s after %d steps, t = %.6g, %.1f s wall", status, self.step_index,
+                 self.time, wall)
+        return RunResult(status, reason, self.step_index, self.time, wall, path)
+
+    # ------------------------------------------------------------------ pieces of the loop
+    def _on_signal(self, signum, _frame):
+        log.warning("signal %d received: checkpointing at the next step boundary", signum)
+        self._interrupt = True
+
+    def _copy_state(self):
+        return (self.step_index, self.phi.copy(), self.sigma.copy(), self.model.velocity.copy(),
+                len(self.samples), len(self.snapshots))
+
+    def _restore_state(self, good):
+        step, phi, sigma, u, n_samples, n_snapshots = good
+        self.step_index = step
+        self.phi[...], self.sigma[...] = phi, sigma
+        self.model.velocity[...] = u
+        del self.samples[n_samples:], self.unwrapped[n_samples:]
+        del self.snapshots[n_snapshots:], self.snapshot_times[n_snapshots:]
+
+    def _record_sample(self, step: int) -> None:
+        p = self.parameters
+        if np.abs(self.phi).max() > 1.5:
+            raise _Failure(f"phase field left [-1.5, 1.5] (max |phi| = {np.abs(self.phi).max():.3g}) "
+                           f"at t = {self.time:.6g} (step {step})")
+        try:
+            sample = measure(self.time, self.phi, self.sigma, self.model)
+        except ValueError as error:
+            raise _Failure(f"{error} at t = {self.time:.6g} (step {step})") from None
+        if self.samples:
+            first = self.samples[0]
+            area_drift = abs(sample.area / first.area - 1.0)
+            volume_drift = abs(sample.volume / first.volume - 1.0)
+            if not (area_drift <= p.max_area_drift):
+                raise _Failure(f"area drift {area_drift:.3g} beyond max_area_drift = "
+                               f"{p.max_area_drift:g} at t = {self.time:.6g} (step {step})")
+            if not (volume_drift <= p.max_volume_drift):
+                raise _Failure(f"volume drift {volume_drift:.3g} beyond max_volume_drift = "
+                               f"{p.max_volume_drift:g} at t = {self.time:.6g} (step {step})")
+        if not sample.max_local_stretch <= p.max_local_stretch_limit:
+            raise _Failure(f"max local stretch {sample.max_local_stretch:.3g} beyond "
+                           f"max_local_stretch_limit = {p.max_local_stretch_limit:g} at "
+                           f"t = {self.time:.6g} (step {step})")
+        theta = sample.inclination_angle
+        if self.unwrapped:
+            previous = self.unwrapped[-1]
+            # θ has period π: take the branch nearest to the previous unwrapped value
+            theta = theta + math.pi * round((previous - theta) / math.pi)
+        self.samples.append(sample)
+        self.unwrapped.append(theta)
+        if step % self.steps_per_snapshot == 0:
+            self._record_snapshot()
+
+    def _record_snapshot(self):
+        self.snapshot_times.append(self.time)
+        self.snapshots.append(self.phi.astype(np.float32))
+
+    def _settled(self) -> bool:
+        """True when ``stop_when_settled`` and the run has reached its steady regime.
+
+        Shear: the unwrapped angle varies by less than ``settle_tolerance`` (rad) over the last
+        ``settle_window``. Relaxation: the bending energy varies by less than ``settle_tolerance``
+        (relative) over that window.
+        """
+        p = self.parameters
+        if not p.stop_when_settled or not self.samples:
+            return False
+        if self.samples[-1].time - self.samples[0].time < 2.0 * p.settle_window:
+            return False
+        t_now = self.samples[-1].time
+        window = [i for i, s in enumerate(self.samples) if s.time >= t_now - p.settle_window]
+        if p.capillary_number > 0:
+            values = np.array([self.unwrapped[i] for i in window])
+            return float(values.max() - values.min()) < p.settle_tolerance
+        energies = np.array([self.samples[i].bending_energy for i in window])
+        return float((energies.max() - energies.min()) / abs(energies[-1])) < p.settle_tolerance
+
+    def _progress(self, wall_start):
+        s = self.samples[-1] if self.samples else None
+        elapsed = _time.perf_counter() - wall_start
+        fraction = self.step_index / self.total_steps
+        message = f"t = {self.time:.4g}/{self.parameters.end_time:g} ({100 * fraction:.1f} %)"
+        if s is not None:
+            message += (f"  E_b/8pi = {s.bending_energy / (8 * math.pi):.5f}"
+                        f"  theta = {math.degrees(s.inclination_angle):.2f} deg"
+                        f"  area drift = {s.area / self.samples[0].area - 1:+.2e}")
+        message += f"  {elapsed:.0f} s elapsed"
+        print(message, file=sys.stderr, flush=True)
+
+    # ------------------------------------------------------------------ output
+    def _attributes_of_parameters(self):
+        values = self.parameters.to_dict()
+        values["grid_points"] = self.grid.points
+        values["box_length"] = self.grid.box_length
+        values["time_step"] = self.time_step
+        return values
+
+    def _write(self, path, status, reason, wall):
+        series = {name: [getattr(s, name) for s in self.samples] for name in (
+            "volume", "area", "reduced_volume_measured", "diffuse_volume", "diffuse_area",
+            "bending_energy", "inclination_angle", "max_local_stretch", "tension_mean",
+            "velocity_max")}
+        series["inclination_angle_unwrapped"] = self.unwrapped
+        attributes = {
+            "status": status,
+            "failure_reason": reason,
+            "steps_taken": self.step_index,
+            "final_time": self.time,
+            "settled_time": self.settled_at,
+            "grid_spacing": self.grid.spacing,
+            "wall_time_seconds": wall,
+            "software_version": __version__,
+            "threads": get_threads(),
+            "fftw_planning": self.model.stokes.planning,
+            "stokes_method": "direct" if self.model._direct else "gmres-relaxation",
+            "time_integrator": "classical RK4, quasi-static Stokes flow per stage",
+            "created": utc_now(),
+            "history": f"{utc_now()} vesicle run (vesicle-sweeps {__version__})",
+        }
+        return write_run_file(
+            path,
+            parameters=self._attributes_of_parameters(),
+            grid=self.grid,
+            series=series,
+            times=[s.time for s in self.samples],
+            semi_axes=np.array([s.semi_axes for s in self.samples]).reshape(-1, 3),
+            snapshot_times=self.snapshot_times,
+            snapshots=self.snapshots,
+            phi_final=self.phi,
+            sigma_final=self.sigma,
+            u_final=self.model.velocity,
+            attributes=attributes,
+        )
+
+    def _write_run_file(self, status, reason, wall):
+        return self._write(self.output_path, status, reason, wall)
+
+    def _write_checkpoint(self):
+        if self.output_path is None:
+            return
+        path = checkpoint_path(self.output_path)
+        self._write(path, "running", None, float("nan"))
+        log.info("checkpoint written at t = %.6g (step %d): %s", self.time, self.step_index, path)
+
+
+def _same_attribute(stored, value) -> bool:
+    """Compare a parameter with its netCDF attribute (bools stored as int8, tuples as arrays)."""
+    if value is None:
+        return stored is None
+    if stored is None:
+        return False
+    if isinstance(value, bool):
+        return int(stored) == int(value)
+    if isinstance(value, list | tuple):
+        return np.allclose(np.asarray(stored, dtype=float), np.asarray(value, dtype=float))
+    if isinstance(value, float | int):
+        try:
+            return math.isclose(float(stored), float(value), rel_tol=1e-12, abs_tol=0.0)
+        except (TypeError, ValueError):
+            return False
+    return str(stored) == str(value)
