@@ -50,7 +50,7 @@ sweeps:
 parameters:
   interface_width: 0.2       # ε in R: coarse but cheap; grid spacing h = ε / width_to_spacing
   width_to_spacing: 1.2      # ε/h, the paper's ratio
-  box_length: 4.0            # L in R (periodic box; recorded in every run file)
+  box_length: null           # L in R; null: the solver fits the box to the initial shape
   grid_points: null          # null: N = L / h rounded up to an FFT-friendly size
   time_step: null            # null: the solver picks dt from its stability limits
   tension_stiffness: 500.0   # T in κ/R²
@@ -75,5 +75,4 @@ resource_model:
   bytes_per_point: 1200          # all fields and buffers per grid point
   startup_seconds: 5             # imports, cache load, FFT planning, output
   seconds_per_point_step: 2.0e-6 # one time step per grid point on one thread
-  steps_per_time_at_32: 1000     # time steps per τ_κ at N = 32 (∝ N)
   runtime_safety_factor: 2.0     # margin on the runtime estimate

@@ -114,15 +114,12 @@ properties:
         minimum: 0
         default: 5
       seconds_per_point_step:
-        description: Wall time of one time step per grid point on one thread.
+        description: >
+          Wall time of one time step per grid point on one thread (the number of steps is
+          estimated like the solver's automatic time step: tension and bending limits).
         type: number
         exclusiveMinimum: 0
         default: 2.0e-6
-      steps_per_time_at_32:
-        description: Time steps per unit of time (τ_κ) at N = 32; scaled like N (dt ∝ h).
-        type: number
-        exclusiveMinimum: 0
-        default: 1000
       runtime_safety_factor:
         description: Factor on the estimated runtime (scheduler limits must not kill good runs).
         type: number
@@ -173,7 +170,7 @@ $defs:
               Interface width ε in R > 0. The grid spacing follows it (h = ε / width_to_spacing)
               unless grid_points is set.
             oneOf:
-              - &interface_width {type: number, exclusiveMinimum: 0}
+              - &interface_width {type: number, exclusiveMinimum: 0, maximum: 0.5}
               - {type: array, minItems: 1, items: *interface_width}
               - allOf:
                   - $ref: "#/$defs/range"
@@ -241,18 +238,20 @@ $defs:
         type: number
         exclusiveMinimum: 0
       interface_width:
-        description: ε in R.
+        description: ε in R (at most 0.5 R).
         type: number
         exclusiveMinimum: 0
+        maximum: 0.5
       grid_points:
-        description: N per side; null derives it from box_length and width_to_spacing.
+        description: N per side (even); null derives it from box_length and width_to_spacing.
         type: [integer, "null"]
         minimum: 8
-        maximum: 1024
+        maximum: 512
+        multipleOf: 2
       width_to_spacing:
-        description: ε/h when the grid is derived.
+        description: ε/h when the grid is derived (the solver refuses ε/h < 0.8).
         type: number
-        exclusiveMinimum: 0
+        minimum: 0.8
         maximum: 10
       box_length:
         description: Box side L in R; null lets the solver choose it from the initial shape.
@@ -311,5 +310,53 @@ $defs:
         exclusiveMinimum: 0
       snapshot_interval:
         description: τ_κ between φ snapshots.
+        type: number
+        exclusiveMinimum: 0
+      initial_inclination:
+        description: Angle of the initial long axis from the flow direction, rad.
+        type: number
+      stokes_tolerance:
+        description: Convergence tolerance of the relaxation Stokes solver.
+        type: number
+        exclusiveMinimum: 0
+        exclusiveMaximum: 0.01
+      time_integrator:
+        description: Time integration scheme.
+        enum: [rk4]
+      fftw_planning:
+        description: FFTW planning effort (plans are cached as wisdom across runs).
+        enum: [measure, estimate, patient]
+      check_time_step:
+        description: Refuse a given time_step beyond the stability estimate.
+        type: boolean
+      max_area_drift:
+        description: Relative area drift at which the run stops as failed.
+        type: number
+        exclusiveMinimum: 0
+      max_volume_drift:
+        description: Relative volume drift at which the run stops as failed.
+        type: number
+        exclusiveMinimum: 0
+      max_local_stretch_limit:
+        description: Largest |∇_s·v| (1/τ_κ) at which the run stops as failed (blow-up).
+        type: number
+        exclusiveMinimum: 0
+      stop_when_settled:
+        description: End the run early once the shape has settled.
+        type: boolean
+      settle_tolerance:
+        description: Relative change below which the shape counts as settled.
+        type: number
+        exclusiveMinimum: 0
+      settle_window:
+        description: τ_κ over which the settle criterion is evaluated.
+        type: number
+        exclusiveMinimum: 0
+      checkpoint_interval:
+        description: τ_κ between checkpoints of the run file; null for none.
+        type: [number, "null"]
+        exclusiveMinimum: 0
+      checkpoint_wall_seconds:
+        description: Wall-clock seconds between checkpoints of the run file.
         type: number
         exclusiveMinimum: 0

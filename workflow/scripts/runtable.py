@@ -47,6 +47,8 @@ SWEEP_NAME_PATTERN = r"[A-Za-z][A-Za-z0-9_]*"
 RUN_FILE = "results/runs/{run_id}.nc"
 #: Parameters that define the grid: a seed run must agree with the run it seeds on these.
 GRID_PARAMETERS = ("grid_points", "box_length", "width_to_spacing")
+#: Integer-valued solver parameters; any other number is a float (``2`` and ``2.0`` are one value).
+INTEGER_PARAMETERS = ("grid_points",)
 #: Keys of the default ``seed_match``: the seed is the run of the seed sweep with these values.
 DEFAULT_SEED_MATCH = ("reduced_volume", "interface_width")
 
@@ -61,8 +63,8 @@ class RunTableError(ValueError):
 def canonical_value(value: Any) -> Any:
     """Return ``value`` in canonical form: floats rounded to CANONICAL_DIGITS significant digits.
 
-    Integral floats of integer-typed parameters stay floats (``1`` and ``1.0`` of a float parameter
-    are both ``1.0``); booleans, strings and None pass through; lists are canonicalised item-wise.
+    Booleans, strings, ints and None pass through; lists are canonicalised item-wise. Whether an
+    int is a float parameter's value is decided by :func:`canonical_parameters`.
     """
     if value is None or isinstance(value, (bool, str)):
         return value
@@ -140,7 +142,16 @@ def canonical_parameters(parameters: Mapping[str, Any]) -> dict[str, Any]:
         value = parameters[key]
         if value is None:
             continue
-        out[key] = _float_parameter(key, value) if key in SWEEP_AXES else canonical_value(value)
+        if key in INTEGER_PARAMETERS:
+            out[key] = int(value)
+        elif (
+            isinstance(value, (int, float))
+            and not isinstance(value, bool)
+            or hasattr(value, "item")
+        ):
+            out[key] = _float_parameter(key, value)  # YAML's 2 and 2.0 are one end time
+        else:
+            out[key] = canonical_value(value)
     return out
 
 
@@ -330,16 +341,18 @@ def check_sweep_dataset_points(table: pd.DataFrame) -> None:
 # --------------------------------------------------------------------------------------------
 # Resources
 # --------------------------------------------------------------------------------------------
-#: FFT-friendly sizes: products of 2, 3 and 5 (what the solver rounds a derived grid up to).
 def next_fft_size(n: int) -> int:
-    """Return the smallest integer ≥ n whose prime factors are 2, 3 and 5."""
-    n = max(int(n), 1)
+    """Return the smallest even integer >= max(n, 8) whose prime factors are 2, 3 and 5.
+
+    The sizes the solver rounds a derived grid up to (vesiclecore.grid.fft_friendly_size).
+    """
+    n = max(int(n), 8)
     while True:
         m = n
         for p in (2, 3, 5):
             while m % p == 0:
                 m //= p
-        if m == 1:
+        if m == 1 and n % 2 == 0:
             return n
         n += 1
 
@@ -350,7 +363,21 @@ def estimate_grid_points(parameters: Mapping[str, Any], default_box_length: floa
         return int(parameters["grid_points"])
     box = parameters.get("box_length") or default_box_length
     spacing = parameters["interface_width"] / parameters.get("width_to_spacing", 1.2)
-    return next_fft_size(math.ceil(box / spacing))
+    return next_fft_size(math.ceil(box / spacing - 1e-9))
+
+
+def estimate_time_step(parameters: Mapping[str, Any], spacing: float) -> float:
+    """Estimate the solver's automatic time step: half the RK4 limit of tension and bending.
+
+    Only for the scheduler's runtime estimate; the solver chooses the real one
+    (vesiclecore.config.time_step_limits: T q/(1 + λ) and q³/(2(1 + λ)) with q = 1/h).
+    """
+    if parameters.get("time_step"):
+        return float(parameters["time_step"])
+    viscosity_sum = 1.0 + parameters["viscosity_ratio"]
+    tension = 2.785 * viscosity_sum * spacing / parameters.get("tension_stiffness", 500.0)
+    bending = 2.785 * 2.0 * viscosity_sum * spacing**3
+    return 0.5 * min(tension, bending)
 
 
 def estimate_resources(
@@ -358,26 +385,18 @@ def estimate_resources(
 ) -> dict[str, int]:
     """Estimate ``mem_mb`` and ``runtime`` (minutes) of one simulation from its grid and end time.
 
-    ``model`` holds the calibration constants of ``config.yaml``'s ``resource_model`` (measured with
-    the solver on this project's machines): a base memory, bytes per grid point, the cost of one
-    step per grid point and the number of steps per unit time at N = 32 (the time step falls
-    like 1/N: dt ∝ h for the tension limit, see PHYSICS.md).
+    ``model`` holds the calibration constants of the config's ``resource_model`` (measured with
+    the solver on the project's 2-core machine): base memory, bytes per grid point, start-up
+    seconds, seconds per grid point and time step on one thread, and a safety factor.
     """
     n = estimate_grid_points(parameters, model["default_box_length"])
+    box = parameters.get("box_length") or model["default_box_length"]
     points = n**3
     mem_mb = model["base_mem_mb"] + points * model["bytes_per_point"] / 1e6
-    steps = parameters.get("end_time", 1.0) * model["steps_per_time_at_32"] * n / 32
+    steps = parameters.get("end_time", 1.0) / estimate_time_step(parameters, box / n)
     seconds = model["startup_seconds"] + steps * points * model["seconds_per_point_step"] / threads
     minutes = seconds * model["runtime_safety_factor"] / 60
     return {"mem_mb": int(math.ceil(mem_mb)), "runtime": max(1, int(math.ceil(minutes)))}
-
-
-def runs_of(table: pd.DataFrame, ids: Iterable[str] | None = None, **where: Any) -> list[str]:
-    """Return run ids of the table, optionally restricted to values (``capillary_number=0``)."""
-    sel = table if ids is None else table.loc[list(ids)]
-    for key, value in where.items():
-        sel = sel[sel[key] == value]
-    return sel.index.tolist()
 
 
 # --------------------------------------------------------------------------------------------

@@ -1,0 +1,135 @@
+"""Planning the workflow without running the solver: lint, job counts, config errors, re-runs."""
+
+from __future__ import annotations
+
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import runtable
+from conftest import (
+    HERE,
+    REPO,
+    load_config,
+    mark_all_done,
+    planned_jobs,
+    planned_run_ids,
+    snakemake,
+    write_config,
+)
+
+GRID = HERE / "config_grid.yaml"
+
+
+def test_lint_is_clean(workdir):
+    done = snakemake(workdir, "--lint", configfile=GRID)
+    assert done.returncode == 0, done.stdout + done.stderr
+    assert "Congratulations, your workflow is in a good condition!" in done.stdout + done.stderr
+
+
+def test_ruff_is_clean():
+    ruff = Path(sys.executable).with_name("ruff")
+    done = subprocess.run(
+        [str(ruff), "check", "workflow", "tests/workflow"], cwd=REPO, capture_output=True, text=True
+    )
+    assert done.returncode == 0, done.stdout
+
+
+def test_dry_run_plans_one_simulation_per_grid_point(workdir):
+    done = snakemake(workdir, "-n", configfile=GRID)
+    assert done.returncode == 0, done.stderr
+    jobs = planned_jobs(done.stdout)
+    assert jobs == {
+        "warm_cache": 1,
+        "simulate": 16,
+        "summarize": 16,
+        "aggregate": 1,
+        "catalog": 1,
+        "figures": 1,
+        "all": 1,
+    }
+    ids = planned_run_ids(done.stdout)
+    assert len(ids) == 16
+    assert all(re.fullmatch(runtable.RUN_ID_PATTERN, i) for i in ids)
+    assert sum(i.startswith("eq-") for i in ids) == 8  # capillary_number = 0
+    assert not (workdir / "results").exists()  # a dry run writes nothing
+
+
+def test_default_config_plans_the_documented_sweep(workdir):
+    done = snakemake(workdir, "-n", configfile=REPO / "config" / "config.yaml")
+    assert done.returncode == 0, done.stderr
+    jobs = planned_jobs(done.stdout)
+    seeded = planned_run_ids(done.stdout)
+    assert jobs["simulate"] == len(seeded) == 6
+    assert {"aggregate", "catalog", "figures"} <= set(jobs)
+
+
+def test_bad_config_stops_before_any_job_naming_the_key(workdir):
+    config = load_config("config_grid.yaml")
+    config["sweeps"]["grid"]["grid"]["reduced_volume"] = [0.8, 1.5]
+    config["sweeps"]["grid"]["parameters"]["end_tme"] = 1.0
+    done = snakemake(workdir, "--cores", "1", configfile=write_config(workdir / "bad.yaml", config))
+    assert done.returncode != 0
+    output = done.stdout + done.stderr
+    assert "sweeps.grid.grid.reduced_volume[1]: 1.5 is greater than the maximum of 1" in output
+    assert "'end_tme' was unexpected" in output
+    assert "Job stats" not in done.stdout + done.stderr
+    assert not (workdir / "results").exists()
+
+
+def test_inconsistent_seeding_stops_before_any_job(workdir):
+    config = load_config("config_tiny.yaml")
+    config["sweeps"]["shear"]["grid"]["reduced_volume"] = [0.85]
+    done = snakemake(workdir, "-n", configfile=write_config(workdir / "bad.yaml", config))
+    assert done.returncode != 0
+    assert "no run of seed sweep 'equilibrium' has reduced_volume = 0.85" in done.stdout + done.stderr
+
+
+def test_editing_one_value_replans_only_its_runs(workdir):
+    config = load_config("config_grid.yaml")
+    original = write_config(workdir / "grid.yaml", config)
+    mark_all_done(workdir, original)
+    assert planned_jobs(snakemake(workdir, "-n", configfile=original).stdout) == {}
+    before = set(runtable.build_run_table(_validated(config)).index)
+
+    # One value of one axis: the 8 runs at that value, and the sweep-level products.
+    config["sweeps"]["grid"]["grid"]["reduced_volume"] = [0.8, 0.95]
+    edited = write_config(workdir / "edited.yaml", config)
+    done = snakemake(workdir, "-n", configfile=edited)
+    jobs = planned_jobs(done.stdout)
+    assert jobs == {
+        "simulate": 8,
+        "summarize": 8,
+        "aggregate": 1,
+        "catalog": 1,
+        "figures": 1,
+        "all": 1,
+    }
+    new = planned_run_ids(done.stdout)
+    assert all("-tau0.95-" in i for i in new)
+    assert new.isdisjoint(before)
+
+
+def test_equivalent_spellings_and_job_settings_replan_nothing(workdir):
+    config = load_config("config_grid.yaml")
+    mark_all_done(workdir, write_config(workdir / "grid.yaml", config))
+    # The same values written differently, a default made explicit, and settings of how jobs
+    # run (threads, timeout) are not changes of any run.
+    config["sweeps"]["grid"]["grid"]["viscosity_ratio"] = [1.0, 5]
+    config["sweeps"]["grid"]["grid"]["interface_width"] = [0.10, 0.2000000000001]
+    config["sweeps"]["grid"]["parameters"]["tension_stiffness"] = 500
+    config["simulate"] = {"threads": 2, "timeout_minutes": 30}
+    done = snakemake(workdir, "-n", configfile=write_config(workdir / "same.yaml", config))
+    assert done.returncode == 0, done.stderr
+    assert planned_jobs(done.stdout) == {}, done.stdout
+
+
+def _validated(config):
+    import copy
+
+    from snakemake.utils import validate
+
+    config = copy.deepcopy(config)
+    validate(config, str(REPO / "workflow" / "schemas" / "config.schema.yaml"))
+    return config

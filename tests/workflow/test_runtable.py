@@ -1,0 +1,239 @@
+"""The run table: grid expansion, canonical run ids, seeding, collisions, schema defaults."""
+
+from __future__ import annotations
+
+import copy
+import re
+
+import numpy as np
+import pytest
+import runtable
+from conftest import REPO, load_config
+from snakemake.utils import validate
+
+SCHEMA = str(REPO / "workflow" / "schemas" / "config.schema.yaml")
+
+
+def validated(config: dict) -> dict:
+    config = copy.deepcopy(config)
+    assert runtable.config_errors(config, SCHEMA) == []
+    validate(config, SCHEMA)
+    return config
+
+
+def table_of(config: dict):
+    return runtable.build_run_table(validated(config))
+
+
+def sweep(**grid):
+    return {"grid": grid}
+
+
+# --------------------------------------------------------------------------- values and ids
+def test_ranges_include_both_ends_and_canonicalise():
+    assert runtable.expand_axis("x", {"start": 0.1, "stop": 0.3, "num": 3}) == [0.1, 0.2, 0.3]
+    logs = runtable.expand_axis("x", {"start": 1, "stop": 100, "num": 3, "spacing": "log"})
+    assert logs == [1.0, 10.0, 100.0]
+    assert runtable.expand_axis("x", 0.5) == [0.5]
+    # duplicates after canonicalisation collapse, order kept
+    assert runtable.expand_axis("x", [0.3, 0.1 + 0.2, 0.2]) == [0.3, 0.2]
+
+
+def test_run_id_is_canonical_and_filesystem_safe():
+    base = {
+        "reduced_volume": 0.9,
+        "capillary_number": 0,
+        "viscosity_ratio": 1,
+        "interface_width": 0.1,
+        "end_time": 2.0,
+    }
+    run_id = runtable.make_run_id(base)
+    assert re.fullmatch(r"eq-tau0\.9-Ck0-lam1-eps0\.1-[0-9a-f]{8}", run_id)
+    assert re.fullmatch(runtable.RUN_ID_PATTERN, run_id)
+    same = {
+        "end_time": 2,  # int for float, other key order
+        "interface_width": np.float64(0.1),
+        "viscosity_ratio": 1.0,
+        "capillary_number": 0.0,
+        "reduced_volume": 0.3 * 3,  # 0.8999999999999999
+        "box_length": None,  # unset is unset
+    }
+    assert runtable.make_run_id(same) == run_id
+    assert runtable.make_run_id({**base, "end_time": 2.5}) != run_id
+    shear = runtable.make_run_id({**base, "capillary_number": 1e-5})
+    assert shear.startswith("shear-tau0.9-Ck1e-05-lam1-eps0.1-")
+    assert re.fullmatch(runtable.RUN_ID_PATTERN, shear)
+
+
+# --------------------------------------------------------------------------- the table
+def test_grid_product_and_parameter_layers():
+    config = {
+        "sweeps": {
+            "s": {
+                "grid": {"reduced_volume": [0.8, 0.9], "viscosity_ratio": [1, 2, 3]},
+                "parameters": {"end_time": 3.0},
+            }
+        },
+        "parameters": {"interface_width": 0.2, "end_time": 1.5},
+    }
+    table = table_of(config)
+    assert len(table) == 6
+    params = table.iloc[0]["parameters"]
+    assert params["end_time"] == 3.0  # sweep overrides top level
+    assert params["interface_width"] == 0.2  # top level overrides default
+    assert params["tension_stiffness"] == 500.0  # schema default filled in
+    assert "grid_points" not in params  # null defaults stay unset
+    assert list(params) == sorted(params)
+    assert set(table["capillary_number"]) == {0.0}
+
+
+def test_same_point_in_two_sweeps_is_one_run():
+    config = {
+        "sweeps": {
+            "a": sweep(reduced_volume=[0.8, 0.9]),
+            "b": sweep(reduced_volume=[0.9, 0.95]),
+        }
+    }
+    table = table_of(config)
+    assert len(table) == 3
+    shared = table[table["reduced_volume"] == 0.9].iloc[0]
+    assert shared["sweeps"] == ("a", "b")
+
+
+def test_seeding_links_each_run_to_the_equilibrium_of_its_reduced_volume():
+    config = load_config("config_tiny.yaml")
+    table = table_of(config)
+    seeded = table[table["seed_run_id"].notna()]
+    assert len(seeded) > 0
+    for _, row in seeded.iterrows():
+        seed = table.loc[row["seed_run_id"]]
+        assert seed["capillary_number"] == 0
+        assert seed["reduced_volume"] == row["reduced_volume"]
+        assert row["parameters"]["seed_run"] == f"results/runs/{seed.name}.nc"
+
+
+def test_changing_a_seed_changes_the_seeded_run_ids():
+    config = load_config("config_tiny.yaml")
+    before = table_of(config)
+    config["sweeps"]["equilibrium"]["parameters"]["end_time"] = 0.1
+    after = table_of(config)
+    assert len(after) == len(before)
+    # every equilibrium run changed, and with it every run seeded from one
+    assert set(after.index).isdisjoint(before.index)
+
+
+@pytest.mark.parametrize(
+    ("sweeps", "message"),
+    [
+        (
+            {
+                "eq": sweep(reduced_volume=[0.8]),
+                "sh": {**sweep(reduced_volume=[0.9]), "seed_from": "eq"},
+            },
+            "no run of seed sweep 'eq' has reduced_volume = 0.9",
+        ),
+        (
+            {
+                "eq": sweep(reduced_volume=[0.9], viscosity_ratio=[1, 2]),
+                "sh": {**sweep(reduced_volume=[0.9]), "seed_from": "eq"},
+            },
+            "2 runs of seed sweep 'eq'",
+        ),
+        (
+            {
+                "a": {**sweep(reduced_volume=[0.9]), "seed_from": "b"},
+                "b": {**sweep(reduced_volume=[0.9]), "seed_from": "a"},
+            },
+            "cycle",
+        ),
+        ({"a": {**sweep(reduced_volume=[0.9]), "seed_from": "nope"}}, "no such sweep"),
+        (
+            {
+                "eq": {**sweep(reduced_volume=[0.9]), "parameters": {"grid_points": 32}},
+                "sh": {**sweep(reduced_volume=[0.9]), "seed_from": "eq"},
+            },
+            "grid_points = None differs from its seed sweep 'eq' (32)",
+        ),
+        (
+            {"a": {**sweep(reduced_volume=[0.9]), "parameters": {"reduced_volume": 0.8}}},
+            "given both in grid and in parameters",
+        ),
+    ],
+)
+def test_inconsistent_sweeps_are_refused_with_a_reason(sweeps, message):
+    with pytest.raises(runtable.RunTableError, match=re.escape(message)):
+        table_of({"sweeps": sweeps})
+
+
+def test_two_runs_at_one_sweep_dataset_point_are_refused_unless_excluded():
+    sweeps = {
+        "prolate": {**sweep(reduced_volume=[0.9]), "parameters": {"initial_shape": "prolate"}},
+        "oblate": {**sweep(reduced_volume=[0.9]), "parameters": {"initial_shape": "oblate"}},
+    }
+    with pytest.raises(runtable.RunTableError, match="in_sweep_dataset: false"):
+        table_of({"sweeps": sweeps})
+    sweeps["oblate"]["in_sweep_dataset"] = False
+    table = table_of({"sweeps": sweeps})
+    assert len(table) == 2
+    assert table["in_sweep_dataset"].sum() == 1
+
+
+# --------------------------------------------------------------------------- schema
+def test_schema_messages_name_the_key():
+    bad = {
+        "sweeps": {"s": {"grid": {"reduced_volume": [0.8, 1.2], "viscosity_ration": 2}}},
+        "parameters": {"end_time": -1},
+        "simulate": {"threads": 0},
+    }
+    errors = runtable.config_errors(bad, SCHEMA)
+    text = "\n".join(errors)
+    assert "sweeps.s.grid.reduced_volume[1]: 1.2 is greater than the maximum of 1" in text
+    assert "'viscosity_ration' was unexpected" in text
+    assert "parameters.end_time: -1 is less than or equal to the minimum of 0" in text
+    assert "simulate.threads: 0 is less than the minimum of 1" in text
+
+
+def test_default_config_is_valid_and_small():
+    config = validated(load_config_file(REPO / "config" / "config.yaml"))
+    table = runtable.build_run_table(config)
+    assert 4 <= len(table) <= 12
+    assert (table["capillary_number"] == 0).any() and (table["capillary_number"] > 0).any()
+
+
+def load_config_file(path):
+    import yaml
+
+    return yaml.safe_load(path.read_text())
+
+
+def test_schema_defaults_are_the_solver_defaults():
+    config_module = pytest.importorskip("vesiclecore.config")
+    defaults = validated({"sweeps": {"s": {}}})["parameters"]
+    solver = config_module.SimulationParameters()
+    for name, value in defaults.items():
+        assert getattr(solver, name) == value, name
+    import yaml
+
+    schema = yaml.safe_load(open(SCHEMA))
+    known = set(schema["$defs"]["parameters"]["properties"])
+    assert known == set(config_module.SimulationParameters.field_names()) - {"threads"}
+
+
+def test_resource_estimate_follows_the_grid():
+    model = validated({"sweeps": {"s": {}}})["resource_model"]
+    coarse = {"interface_width": 0.2, "viscosity_ratio": 1.0, "end_time": 1.0, "box_length": 8}
+    fine = {**coarse, "interface_width": 0.1}
+    small, large = (runtable.estimate_resources(p, 1, model) for p in (coarse, fine))
+    assert large["mem_mb"] > small["mem_mb"] and large["runtime"] >= small["runtime"]
+    assert runtable.estimate_grid_points(coarse, 4.0) == 48
+    # the estimate's grid and time step are the solver's when the box is given
+    config_module = pytest.importorskip("vesiclecore.config")
+    for params in (
+        coarse,
+        fine,
+        {**coarse, "width_to_spacing": 1.0, "viscosity_ratio": 4.0, "capillary_number": 1.0},
+    ):
+        solver = config_module.SimulationParameters.from_mapping(params)
+        assert runtable.estimate_grid_points(params, 4.0) == solver.resolved_grid_points
+        estimate = runtable.estimate_time_step(params, solver.grid_spacing)
+        assert estimate == pytest.approx(solver.resolved_time_step(), rel=0.3)
