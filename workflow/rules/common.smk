@@ -127,23 +127,3 @@ def solver_sources():
     if spec is None or not spec.submodule_search_locations:
         return []
     return sorted(str(p) for d in spec.submodule_search_locations for p in Path(d).glob("*.py"))
-
-
-def warm_cache_cases():
-    """Return one small case per distinct solver code path of the sweep (sorted, canonical).
-
-    Numba compiles per code path (Stokes solver, bending force, flow or no flow), not per grid size
-    or parameter value, so one tiny run of each path fills the cache that every simulation then
-    loads. Only the path-defining values are kept, so that editing a sweep value does not re-warm.
-    """
-    cases = set()
-    for params in RUNS["parameters"]:
-        cases.add(
-            (
-                ("bending_force", params.get("bending_force", "helfrich")),
-                ("capillary_number", 0.0 if params["capillary_number"] == 0 else 0.5),
-                ("stokes_solver", params.get("stokes_solver", "auto")),
-                ("viscosity_ratio", 1.0 if params["viscosity_ratio"] == 1 else 2.0),
-            )
-        )
-    return [dict(case) for case in sorted(cases)]

@@ -13,8 +13,6 @@ rule warm_cache:
         solver_sources(),
     output:
         touch(WARM_CACHE_FLAG),
-    params:
-        cases=warm_cache_cases(),
     threads: 1
     log:
         "logs/warm_cache.log",

@@ -1,7 +1,5 @@
 """Snakemake adapter of rule ``aggregate``: per-run summaries -> ``results/sweep.nc``."""
 
-from __future__ import annotations
-
 from adapter import setup_logging
 
 

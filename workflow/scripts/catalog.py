@@ -4,8 +4,6 @@ Only run files that exist are catalogued: a run that left none has no shape to s
 still in the sweep dataset, marked failed).
 """
 
-from __future__ import annotations
-
 from pathlib import Path
 
 from adapter import setup_logging

@@ -1,7 +1,5 @@
 """Snakemake adapter of rule ``figures``: ``results/sweep.nc`` -> ``results/figures/``."""
 
-from __future__ import annotations
-
 from pathlib import Path
 
 from adapter import setup_logging

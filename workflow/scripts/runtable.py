@@ -79,17 +79,11 @@ def canonical_value(value: Any) -> Any:
     # numpy scalars from linspace/geomspace
     if hasattr(value, "item"):
         return canonical_value(value.item())
-    raise RunTableError(
-        f"parameter value {value!r} of type {type(value).__name__} is not supported"
-    )
+    raise RunTableError(f"parameter value {value!r} of type {type(value).__name__} is not supported")
 
 
 def _float_parameter(name: str, value: Any) -> float:
-    if (
-        isinstance(value, bool)
-        or not isinstance(value, (int, float))
-        and not hasattr(value, "item")
-    ):
+    if isinstance(value, bool) or not isinstance(value, (int, float)) and not hasattr(value, "item"):
         raise RunTableError(f"{name} = {value!r}: must be a number")
     return canonical_value(float(value))
 
@@ -144,11 +138,7 @@ def canonical_parameters(parameters: Mapping[str, Any]) -> dict[str, Any]:
             continue
         if key in INTEGER_PARAMETERS:
             out[key] = int(value)
-        elif (
-            isinstance(value, (int, float))
-            and not isinstance(value, bool)
-            or hasattr(value, "item")
-        ):
+        elif isinstance(value, (int, float)) and not isinstance(value, bool) or hasattr(value, "item"):
             out[key] = _float_parameter(key, value)  # YAML's 2 and 2.0 are one end time
         else:
             out[key] = canonical_value(value)
@@ -210,9 +200,7 @@ def sweep_points(name: str, sweep: Mapping, fixed: Mapping[str, Any]) -> list[di
     own = dict(sweep.get("parameters") or {})
     both = sorted(set(grid) & set(own))
     if both:
-        raise RunTableError(
-            f"sweeps.{name}: {both} given both in grid and in parameters; keep one of them"
-        )
+        raise RunTableError(f"sweeps.{name}: {both} given both in grid and in parameters; keep one of them")
     axes = {axis: expand_axis(f"sweeps.{name}.grid.{axis}", spec) for axis, spec in grid.items()}
     base = {**fixed, **own}
     points = []
@@ -220,18 +208,14 @@ def sweep_points(name: str, sweep: Mapping, fixed: Mapping[str, Any]) -> list[di
         p = {**base, **dict(zip(axes, values, strict=True))}
         missing = [a for a in SWEEP_AXES if p.get(a) is None]
         if missing:
-            raise RunTableError(
-                f"sweeps.{name}: no value for {missing} (grid, parameters or defaults)"
-            )
+            raise RunTableError(f"sweeps.{name}: no value for {missing} (grid, parameters or defaults)")
         points.append(canonical_parameters(p))
     return points
 
 
 def _find_seed(name: str, sweep: Mapping, params: dict, seed_rows: list[dict]) -> dict:
     match = tuple(sweep.get("seed_match") or DEFAULT_SEED_MATCH)
-    candidates = [
-        r for r in seed_rows if all(r["parameters"].get(k) == params.get(k) for k in match)
-    ]
+    candidates = [r for r in seed_rows if all(r["parameters"].get(k) == params.get(k) for k in match)]
     where = ", ".join(f"{k} = {params.get(k)}" for k in match)
     if not candidates:
         raise RunTableError(
@@ -275,9 +259,7 @@ def build_run_table(config: Mapping[str, Any]) -> pd.DataFrame:
             if sweep.get("seed_from") is not None:
                 seed = _find_seed(name, sweep, params, by_sweep[sweep["seed_from"]])
                 seed_id = seed["run_id"]
-                params = canonical_parameters(
-                    {**params, "seed_run": RUN_FILE.format(run_id=seed_id)}
-                )
+                params = canonical_parameters({**params, "seed_run": RUN_FILE.format(run_id=seed_id)})
             run_id = make_run_id(params)
             row = rows.get(run_id)
             if row is None:
@@ -311,10 +293,7 @@ def build_run_table(config: Mapping[str, Any]) -> pd.DataFrame:
     ]
     # Object columns keep None as None (pandas would turn it into NaN, or infer a string dtype).
     table = pd.DataFrame(
-        {
-            c: pd.Series([r[c] for r in records], dtype=float if c in SWEEP_AXES else object)
-            for c in columns
-        }
+        {c: pd.Series([r[c] for r in records], dtype=float if c in SWEEP_AXES else object) for c in columns}
     )
     table["in_sweep_dataset"] = table["in_sweep_dataset"].astype(bool)
     table = table.set_index("run_id", drop=False).sort_index()

@@ -7,8 +7,6 @@ The solver's own run file, with status = failed and the last good state, is kept
 the solver left no run file, none is made up: ``summarize`` marks that point failed.
 """
 
-from __future__ import annotations
-
 import collections
 import platform
 import shlex
@@ -40,8 +38,20 @@ def solver_command(configured: str | None) -> list[str]:
     return [sys.executable, "-m", "vesiclecore.cli"]
 
 
+#: Exit status of ``vesicle run`` after SIGTERM/SIGINT: a checkpoint was written and the same
+#: command resumes the run (vesiclecore/cli.py).
+EXIT_INTERRUPTED = 3
+#: Seconds the solver gets to write its checkpoint after SIGTERM before it is killed.
+GRACE_SECONDS = 60
+
+
 def run_solver(command: list[str], log_stream, timeout_seconds: float | None) -> dict:
-    """Run the solver, copy its output into the log, return exit code, reason and wall time."""
+    """Run the solver, copy its output into the log, return exit code, reason and wall time.
+
+    SIGTERM and SIGINT sent to this adapter (a scheduler's time limit, Ctrl-C) are passed on to
+    the solver, which checkpoints and exits with EXIT_INTERRUPTED; the caller then fails the job
+    so that the next workflow run resumes the simulation instead of recording a failure.
+    """
     start = time.monotonic()
     last_lines: collections.deque[str] = collections.deque(maxlen=20)
     timed_out = threading.Event()
@@ -60,9 +70,20 @@ def run_solver(command: list[str], log_stream, timeout_seconds: float | None) ->
             "wall_time_seconds": 0.0,
         }
 
+    def forward(signum, _frame) -> None:
+        if process.poll() is None:
+            process.send_signal(signum)
+
+    previous = {sig: signal.signal(sig, forward) for sig in (signal.SIGTERM, signal.SIGINT)}
+
     def stop() -> None:
+        # Ask for a checkpoint first (the run can be resumed later), then insist.
         timed_out.set()
-        process.kill()
+        process.terminate()
+        try:
+            process.wait(GRACE_SECONDS)
+        except subprocess.TimeoutExpired:
+            process.kill()
 
     timer = threading.Timer(timeout_seconds, stop) if timeout_seconds else None
     if timer:
@@ -77,20 +98,28 @@ def run_solver(command: list[str], log_stream, timeout_seconds: float | None) ->
     finally:
         if timer:
             timer.cancel()
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
     wall = time.monotonic() - start
 
     if timed_out.is_set():
-        reason = f"stopped after the time limit of {timeout_seconds / 60:g} minutes"
+        reason = f"stopped at the time limit of {timeout_seconds / 60:g} minutes"
     elif code < 0:
         name = signal.Signals(-code).name if -code in signal.valid_signals() else str(-code)
         hint = " (out of memory?)" if -code == signal.SIGKILL else ""
         reason = f"solver killed by signal {name}{hint}"
     elif code != 0:
-        # The CLI contract: a one-line reason, last on stderr.
+        # The CLI contract: a one-line reason, last on stderr ("vesicle: error: <reason>").
         reason = last_lines[-1] if last_lines else f"solver exited with code {code}"
+        reason = reason.removeprefix("vesicle: error: ")
     else:
         reason = None
-    return {"exit_code": code, "reason": reason, "wall_time_seconds": round(wall, 3)}
+    return {
+        "exit_code": code,
+        "reason": reason,
+        "timed_out": timed_out.is_set(),
+        "wall_time_seconds": round(wall, 3),
+    }
 
 
 def main(smk) -> None:
@@ -119,6 +148,11 @@ def main(smk) -> None:
     log.info("run %s: %s", run_id, shlex.join(command))
     timeout = simulate["timeout_minutes"]
     result = run_solver(command, sys.stderr, timeout * 60 if timeout else None)
+    if result["exit_code"] == EXIT_INTERRUPTED and not result["timed_out"]:
+        # Interrupted from outside: no outcome, so Snakemake re-runs the job, and the solver
+        # resumes from its checkpoint (<run file>.checkpoint.nc).
+        log.warning("run %s interrupted (checkpoint written); the next run resumes it", run_id)
+        raise SystemExit(EXIT_INTERRUPTED)
 
     outcome = {
         "run_id": run_id,

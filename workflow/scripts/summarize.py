@@ -5,8 +5,6 @@ unreadable run file at its coordinates with status = failed; the outcome record 
 says why a run file is missing, and that reason is kept with the point.
 """
 
-from __future__ import annotations
-
 from pathlib import Path
 
 from adapter import read_json, setup_logging
