@@ -246,3 +246,69 @@ def keller_skalak_tumbling(t, b=0.6, gamma=1.0, theta0=0.3):
     # θ and ψ advance together by π per half-turn: pick the continuous branch
     turns = np.round((psi - np.arctan(np.tan(psi))) / np.pi)
     return np.arctan(k * np.tan(psi)) + np.pi * turns
+
+
+# ----------------------------------------------------------------------------- sweeps
+
+
+def synthetic_sweep(
+    reduced_volume=(0.8, 0.9),
+    capillary_number=(0.0, 1.0),
+    viscosity_ratio=(1.0, 3.0, 8.0),
+    interface_width=(0.1, 0.2),
+    angle_slope=0.3,
+    missing=(),
+    failed=(),
+) -> xr.Dataset:
+    """A sweep dataset with the variables of analysis.summary, filled from Keller–Skalak theory.
+
+    θ(ε) = θ_KS + ``angle_slope``·ε (rad), E_b(ε) = 8π·1.2·(1 + ε). ``missing``/``failed``: index
+    tuples (τ, C_κ, λ, ε) of grid points left empty or marked failed.
+    """
+    from analysis import theory
+    from analysis.summary import STRING_VARIABLES, SUMMARY_VARIABLES, regime_attributes
+    from analysis.variables import REGIME_CODES, SWEEP_AXES, attributes
+
+    axes = dict(zip(SWEEP_AXES, (reduced_volume, capillary_number, viscosity_ratio,
+                                 interface_width), strict=True))
+    shape = tuple(len(v) for v in axes.values())
+    regime = np.full(shape, np.nan)
+    floats = {name: np.full(shape, np.nan) for name in SUMMARY_VARIABLES}
+    strings = {name: np.full(shape, "", dtype=object) for name in STRING_VARIABLES}
+    for index in np.ndindex(shape):
+        tau, cap, lam, eps = (axes[a][i] for a, i in zip(SWEEP_AXES, index, strict=True))
+        strings["run_id"][index] = f"tau{tau}_Ca{cap}_lambda{lam}_eps{eps}"
+        if index in missing:
+            strings["run_id"][index] = ""
+            continue
+        strings["status"][index] = "completed"
+        floats["final_bending_energy"][index] = 8 * np.pi * 1.2 * (1 + eps)
+        floats["final_reduced_volume"][index] = tau
+        strings["shape_class"][index] = "prolate"
+        if index in failed:
+            regime[index] = REGIME_CODES["failed"]
+            strings["status"][index] = "failed"
+            strings["regime_reason"][index] = "synthetic failure"
+            floats["final_bending_energy"][index] = np.nan
+            continue
+        if cap == 0:
+            regime[index] = REGIME_CODES["equilibrium"]
+            strings["regime_reason"][index] = "no flow"
+            continue
+        theta = theory.keller_skalak_prolate_angle(tau, lam)
+        if np.isfinite(theta):
+            regime[index] = REGIME_CODES["tank_treading"]
+            floats["inclination_angle"][index] = theta + angle_slope * eps
+            floats["inclination_angle_std"][index] = 0.002
+        else:
+            a, c = theory.spheroid_semi_axes(tau)
+            regime[index] = REGIME_CODES["tumbling"]
+            floats["tumbling_period"][index] = theory.keller_skalak_tumbling_period(
+                c, a, a, lam) / cap
+        strings["regime_reason"][index] = "synthetic"
+    dims = SWEEP_AXES
+    data = {"regime": (dims, regime, regime_attributes())}
+    data.update({k: (dims, v, attributes(k)) for k, v in floats.items()})
+    data.update({k: (dims, v, attributes(k)) for k, v in strings.items()})
+    coords = {k: (k, np.asarray(v, dtype=float), attributes(k)) for k, v in axes.items()}
+    return xr.Dataset(data, coords=coords, attrs={"Conventions": "CF-1.10"})

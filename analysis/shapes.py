@@ -1,0 +1,190 @@
+"""Shape measures and the equilibrium shape class of a vesicle given by its phase field.
+
+Measures (all from :mod:`vesiclecore.shape_measures` plus a convex hull):
+
+* semi-axes a1 ≥ a2 ≥ a3 (R) of the uniform ellipsoid with the same gyration tensor;
+* asphericity A = Σ_{i<j} (λ_i − λ_j)² / (2 (Σ λ_i)²) of the gyration eigenvalues λ_i = a_i²/5
+  (Rudnick & Gaspari, J. Phys. A 19, L191 (1986)): 0 for a sphere, 1/4 for a flat disc,
+  1 for a needle;
+* triaxiality T = (a1² − a2²)/(a1² − a3²) (1 for a prolate, 0 for an oblate spheroid);
+* convexity V/V_hull of the φ = 0 mesh (1 for convex shapes; < 1 for biconcave discocytes,
+  dumbbells and cups);
+* asymmetry: the largest |skewness| ⟨ξ³⟩/⟨ξ²⟩^{3/2} of the interior (weight (1 − φ)/2) along a
+  principal axis ξ: 0 for shapes with three mirror planes (ellipsoids, discocytes), large for a
+  cup-shaped stomatocyte whose invagination opens on one side;
+* area, volume and reduced volume τ = 6√π V/A^{3/2} of the φ = 0 mesh (PHYSICS.md: what users are
+  told, not the diffuse integrals).
+
+Classes (``shape_class``, DATA_MODEL.md) and the finer ``variant``:
+
+* ``sphere``: convex and (a1 − a3)/a1 below ``sphere_tolerance``;
+* concave (convexity < ``convex_threshold``) and asymmetric (> ``asymmetry_threshold``):
+  ``stomatocyte`` (variant ``cup``);
+* otherwise by triaxiality: T ≥ 2/3 ``prolate`` (variant ``convex`` or, if concave, ``dumbbell``),
+  T ≤ 1/3 ``oblate`` (``convex`` or ``discocyte``), in between ``other`` (``triaxial``).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass
+
+import numpy as np
+from scipy.spatial import ConvexHull, QhullError
+from vesiclecore import shape_measures
+
+__all__ = [
+    "ShapeThresholds",
+    "ShapeDescription",
+    "asphericity",
+    "triaxiality",
+    "classify_shape",
+    "describe_shape",
+    "principal_frame_mesh",
+]
+
+
+@dataclass(frozen=True)
+class ShapeThresholds:
+    """Thresholds of :func:`classify_shape` (module docstring); all dimensionless."""
+
+    sphere_tolerance: float = 0.05
+    convex_threshold: float = 0.98
+    asymmetry_threshold: float = 0.25
+    prolate_triaxiality: float = 2.0 / 3.0
+    oblate_triaxiality: float = 1.0 / 3.0
+
+
+@dataclass(frozen=True)
+class ShapeDescription:
+    """Shape measures and class of one phase field (module docstring for the definitions)."""
+
+    shape_class: str
+    variant: str
+    semi_axes: tuple[float, float, float]
+    asphericity: float
+    triaxiality: float
+    convexity: float
+    asymmetry: float
+    area: float
+    volume: float
+    reduced_volume: float
+
+    def as_dict(self) -> dict:
+        """Return the fields as a plain dict."""
+        return asdict(self)
+
+
+def asphericity(semi_axes) -> float:
+    """Return the asphericity of the gyration eigenvalues a_i²/5 (0 sphere … 1 needle)."""
+    lam = np.asarray(semi_axes, dtype=float) ** 2 / 5.0
+    total = lam.sum()
+    if total <= 0.0:
+        return math.nan
+    pairs = (lam[0] - lam[1]) ** 2 + (lam[0] - lam[2]) ** 2 + (lam[1] - lam[2]) ** 2
+    return float(pairs / (2.0 * total**2))
+
+
+def triaxiality(semi_axes) -> float:
+    """Return T = (a1² − a2²)/(a1² − a3²) for descending semi-axes; NaN for a sphere."""
+    a1, a2, a3 = np.sort(np.asarray(semi_axes, dtype=float))[::-1]
+    denominator = a1**2 - a3**2
+    if denominator <= 1e-12 * a1**2:
+        return math.nan
+    return float((a1**2 - a2**2) / denominator)
+
+
+def classify_shape(
+    semi_axes,
+    convexity: float = math.nan,
+    asymmetry: float = math.nan,
+    thresholds: ShapeThresholds | None = None,
+) -> tuple[str, str]:
+    """Return (shape_class, variant) from semi-axes (R), convexity and asymmetry.
+
+    NaN convexity or asymmetry (not measured) are treated as convex and symmetric; the variant then
+    says ``unknown convexity``.
+    """
+    th = thresholds or ShapeThresholds()
+    a = np.sort(np.asarray(semi_axes, dtype=float))[::-1]
+    if a.shape != (3,) or not np.all(np.isfinite(a)) or a[2] <= 0.0:
+        return "other", "invalid semi-axes"
+    measured = np.isfinite(convexity)
+    concave = measured and convexity < th.convex_threshold
+    asymmetric = np.isfinite(asymmetry) and asymmetry > th.asymmetry_threshold
+    convex_word = "convex" if measured else "unknown convexity"
+    if not concave and (a[0] - a[2]) / a[0] < th.sphere_tolerance:
+        return "sphere", convex_word
+    if concave and asymmetric:
+        return "stomatocyte", "cup"
+    t = triaxiality(a)
+    if t >= th.prolate_triaxiality:
+        return "prolate", "dumbbell" if concave else convex_word
+    if t <= th.oblate_triaxiality:
+        return "oblate", "discocyte" if concave else convex_word
+    return "other", "concave triaxial" if concave else "triaxial"
+
+
+def _interior_skewness(phi, spacing, axes) -> float:
+    """Largest |skewness| of the interior along the principal axes (columns of ``axes``)."""
+    weight = np.clip(0.5 * (1.0 - np.asarray(phi, dtype=float)), 0.0, 1.0)
+    nz, ny, nx = weight.shape
+    coords = [(np.arange(n) - (n - 1) / 2.0) * spacing for n in (nx, ny, nz)]
+    z, y, x = np.meshgrid(coords[2], coords[1], coords[0], indexing="ij")
+    mask = weight > 1e-6
+    w = weight[mask]
+    points = np.column_stack([x[mask], y[mask], z[mask]])
+    points -= (w[:, None] * points).sum(axis=0) / w.sum()
+    xi = points @ axes
+    m2 = (w[:, None] * xi**2).sum(axis=0) / w.sum()
+    m3 = (w[:, None] * xi**3).sum(axis=0) / w.sum()
+    return float(np.max(np.abs(m3) / np.maximum(m2, 1e-300) ** 1.5))
+
+
+def describe_shape(phi, spacing: float, thresholds: ShapeThresholds | None = None
+                   ) -> ShapeDescription:
+    """Measure and classify the vesicle of a phase field φ(z, y, x) with grid spacing h (R)."""
+    phi = np.asarray(phi, dtype=float)
+    gyration = shape_measures.gyration_tensor(phi, spacing)
+    semi_axes, axes = shape_measures.principal_semi_axes(gyration)
+    vertices, faces = shape_measures.membrane_mesh(phi, spacing)
+    area, volume = shape_measures.mesh_area_volume(vertices, faces)
+    try:
+        hull_volume = ConvexHull(vertices).volume
+        convexity = float(min(1.0, volume / hull_volume))
+    except QhullError:
+        convexity = math.nan
+    asymmetry = _interior_skewness(phi, spacing, axes)
+    shape_class, variant = classify_shape(semi_axes, convexity, asymmetry, thresholds)
+    return ShapeDescription(
+        shape_class=shape_class,
+        variant=variant,
+        semi_axes=tuple(float(a) for a in semi_axes),
+        asphericity=asphericity(semi_axes),
+        triaxiality=triaxiality(semi_axes),
+        convexity=convexity,
+        asymmetry=asymmetry,
+        area=area,
+        volume=volume,
+        reduced_volume=float(6.0 * math.sqrt(math.pi) * volume / area**1.5),
+    )
+
+
+def principal_frame_mesh(phi, spacing: float, max_points: int = 64):
+    """Return the φ = 0 mesh (vertices, faces) centred and rotated into the principal frame.
+
+    Vertex coordinates are along (a1, a2, a3): the long axis first. Fields larger than
+    ``max_points`` per side are subsampled for display (the mesh is for pictures only).
+    """
+    phi = np.asarray(phi, dtype=float)
+    step = max(1, int(math.ceil(max(phi.shape) / max_points)))
+    coarse = phi[::step, ::step, ::step]
+    h = spacing * step
+    gyration = shape_measures.gyration_tensor(coarse, h)
+    _, axes = shape_measures.principal_semi_axes(gyration)
+    vertices, faces = shape_measures.membrane_mesh(coarse, h)
+    centre = vertices.mean(axis=0)
+    rotated = (vertices - centre) @ axes
+    if np.linalg.det(axes) < 0:  # keep the mesh orientation (outward normals)
+        rotated[:, 2] *= -1.0
+    return rotated, faces
