@@ -14,17 +14,22 @@ def main(smk) -> None:
     log = setup_logging(smk.log[0])
     from analysis.summary import summarize_run, write_summary
 
+    run_id = smk.wildcards.run_id
     run_file = Path(smk.params.run_file)
     outcome = read_json(smk.input.outcome)
-    summary = summarize_run(run_file, dict(smk.params.parameters))
+    summary = summarize_run(run_file, {**smk.params.parameters, "run_id": run_id})
     if not run_file.exists() and outcome.get("reason"):
-        # The solver died before writing anything: its last words are the only reason there is.
-        summary.attrs["failure_reason"] = outcome["reason"]
+        # The solver stopped before writing a run file (bad input, a seed that failed, killed):
+        # its one-line reason is the only one there is, so it becomes the point's reason.
+        reason = f"{outcome['reason']} (no run file written)"
+        summary["regime_reason"][...] = reason
+        summary.attrs["failure_reason"] = reason
     log.info(
-        "run %s: status %s%s",
-        smk.wildcards.run_id,
-        summary.attrs.get("status", "?"),
-        f" ({summary.attrs['failure_reason']})" if summary.attrs.get("failure_reason") else "",
+        "run %s: status %s, regime %s (%s)",
+        run_id,
+        summary.attrs.get("status"),
+        summary.attrs.get("regime"),
+        summary["regime_reason"].item(),
     )
     write_summary(summary, smk.output[0])
 
