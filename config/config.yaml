@@ -46,14 +46,13 @@ sweeps:
     # resources: {mem_mb: 2000, runtime: 30}
 
 # Fixed parameters shared by all sweeps; a sweep's `parameters` and grid override them.
-# Omitted keys take the solver's documented defaults (see the schema); null ones are derived.
+# Omitted keys take the solver's defaults (docs/interfaces.md); null ones are derived by the solver.
 parameters:
   interface_width: 0.2       # ε in R: coarse but cheap; grid spacing h = ε / width_to_spacing
   width_to_spacing: 1.2      # ε/h, the paper's ratio
   box_length: null           # L in R; null: the solver fits the box to the initial shape
   grid_points: null          # null: N = L / h rounded up to an FFT-friendly size
   time_step: null            # null: the solver picks dt from its stability limits
-  tension_stiffness: 500.0   # T in κ/R²
   output_interval: 0.02      # τ_κ between time-series samples
   snapshot_interval: 0.5     # τ_κ between φ snapshots
 

@@ -114,11 +114,11 @@ def test_editing_one_value_replans_only_its_runs(workdir):
 def test_equivalent_spellings_and_job_settings_replan_nothing(workdir):
     config = load_config("config_grid.yaml")
     mark_all_done(workdir, write_config(workdir / "grid.yaml", config))
-    # The same values written differently, a default made explicit, and settings of how jobs
-    # run (threads, timeout) are not changes of any run.
+    # The same values written differently, and settings of how jobs run (threads, timeout),
+    # are not changes of any run.
     config["sweeps"]["grid"]["grid"]["viscosity_ratio"] = [1.0, 5]
     config["sweeps"]["grid"]["grid"]["interface_width"] = [0.10, 0.2000000000001]
-    config["sweeps"]["grid"]["parameters"]["tension_stiffness"] = 500
+    config["sweeps"]["grid"]["parameters"]["end_time"] = 0.50000000000001
     config["simulate"] = {"threads": 2, "timeout_minutes": 30}
     done = snakemake(workdir, "-n", configfile=write_config(workdir / "same.yaml", config))
     assert done.returncode == 0, done.stderr

@@ -81,7 +81,8 @@ def test_grid_product_and_parameter_layers():
     params = table.iloc[0]["parameters"]
     assert params["end_time"] == 3.0  # sweep overrides top level
     assert params["interface_width"] == 0.2  # top level overrides default
-    assert params["tension_stiffness"] == 500.0  # schema default filled in
+    assert params["capillary_number"] == 0.0  # axis default of the schema filled in
+    assert "tension_stiffness" not in params  # left to the solver
     assert "grid_points" not in params  # null defaults stay unset
     assert list(params) == sorted(params)
     assert set(table["capillary_number"]) == {0.0}
@@ -118,8 +119,9 @@ def test_changing_a_seed_changes_the_seeded_run_ids():
     config["sweeps"]["equilibrium"]["parameters"]["end_time"] = 0.1
     after = table_of(config)
     assert len(after) == len(before)
-    # every equilibrium run changed, and with it every run seeded from one
-    assert set(after.index).isdisjoint(before.index)
+    # the equilibrium runs changed, and with them the runs seeded from them; nothing else
+    changed = sorted(set(before.index) - set(after.index))
+    assert [before.loc[i, "sweeps"] for i in changed] == [("equilibrium",)] * 2 + [("shear",)] * 2
 
 
 @pytest.mark.parametrize(
@@ -206,16 +208,18 @@ def load_config_file(path):
     return yaml.safe_load(path.read_text())
 
 
-def test_schema_defaults_are_the_solver_defaults():
+def test_schema_knows_the_solver_parameters_and_axis_defaults():
     config_module = pytest.importorskip("vesiclecore.config")
     defaults = validated({"sweeps": {"s": {}}})["parameters"]
     solver = config_module.SimulationParameters()
+    assert set(defaults) == set(runtable.SWEEP_AXES)
     for name, value in defaults.items():
         assert getattr(solver, name) == value, name
     import yaml
 
     schema = yaml.safe_load(open(SCHEMA))
     known = set(schema["$defs"]["parameters"]["properties"])
+    # threads is a job setting (simulate.threads), not a parameter of the physics
     assert known == set(config_module.SimulationParameters.field_names()) - {"threads"}
 
 
@@ -231,7 +235,7 @@ def test_resource_estimate_follows_the_grid():
     for params in (
         coarse,
         fine,
-        {**coarse, "width_to_spacing": 1.0, "viscosity_ratio": 4.0, "capillary_number": 1.0},
+        {**coarse, "width_to_spacing": 1.0, "viscosity_ratio": 4.0, "tension_stiffness": 800.0},
     ):
         solver = config_module.SimulationParameters.from_mapping(params)
         assert runtable.estimate_grid_points(params, 4.0) == solver.resolved_grid_points

@@ -23,30 +23,18 @@ properties:
   parameters:
     description: >
       Fixed solver parameters shared by every sweep (a sweep's own `parameters` and its grid
-      override them). Defaults are the solver's documented defaults (docs/interfaces.md); they are
-      filled in here so that every run file records, and every run id hashes, the complete set.
+      override them). Only the four sweep axes have defaults here (the solver's), because every
+      run needs a point in the sweep; any other parameter left out takes the solver's own
+      default, which the solver records in the run file.
     default: {}
     allOf:
       - $ref: "#/$defs/parameters"
     # Only the defaults live here; types, bounds and descriptions are in $defs/parameters.
-    # Parameters whose solver default is null (derived by the solver) have no default here.
     properties:
       reduced_volume: {default: 0.9}
       capillary_number: {default: 0.0}
       viscosity_ratio: {default: 1.0}
       interface_width: {default: 0.1}
-      width_to_spacing: {default: 1.2}
-      end_time: {default: 1.0}
-      tension_stiffness: {default: 500.0}
-      spontaneous_curvature: {default: 0.0}
-      suratman_number: {default: 0.01}
-      phase_field_relaxation_time: {default: 0.2}
-      tension_diffusion_time: {default: 400.0}
-      initial_shape: {default: prolate}
-      stokes_solver: {default: auto}
-      bending_force: {default: helfrich}
-      output_interval: {default: 0.01}
-      snapshot_interval: {default: 0.25}
 
   simulate:
     description: How each simulation job runs.
@@ -266,7 +254,13 @@ $defs:
         type: number
         exclusiveMinimum: 0
       tension_stiffness:
-        description: T in κ/R² (penalty rate of local area change).
+        description: >
+          T in κ/R² (penalty rate of local area change); null derives it from
+          tension_capillary_number.
+        type: [number, "null"]
+        exclusiveMinimum: 0
+      tension_capillary_number:
+        description: C_T = η_out γ R/T, used when tension_stiffness is null.
         type: number
         exclusiveMinimum: 0
       spontaneous_curvature:

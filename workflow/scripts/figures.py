@@ -11,6 +11,7 @@ def main(smk) -> None:
 
     matplotlib.use("Agg")  # batch jobs have no display
     import xarray as xr
+
     from analysis.phase_diagram import make_all_figures
 
     Path(smk.output[0]).mkdir(parents=True, exist_ok=True)

@@ -345,6 +345,10 @@ def estimate_grid_points(parameters: Mapping[str, Any], default_box_length: floa
     return next_fft_size(math.ceil(box / spacing - 1e-9))
 
 
+#: Tension stiffness T (κ/R²) assumed by the estimate when the solver derives it (its floor).
+DEFAULT_TENSION_STIFFNESS = 500.0
+
+
 def estimate_time_step(parameters: Mapping[str, Any], spacing: float) -> float:
     """Estimate the solver's automatic time step: half the RK4 limit of tension and bending.
 
@@ -354,7 +358,8 @@ def estimate_time_step(parameters: Mapping[str, Any], spacing: float) -> float:
     if parameters.get("time_step"):
         return float(parameters["time_step"])
     viscosity_sum = 1.0 + parameters["viscosity_ratio"]
-    tension = 2.785 * viscosity_sum * spacing / parameters.get("tension_stiffness", 500.0)
+    stiffness = parameters.get("tension_stiffness") or DEFAULT_TENSION_STIFFNESS
+    tension = 2.785 * viscosity_sum * spacing / stiffness
     bending = 2.785 * 2.0 * viscosity_sum * spacing**3
     return 0.5 * min(tension, bending)
 
