@@ -24,6 +24,8 @@ STOKES_SOLVERS = ("auto", "direct", "relaxation")
 BENDING_FORCES = ("helfrich", "variational")
 FFTW_PLANNING = ("measure", "estimate", "patient")
 TIME_INTEGRATORS = ("rk4",)
+#: T (κ/R²) of relaxation runs and the floor of the T derived from C_T under shear
+DEFAULT_TENSION_STIFFNESS = 500.0
 #: smallest accepted ε/h: below it the tanh profile is not resolved and the curvature is wrong
 MIN_WIDTH_TO_SPACING = 0.8
 #: RK4's stability limit on the negative real axis is ≈ 2.785/rate
@@ -118,7 +120,8 @@ class SimulationParameters:
     box_length: float | None = None
     time_step: float | None = None
     end_time: float = 1.0
-    tension_stiffness: float = 500.0
+    tension_stiffness: float | None = None
+    tension_capillary_number: float = 1e-3
     spontaneous_curvature: float = 0.0
     suratman_number: float = 0.01
     phase_field_relaxation_time: float = 0.2
@@ -161,7 +164,7 @@ class SimulationParameters:
             "interface_width",
             "width_to_spacing",
             "end_time",
-            "tension_stiffness",
+            "tension_capillary_number",
             "suratman_number",
             "phase_field_relaxation_time",
             "tension_diffusion_time",
@@ -223,6 +226,8 @@ class SimulationParameters:
                 raise ValueError(f"grid_points = {n!r}: must be an even integer in [8, 512]")
         if self.box_length is not None:
             _check_positive("box_length", self.box_length)
+        if self.tension_stiffness is not None:
+            _check_positive("tension_stiffness", self.tension_stiffness)
         if self.time_step is not None:
             _check_positive("time_step", self.time_step)
             if self.time_step > self.end_time:
@@ -303,7 +308,7 @@ class SimulationParameters:
     def time_step_limits(self, spacing: float | None = None, box_length: float | None = None):
         return time_step_limits(
             spacing if spacing is not None else self.grid_spacing,
-            self.tension_stiffness,
+            self.resolved_tension_stiffness,
             self.viscosity_ratio,
             self.interface_width,
             self.phase_field_relaxation_time,
@@ -319,6 +324,14 @@ class SimulationParameters:
         dt = TIME_STEP_SAFETY * self.time_step_limits(spacing, box_length).tightest
         steps = math.ceil(self.output_interval / dt)
         return self.output_interval / steps
+
+    @property
+    def resolved_tension_stiffness(self) -> float:
+        """T in κ/R²: given, or from C_T = η_out γ R/T (``tension_capillary_number``), never below
+        the relaxation default 500 (PHYSICS.md: T = 500 is what C_T = 1e-3 gives at C_κ = 0.5)."""
+        if self.tension_stiffness is not None:
+            return float(self.tension_stiffness)
+        return max(DEFAULT_TENSION_STIFFNESS, self.capillary_number / self.tension_capillary_number)
 
     @property
     def shear_rate(self) -> float:

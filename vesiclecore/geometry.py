@@ -113,42 +113,94 @@ def _flipped(nx, ny, nz, i, j, k, ax, ay, az):
 
 
 @jit
-def _diff(nx, ny, nz, i1, j1, k1, i0, j0, k0, ax, ay, az):
-    """Return n̂(i1, j1, k1) − n̂(i0, j0, k0), both regularised against the centre normal a."""
-    px, py, pz = _flipped(nx, ny, nz, i1, j1, k1, ax, ay, az)
-    qx, qy, qz = _flipped(nx, ny, nz, i0, j0, k0, ax, ay, az)
-    return px - qx, py - qy, pz - qz
-
-
-@jit
 def regularised_jacobian_at(nx, ny, nz, i, im, ip, j, jm, jp, k, km, kp, inv12h):
-    """Return J_ab = ∂_b n̂_a at one point (isotropic stencil, neighbours flipped to n̂_i's side)."""
+    """Return J_ab = ∂_b n̂_a at one point (isotropic stencil, neighbours flipped to n̂_i's side).
+
+    Each of the 18 neighbours is loaded and flipped once (``n_<dz><dy><dx>``, p/m/0 offsets);
+    ∂_x uses 2 δ(y, z) + δ(y ± h) + δ(z ± h) with δ = n(x + h) − n(x − h), and likewise ∂_y, ∂_z.
+    """
     ax, ay, az = nx[i, j, k], ny[i, j, k], nz[i, j, k]
-    # x-derivative: 2 δ(y,z) + δ(y±h) + δ(z±h), δ = n(x+h) − n(x−h)
-    d0 = _diff(nx, ny, nz, i, j, kp, i, j, km, ax, ay, az)
-    d1 = _diff(nx, ny, nz, i, jp, kp, i, jp, km, ax, ay, az)
-    d2 = _diff(nx, ny, nz, i, jm, kp, i, jm, km, ax, ay, az)
-    d3 = _diff(nx, ny, nz, ip, j, kp, ip, j, km, ax, ay, az)
-    d4 = _diff(nx, ny, nz, im, j, kp, im, j, km, ax, ay, az)
-    jxx = (2.0 * d0[0] + d1[0] + d2[0] + d3[0] + d4[0]) * inv12h
-    jyx = (2.0 * d0[1] + d1[1] + d2[1] + d3[1] + d4[1]) * inv12h
-    jzx = (2.0 * d0[2] + d1[2] + d2[2] + d3[2] + d4[2]) * inv12h
-    d0 = _diff(nx, ny, nz, i, jp, k, i, jm, k, ax, ay, az)
-    d1 = _diff(nx, ny, nz, i, jp, kp, i, jm, kp, ax, ay, az)
-    d2 = _diff(nx, ny, nz, i, jp, km, i, jm, km, ax, ay, az)
-    d3 = _diff(nx, ny, nz, ip, jp, k, ip, jm, k, ax, ay, az)
-    d4 = _diff(nx, ny, nz, im, jp, k, im, jm, k, ax, ay, az)
-    jxy = (2.0 * d0[0] + d1[0] + d2[0] + d3[0] + d4[0]) * inv12h
-    jyy = (2.0 * d0[1] + d1[1] + d2[1] + d3[1] + d4[1]) * inv12h
-    jzy = (2.0 * d0[2] + d1[2] + d2[2] + d3[2] + d4[2]) * inv12h
-    d0 = _diff(nx, ny, nz, ip, j, k, im, j, k, ax, ay, az)
-    d1 = _diff(nx, ny, nz, ip, j, kp, im, j, kp, ax, ay, az)
-    d2 = _diff(nx, ny, nz, ip, j, km, im, j, km, ax, ay, az)
-    d3 = _diff(nx, ny, nz, ip, jp, k, im, jp, k, ax, ay, az)
-    d4 = _diff(nx, ny, nz, ip, jm, k, im, jm, k, ax, ay, az)
-    jxz = (2.0 * d0[0] + d1[0] + d2[0] + d3[0] + d4[0]) * inv12h
-    jyz = (2.0 * d0[1] + d1[1] + d2[1] + d3[1] + d4[1]) * inv12h
-    jzz = (2.0 * d0[2] + d1[2] + d2[2] + d3[2] + d4[2]) * inv12h
+    n_mm0x, n_mm0y, n_mm0z = _flipped(nx, ny, nz, im, jm, k, ax, ay, az)
+    n_m0mx, n_m0my, n_m0mz = _flipped(nx, ny, nz, im, j, km, ax, ay, az)
+    n_m00x, n_m00y, n_m00z = _flipped(nx, ny, nz, im, j, k, ax, ay, az)
+    n_m0px, n_m0py, n_m0pz = _flipped(nx, ny, nz, im, j, kp, ax, ay, az)
+    n_mp0x, n_mp0y, n_mp0z = _flipped(nx, ny, nz, im, jp, k, ax, ay, az)
+    n_0mmx, n_0mmy, n_0mmz = _flipped(nx, ny, nz, i, jm, km, ax, ay, az)
+    n_0m0x, n_0m0y, n_0m0z = _flipped(nx, ny, nz, i, jm, k, ax, ay, az)
+    n_0mpx, n_0mpy, n_0mpz = _flipped(nx, ny, nz, i, jm, kp, ax, ay, az)
+    n_00mx, n_00my, n_00mz = _flipped(nx, ny, nz, i, j, km, ax, ay, az)
+    n_00px, n_00py, n_00pz = _flipped(nx, ny, nz, i, j, kp, ax, ay, az)
+    n_0pmx, n_0pmy, n_0pmz = _flipped(nx, ny, nz, i, jp, km, ax, ay, az)
+    n_0p0x, n_0p0y, n_0p0z = _flipped(nx, ny, nz, i, jp, k, ax, ay, az)
+    n_0ppx, n_0ppy, n_0ppz = _flipped(nx, ny, nz, i, jp, kp, ax, ay, az)
+    n_pm0x, n_pm0y, n_pm0z = _flipped(nx, ny, nz, ip, jm, k, ax, ay, az)
+    n_p0mx, n_p0my, n_p0mz = _flipped(nx, ny, nz, ip, j, km, ax, ay, az)
+    n_p00x, n_p00y, n_p00z = _flipped(nx, ny, nz, ip, j, k, ax, ay, az)
+    n_p0px, n_p0py, n_p0pz = _flipped(nx, ny, nz, ip, j, kp, ax, ay, az)
+    n_pp0x, n_pp0y, n_pp0z = _flipped(nx, ny, nz, ip, jp, k, ax, ay, az)
+    jxx = (
+        2.0 * (n_00px - n_00mx)
+        + (n_p0px - n_p0mx)
+        + (n_m0px - n_m0mx)
+        + (n_0ppx - n_0pmx)
+        + (n_0mpx - n_0mmx)
+    ) * inv12h
+    jxy = (
+        2.0 * (n_0p0x - n_0m0x)
+        + (n_pp0x - n_pm0x)
+        + (n_mp0x - n_mm0x)
+        + (n_0ppx - n_0mpx)
+        + (n_0pmx - n_0mmx)
+    ) * inv12h
+    jxz = (
+        2.0 * (n_p00x - n_m00x)
+        + (n_pp0x - n_mp0x)
+        + (n_pm0x - n_mm0x)
+        + (n_p0px - n_m0px)
+        + (n_p0mx - n_m0mx)
+    ) * inv12h
+    jyx = (
+        2.0 * (n_00py - n_00my)
+        + (n_p0py - n_p0my)
+        + (n_m0py - n_m0my)
+        + (n_0ppy - n_0pmy)
+        + (n_0mpy - n_0mmy)
+    ) * inv12h
+    jyy = (
+        2.0 * (n_0p0y - n_0m0y)
+        + (n_pp0y - n_pm0y)
+        + (n_mp0y - n_mm0y)
+        + (n_0ppy - n_0mpy)
+        + (n_0pmy - n_0mmy)
+    ) * inv12h
+    jyz = (
+        2.0 * (n_p00y - n_m00y)
+        + (n_pp0y - n_mp0y)
+        + (n_pm0y - n_mm0y)
+        + (n_p0py - n_m0py)
+        + (n_p0my - n_m0my)
+    ) * inv12h
+    jzx = (
+        2.0 * (n_00pz - n_00mz)
+        + (n_p0pz - n_p0mz)
+        + (n_m0pz - n_m0mz)
+        + (n_0ppz - n_0pmz)
+        + (n_0mpz - n_0mmz)
+    ) * inv12h
+    jzy = (
+        2.0 * (n_0p0z - n_0m0z)
+        + (n_pp0z - n_pm0z)
+        + (n_mp0z - n_mm0z)
+        + (n_0ppz - n_0mpz)
+        + (n_0pmz - n_0mmz)
+    ) * inv12h
+    jzz = (
+        2.0 * (n_p00z - n_m00z)
+        + (n_pp0z - n_mp0z)
+        + (n_pm0z - n_mm0z)
+        + (n_p0pz - n_m0pz)
+        + (n_p0mz - n_m0mz)
+    ) * inv12h
     return jxx, jxy, jxz, jyx, jyy, jyz, jzx, jzy, jzz
 
 
@@ -191,13 +243,9 @@ def _curvatures_kernel(normal, h, plus, minus, mean_out, gauss_out):
         for j in range(n):
             jp, jm = plus[j], minus[j]
             for k in range(n):
-                jac = regularised_jacobian_at(
-                    nx, ny, nz, i, im, ip, j, jm, jp, k, minus[k], plus[k], inv12h
-                )
+                jac = regularised_jacobian_at(nx, ny, nz, i, im, ip, j, jm, jp, k, minus[k], plus[k], inv12h)
                 mean_out[i, j, k] = -(jac[0] + jac[4] + jac[8])
-                gauss_out[i, j, k] = gaussian_curvature_invariant(
-                    jac, nx[i, j, k], ny[i, j, k], nz[i, j, k]
-                )
+                gauss_out[i, j, k] = gaussian_curvature_invariant(jac, nx[i, j, k], ny[i, j, k], nz[i, j, k])
 
 
 def curvatures(normal, h, mean_out, gauss_out):

@@ -222,7 +222,7 @@ class VesicleModel:
             p.shear_rate,
             1.0 / p.phase_field_relaxation_time,
             p.interface_width**2,
-            p.tension_stiffness,
+            p.resolved_tension_stiffness,
             p.tension_diffusivity,
             self.grid.spacing,
             self._plus,

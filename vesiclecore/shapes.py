@@ -97,6 +97,9 @@ def _signed_distance_kernel(px, py, pz, e0, e1, e2, out):
     emin = min(e0, min(e1, e2))
     emax = max(e0, max(e1, e2))
     smallest = 0 if e0 == emin else (1 if e1 == emin else 2)
+    # e_m² − e_min², exactly 0 for the smallest axes (computed once: inside the bisection the
+    # reassociating fast-math could cancel it against s catastrophically)
+    shifted = (e0 * e0 - emin * emin, e1 * e1 - emin * emin, e2 * e2 - emin * emin)
     for idx in numba.prange(px.size):
         p0, p1, p2 = abs(px[idx]), abs(py[idx]), abs(pz[idx])
         inside = (p0 / e0) ** 2 + (p1 / e1) ** 2 + (p2 / e2) ** 2 - 1.0
@@ -115,7 +118,7 @@ def _signed_distance_kernel(px, py, pz, e0, e1, e2, out):
             mid = 0.5 * (lo + hi)
             g = -1.0
             for m in range(3):
-                g += (e[m] * p[m] / (mid + e[m] * e[m] - emin * emin)) ** 2
+                g += (e[m] * p[m] / (mid + shifted[m])) ** 2
             if g > 0.0:
                 lo = mid
             else:
@@ -125,7 +128,7 @@ def _signed_distance_kernel(px, py, pz, e0, e1, e2, out):
         s = 0.5 * (lo + hi)
         d2 = 0.0
         for m in range(3):
-            closest = e[m] * e[m] * p[m] / (s + e[m] * e[m] - emin * emin)
+            closest = e[m] * e[m] * p[m] / (s + shifted[m])
             d2 += (abs((px[idx], py[idx], pz[idx])[m]) - closest) ** 2
         d = math.sqrt(d2)
         out[idx] = d if inside > 0.0 else -d

@@ -355,6 +355,7 @@ class Simulation:
         values["grid_points"] = self.grid.points
         values["box_length"] = self.grid.box_length
         values["time_step"] = self.time_step
+        values["tension_stiffness"] = self.parameters.resolved_tension_stiffness
         return values
 
     def _write(self, path, status, reason, wall):

@@ -46,18 +46,21 @@ def test_triaxial_family_hits_the_target():
 
 
 def test_signed_distance_is_euclidean():
-    """|∇d| = 1 near the surface and d(point on the axis) = distance to the pole."""
+    """d equals the brute-force distance to a dense sampling of the surface, inside and out."""
     axes = semi_axes_for("prolate", 0.8)
-    c = np.linspace(-3, 3, 41)
+    c = np.linspace(-2.5, 2.5, 11)
     d = signed_distance_to_ellipsoid(c, axes)
-    gz, gy, gx = np.gradient(d, c[1] - c[0])
-    norm = np.sqrt(gx**2 + gy**2 + gz**2)
-    # outside the distance is smooth; inside it has a ridge on the medial axis
-    near = (d > 0) & (d < 0.3)
-    assert np.abs(norm[near] - 1.0).max() < 0.02
-    centre = 20
-    assert d[centre, centre, centre] == pytest.approx(-axes[1], abs=1e-9)  # inside: nearest equator
-    assert d[centre, centre, 40] == pytest.approx(3.0 - axes[0], abs=1e-9)
+    u, v = np.meshgrid(np.linspace(0, np.pi, 721), np.linspace(0, 2 * np.pi, 1441), indexing="ij")
+    surface = np.stack([axes[0] * np.cos(u), axes[1] * np.sin(u) * np.cos(v),
+                        axes[2] * np.sin(u) * np.sin(v)], axis=-1).reshape(-1, 3)
+    for iz, iy, ix in [(5, 5, 5), (5, 5, 9), (5, 7, 6), (3, 6, 8), (5, 5, 7), (2, 2, 2), (8, 1, 4)]:
+        point = np.array([c[ix], c[iy], c[iz]])
+        brute = np.sqrt(((surface - point) ** 2).sum(axis=1)).min()
+        assert abs(d[iz, iy, ix]) == pytest.approx(brute, abs=5e-3), (iz, iy, ix)
+        inside = ((point / axes) ** 2).sum() < 1
+        assert (d[iz, iy, ix] < 0) == inside
+    assert d[5, 5, 5] == pytest.approx(-axes[1], abs=1e-9)  # the centre: nearest is the equator
+    assert d[5, 5, 10] == pytest.approx(2.5 - axes[0], abs=1e-9)
 
 
 def test_phase_field_surface_carries_target_volume_and_angle():

@@ -1,0 +1,93 @@
+"""Membrane forces: twins, no bending force on a sphere, Helfrich ≈ variational, tension force."""
+
+import numpy as np
+import pytest
+
+from vesiclecore import forces as fo
+from vesiclecore.config import SimulationParameters
+from vesiclecore.model import VesicleModel
+from vesiclecore.shapes import ellipsoid_phase_field
+
+from .conftest import sphere_phase_field
+
+
+def _model(grid_points=40, width=0.12, tau=0.9, bending="helfrich"):
+    p = SimulationParameters(reduced_volume=tau, interface_width=width, grid_points=grid_points,
+                             width_to_spacing=1.0, bending_force=bending, fftw_planning="estimate")
+    return p, VesicleModel(p, p.grid())
+
+
+def test_kernel_equals_numpy_twin(rng):
+    p, model = _model(24, 0.25)
+    grid = model.grid
+    phi = ellipsoid_phase_field(grid.coordinates, p.initial_semi_axes(), p.interface_width)
+    sigma = rng.standard_normal(grid.shape)
+    model.geometry(phi)
+    force = model.forces(sigma).copy()
+    grad_sigma, ref = fo.membrane_force_reference(
+        sigma, model.grad_phi, model.normal, model.gate, model.surface_delta,
+        model.mean_curvature, model.gaussian_curvature, model.laplace_beltrami_mean, grid.spacing)
+    np.testing.assert_allclose(model.grad_sigma, grad_sigma, atol=1e-10)
+    np.testing.assert_allclose(force, ref, atol=1e-9 * np.abs(ref).max())
+    out = np.zeros_like(force)
+    fo.variational_bending_force(model.mean_curvature, model.absgrad, model.grad_phi, model.normal,
+                                 model.gate, grid.spacing, p.interface_width,
+                                 np.zeros_like(force), out)
+    ref = fo.variational_bending_force_reference(model.mean_curvature, model.absgrad,
+                                                 model.grad_phi, model.normal, model.gate,
+                                                 grid.spacing, p.interface_width)
+    np.testing.assert_allclose(out, ref, atol=1e-9 * np.abs(ref).max())
+
+
+def test_sphere_feels_no_bending_force():
+    """½ ĉ(ĉ² − 4Ĝ) + Δ_s ĉ vanishes on a sphere: |F_c| is small against a shape that bends."""
+    p, model = _model(48, 0.1, tau=0.9)
+    grid = model.grid  # 48³, h = 0.1
+    model.geometry(sphere_phase_field(grid, 1.0, 0.1))
+    sphere = np.abs(model.forces(np.zeros(grid.shape))).max()
+    phi = ellipsoid_phase_field(grid.coordinates, p.initial_semi_axes(), p.interface_width)
+    model.geometry(phi)
+    prolate = np.abs(model.forces(np.zeros(grid.shape))).max()
+    assert sphere < 0.05 * prolate, (sphere, prolate)
+
+
+def _bending_flow(width, points, bending):
+    p = SimulationParameters(reduced_volume=0.95, interface_width=width, grid_points=points,
+                             box_length=5.0, bending_force=bending, fftw_planning="estimate")
+    model = VesicleModel(p, p.grid())
+    phi = ellipsoid_phase_field(model.grid.coordinates, p.initial_semi_axes(), width)
+    model.geometry(phi)
+    model.forces(np.zeros(model.grid.shape))
+    return model.stokes.solve_uniform().copy()
+
+
+def test_helfrich_and_variational_forms_converge_to_each_other():
+    """Eq. 8 and Eq. A13 agree to leading order in ε: the flows they drive (what moves the
+    membrane) differ by 17 % at ε = 0.1 and by under half of that at ε = 0.067."""
+    differences = []
+    for width, points in ((0.1, 48), (0.2 / 3, 72)):
+        helfrich = _bending_flow(width, points, "helfrich")
+        variational = _bending_flow(width, points, "variational")
+        differences.append(np.linalg.norm(variational - helfrich) / np.linalg.norm(helfrich))
+    assert differences[0] < 0.25
+    assert differences[1] < 0.5 * differences[0]
+
+
+def test_uniform_tension_on_a_sphere_is_a_laplace_pressure():
+    """σ = const: F_σ = σ ĉ n̂ δ; its integral over the membrane, ∫ F·n̂ dV ≈ −2σ/R · 4πR²."""
+    _p, model = _model(48, 0.1)
+    grid = model.grid
+    phi = sphere_phase_field(grid, 1.0, 0.1)
+    model.geometry(phi)
+    sigma = np.full(grid.shape, 3.0)
+    force = model.stokes.force
+    model.forces(sigma)
+    normal_force = np.sum((force * model.normal).sum(axis=0)) * grid.cell_volume
+    bending = model.forces(np.zeros(grid.shape))
+    normal_bending = np.sum((bending * model.normal).sum(axis=0)) * grid.cell_volume
+    tension_part = normal_force - normal_bending
+    assert tension_part == pytest.approx(-2 * 3.0 * 4 * np.pi, rel=0.03)
+    # tangential part vanishes for a uniform tension
+    model.forces(sigma)
+    tangential = force - (force * model.normal).sum(axis=0) * model.normal
+    assert np.abs(tangential).max() < 1e-10

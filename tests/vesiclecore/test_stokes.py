@@ -1,0 +1,104 @@
+"""Stokes solver: manufactured solutions, divergence-free flow, relaxation ↔ direct ↔ GMRES."""
+
+import numpy as np
+import pytest
+
+from vesiclecore.grid import Grid
+from vesiclecore.stokes import StokesSolver
+
+from .conftest import sphere_phase_field
+
+
+def _spectral_divergence(u, grid):
+    kz, ky, kx = grid.wavenumbers
+    spec = [np.fft.rfftn(u[c]) for c in range(3)]
+    div = 1j * (kx[None, None, :] * spec[0] + ky[None, :, None] * spec[1]
+                + kz[:, None, None] * spec[2])
+    return np.fft.irfftn(div, s=grid.shape, axes=(0, 1, 2))
+
+
+def test_direct_solve_reproduces_a_manufactured_flow():
+    """F = −η Δu + ∇p for a known divergence-free u and any p: the solve returns u to round-off."""
+    grid = Grid(24, 2 * np.pi)
+    z, y, x = grid.mesh()
+    ones = np.ones(grid.shape)
+    u = np.stack([(np.sin(y) + np.cos(2 * z)) * ones, np.sin(z + x) * ones, np.cos(x) * ones])
+    laplacian = np.stack([-(np.sin(y) + 4 * np.cos(2 * z)) * ones, -2 * np.sin(z + x) * ones,
+                          -np.cos(x) * ones])
+    grad_p = np.stack([np.cos(x) * np.sin(y) * ones, np.sin(x) * np.cos(y) * ones, 0 * ones])
+    viscosity = 1.7
+    solver = StokesSolver(grid, viscosity, viscosity, planning="estimate")
+    solver.force[...] = -viscosity * laplacian + grad_p
+    result = solver.solve_uniform()
+    np.testing.assert_allclose(result, u, atol=1e-13)
+    assert np.abs(_spectral_divergence(result, grid)).max() < 1e-13
+
+
+def _membrane_problem(ratio, n=24, shear=1.0):
+    grid = Grid(n, 4.0)
+    phi = sphere_phase_field(grid, 1.0, 0.3)
+    z, y, x = grid.mesh()
+    grad_phi = np.stack(np.gradient(phi, grid.spacing)[::-1])
+    # a smooth force concentrated on the membrane, with a rotational part
+    delta = 0.5 * np.sqrt((grad_phi**2).sum(axis=0))
+    force = np.stack([np.sin(y) * delta, np.cos(x) * z * delta, x * y * delta])
+    solver = StokesSolver(grid, ratio, 1.0, shear_rate=shear, planning="estimate", tolerance=1e-11)
+    solver.force[...] = force
+    return grid, phi, grad_phi, force, solver
+
+
+def test_relaxation_scheme_converges_to_the_direct_solution():
+    """Eq. C9 with a finite pseudo-step approaches the exact solution (λ = 1) geometrically."""
+    grid, phi, grad_phi, force, solver = _membrane_problem(1.0)
+    exact = solver.solve_uniform().copy()
+    errors = []
+    for iterations in (5, 20, 80):
+        solver.force[...] = force
+        relaxed = solver.relax(phi, grad_phi, pseudo_time_step=2.0, iterations=iterations)
+        errors.append(np.abs(relaxed - exact).max() / np.abs(exact).max())
+    assert errors[0] > errors[1] > errors[2]
+    assert errors[2] < 1e-6
+
+
+def test_gmres_and_relaxation_agree_with_viscosity_contrast():
+    grid, phi, grad_phi, force, solver = _membrane_problem(3.0)
+    gmres = solver.solve_contrast(phi, grad_phi).copy()
+    assert solver.last_iterations < 60
+    solver.force[...] = force
+    relaxed = solver.relax(phi, grad_phi, pseudo_time_step=5.0, iterations=400)
+    assert np.abs(relaxed - gmres).max() < 1e-6 * np.abs(gmres).max()
+    assert np.abs(_spectral_divergence(gmres, grid)).max() < 1e-11
+
+
+def _spectral_residual(u, phi, force, ratio, shear, grid):
+    """Transverse part of F + ∇·[η(φ)(∇v + ∇vᵀ)], with spectral derivatives in flux form."""
+    kz, ky, kx = grid.wavenumbers
+    k = [kx[None, None, :], ky[None, :, None], kz[:, None, None]]
+    eta = 0.5 * (1 + phi) + ratio * 0.5 * (1 - phi)
+    spec = [np.fft.rfftn(u[c]) for c in range(3)]
+    grad = [[np.fft.irfftn(1j * k[b] * spec[a], s=grid.shape, axes=(0, 1, 2)) for b in range(3)] for a in range(3)]
+    grad[0][1] = grad[0][1] + shear  # ∂_y v_x of the applied flow
+    stress = [[eta * (grad[a][b] + grad[b][a]) for b in range(3)] for a in range(3)]
+    total = []
+    for a in range(3):
+        div = sum(1j * k[b] * np.fft.rfftn(stress[a][b]) for b in range(3))
+        total.append(np.fft.rfftn(force[a]) + div)
+    k2 = k[0] ** 2 + k[1] ** 2 + k[2] ** 2
+    k2[0, 0, 0] = 1.0
+    kdot = (k[0] * total[0] + k[1] * total[1] + k[2] * total[2]) / k2
+    transverse = [np.fft.irfftn(total[a] - k[a] * kdot, s=grid.shape, axes=(0, 1, 2)) for a in range(3)]
+    return np.sqrt(sum(t**2 for t in transverse))
+
+
+@pytest.mark.parametrize("ratio", [0.3, 4.0])
+def test_contrast_solution_satisfies_an_independent_residual(ratio):
+    """The flux-form momentum balance, evaluated spectrally (not with the solver's stencils),
+    is small against the force and shrinks as the grid is refined."""
+    residuals = []
+    for n in (24, 48):
+        grid, phi, grad_phi, force, solver = _membrane_problem(ratio, n)
+        u = solver.solve_contrast(phi, grad_phi)
+        residual = _spectral_residual(u, phi, force, ratio, 1.0, grid)
+        residuals.append(np.sqrt(np.mean(residual**2)) / np.sqrt(np.mean(force**2)))
+    assert residuals[0] < 0.2
+    assert residuals[1] < 0.4 * residuals[0]  # second order: ≈ 1/4
