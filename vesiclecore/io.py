@@ -106,7 +106,10 @@ def write_run_file(
     coords = grid.coordinates
     data_vars = {}
     for name, (long_name, units) in SERIES_VARIABLES.items():
-        values = np.asarray(series.get(name, []), dtype=np.float64)
+        if name in series:
+            values = np.asarray(series[name], dtype=np.float64)
+        else:  # a quantity not measured in this run
+            values = np.full(len(times), np.nan)
         data_vars[name] = ("time", values, {"long_name": long_name, "units": units})
     data_vars["semi_axes"] = (
         ("time", "axis"),

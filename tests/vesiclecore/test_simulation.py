@@ -1,0 +1,143 @@
+"""Whole runs: rest state of a sphere, failure detection, checkpoint/restart, seeding."""
+
+import os
+import signal
+
+import numpy as np
+import pytest
+
+from vesiclecore.config import SimulationParameters
+from vesiclecore.io import open_run_file
+from vesiclecore.simulation import RunInterrupted, Simulation, checkpoint_path
+
+TINY = dict(interface_width=0.25, grid_points=24, width_to_spacing=1.0, fftw_planning="estimate",
+            output_interval=0.01, snapshot_interval=0.02)
+
+
+def _run(tmp_path, name="run.nc", **changes):
+    params = SimulationParameters(**{**TINY, **changes})
+    result = Simulation(params, tmp_path / name).run()
+    return result, open_run_file(tmp_path / name)
+
+
+def test_sphere_stays_at_rest(tmp_path):
+    result, ds = _run(tmp_path, reduced_volume=1.0, initial_shape="sphere", end_time=0.05,
+                      interface_width=0.2, grid_points=32, width_to_spacing=1.2)
+    assert result.status == "completed"
+    # on this coarse grid (ε/h = 1.2, h = R/6) the discretised sphere drives spurious currents
+    # of a few 1e-3 that decay as the tension settles; the slow test checks 1e-3 at h = R/12
+    assert ds["velocity_max"].max() < 5e-3
+    assert ds["velocity_max"][-1] < 0.6 * ds["velocity_max"][0]
+    for name in ("area", "volume"):
+        drift = np.abs(ds[name] / ds[name][0] - 1).max()
+        assert drift < 5e-3, (name, float(drift))
+    assert ds["bending_energy"][-1] / (8 * np.pi) == pytest.approx(1.0, rel=0.03)
+    assert ds.attrs["status"] == "completed" and ds.attrs["steps_taken"] == result.steps_taken
+    np.testing.assert_allclose(ds["time"], np.arange(6) * 0.01, atol=1e-12)
+    np.testing.assert_allclose(ds["snapshot_time"], [0.0, 0.02, 0.04, 0.05], atol=1e-12)
+
+
+@pytest.mark.slow
+def test_sphere_at_rest_for_half_a_bending_time(tmp_path):
+    result, ds = _run(tmp_path, reduced_volume=1.0, initial_shape="sphere", end_time=0.5,
+                      interface_width=0.1, grid_points=48, width_to_spacing=1.2,
+                      output_interval=0.05, snapshot_interval=0.5)
+    assert result.status == "completed"
+    assert ds["velocity_max"].max() < 1e-3
+    for name in ("area", "volume"):
+        assert np.abs(ds[name] / ds[name][0] - 1).max() < 5e-3
+
+
+def test_unstable_time_step_is_caught_and_reported(tmp_path):
+    result, ds = _run(tmp_path, reduced_volume=0.9, time_step=0.05, check_time_step=False,
+                      end_time=2.0, output_interval=0.05, snapshot_interval=0.5,
+                      max_area_drift=1.0, max_volume_drift=1.0)
+    assert result.status == "failed"
+    assert result.steps_taken < 20
+    reason = ds.attrs["failure_reason"]
+    assert "step" in reason and "t = " in reason
+    assert ds.attrs["status"] == "failed"
+    # the last good state is kept and is finite
+    assert np.isfinite(ds["phi_final"]).all() and np.isfinite(ds["sigma_final"]).all()
+    assert len(ds["time"]) >= 1
+
+
+def test_area_drift_beyond_tolerance_fails_the_run(tmp_path):
+    result, ds = _run(tmp_path, reduced_volume=0.9, capillary_number=5.0, tension_stiffness=20.0,
+                      end_time=0.3, max_area_drift=0.002)
+    assert result.status == "failed"
+    assert "area drift" in ds.attrs["failure_reason"]
+
+
+def _interrupt_after(simulation, steps):
+    original = simulation.stepper.step
+    count = {"n": 0}
+
+    def step(*args):
+        original(*args)
+        count["n"] += 1
+        if count["n"] == steps:
+            os.kill(os.getpid(), signal.SIGTERM)
+
+    simulation.stepper.step = step
+
+
+@pytest.mark.parametrize("stop_after", [7, 16])
+def test_sigterm_checkpoint_and_restart_equal_an_uninterrupted_run(tmp_path, stop_after):
+    """SIGTERM mid-run writes a checkpoint; rerunning resumes from it; the result is
+    bit-identical to the uninterrupted run (λ = 1: direct Stokes solve, same thread count)."""
+    changes = dict(reduced_volume=0.95, capillary_number=0.5, end_time=0.04)
+    _result, reference = _run(tmp_path, "reference.nc", **changes)
+    params = SimulationParameters(**{**TINY, **changes})
+    target = tmp_path / "interrupted.nc"
+    simulation = Simulation(params, target)
+    _interrupt_after(simulation, stop_after)
+    with pytest.raises(RunInterrupted):
+        simulation.run()
+    assert checkpoint_path(target).exists() and not target.exists()
+    assert open_run_file(checkpoint_path(target)).attrs["status"] == "running"
+    result = Simulation(params, target).run()
+    assert result.status == "completed"
+    assert not checkpoint_path(target).exists()
+    resumed = open_run_file(target)
+    np.testing.assert_array_equal(resumed["time"], reference["time"])
+    for name in ("phi_final", "sigma_final", "u_final", "bending_energy", "inclination_angle",
+                 "inclination_angle_unwrapped", "phi"):
+        np.testing.assert_array_equal(resumed[name].values, reference[name].values, err_msg=name)
+
+
+def test_checkpoint_with_other_parameters_is_not_resumed(tmp_path):
+    params = SimulationParameters(**{**TINY, "reduced_volume": 0.95, "end_time": 0.03})
+    target = tmp_path / "run.nc"
+    simulation = Simulation(params, target)
+    _interrupt_after(simulation, 5)
+    with pytest.raises(RunInterrupted):
+        simulation.run()
+    other = params.replace(reduced_volume=0.97)
+    fresh = Simulation(other, target)
+    result = fresh.run()
+    assert result.status == "completed"
+    assert result.steps_taken == fresh.total_steps
+    assert float(open_run_file(target)["reduced_volume"]) == 0.97
+
+
+def test_shear_run_seeded_from_an_equilibrium_run(tmp_path):
+    _r, equilibrium = _run(tmp_path, "eq.nc", reduced_volume=0.95, end_time=0.02)
+    params = SimulationParameters(**{**TINY, "reduced_volume": 0.95, "capillary_number": 0.5,
+                                     "end_time": 0.02, "seed_run": str(tmp_path / "eq.nc"),
+                                     "grid_points": None})
+    simulation = Simulation(params, tmp_path / "shear.nc")
+    np.testing.assert_array_equal(simulation.phi, equilibrium["phi_final"].values)
+    assert simulation.grid.points == equilibrium.attrs["grid_points"]
+    assert simulation.run().status == "completed"
+    shear = open_run_file(tmp_path / "shear.nc")
+    assert shear["bending_energy"][0] == pytest.approx(float(equilibrium["bending_energy"][-1]),
+                                                       rel=1e-6)
+
+
+def test_seed_with_another_interface_width_is_refused(tmp_path):
+    _run(tmp_path, "eq.nc", reduced_volume=0.95, end_time=0.01)
+    params = SimulationParameters(reduced_volume=0.95, interface_width=0.2,
+                                  seed_run=str(tmp_path / "eq.nc"))
+    with pytest.raises(ValueError, match=r"seed_run = .*eq\.nc.*interface_width = 0\.25 differs"):
+        Simulation(params)
