@@ -19,6 +19,7 @@ from analysis.variables import METADATA
 
 __all__ = [
     "new_figure",
+    "blank_figure",
     "save_figure",
     "axis_label",
     "symbol",
@@ -51,6 +52,13 @@ def new_figure(nrows: int = 1, ncols: int = 1, width_per_panel: float = 4.2,
     FigureCanvasAgg(fig)
     axes = fig.subplots(nrows, ncols, squeeze=False, subplot_kw=subplot_kw)
     return fig, list(np.asarray(axes).ravel())
+
+
+def blank_figure(width: float, height: float):
+    """Return an empty figure (inches) on an Agg canvas, for custom subplot layouts."""
+    fig = Figure(figsize=(width, height), layout="constrained")
+    FigureCanvasAgg(fig)
+    return fig
 
 
 def save_figure(fig, path_stem, dpi: int = 150) -> list:

@@ -232,6 +232,7 @@ def classify_series(
     fit = fit_oscillation(tw, uw)
     oscillating = (
         fit is not None
+        and fit.n_periods >= 1.0  # less than one cycle is a trend, not evidence of oscillation
         and fit.r_squared >= settings.min_r_squared
         and fit.amplitude > settings.amplitude_tolerance
     )
@@ -276,8 +277,10 @@ def classify_series(
                                  min_samples=settings.min_samples)
     if not window.settled:
         hint = ""
-        if np.isfinite(window.drift) and abs(window.drift) > math.pi / 4:
-            hint = " (a large monotonic drift: possibly the start of tumbling)"
+        change = float(uw[-1] - uw[0])
+        if change < -math.pi / 4:
+            hint = (f" (theta fell by {math.degrees(-change):.3g} deg over t >= {tw[0]:.4g} "
+                    "without a full half-turn: possibly tumbling)")
         return RegimeResult(
             "undetermined",
             f"theta has not settled: {window.reason}{hint}; run longer",

@@ -1,0 +1,318 @@
+"""Equilibrium-shape catalog from the runs without flow (``capillary_number`` = 0).
+
+For each such run (DATA_MODEL.md, "Equilibrium shape catalog"): the initial branch (the run's
+``initial_shape``), the shape class of the final state (analysis.shapes), E_b/(8πκ) (final
+``bending_energy`` over 8π), the semi-axes, asphericity, convexity, the measured reduced volume of
+the φ = 0 surface, the regime check (equilibrium = settled energy) and the reference energy of the
+same branch at the measured reduced volume (analysis.reference).
+
+Outputs in ``out_dir``: ``catalog.nc`` and ``catalog.csv`` (one row per run), ``shapes.png``/
+``.svg`` (φ = 0 isosurfaces in their principal frame, one column per reduced volume, one row per
+branch, as Figs 1–2 of Biben, Kassner & Misbah 2005; the surfaces are rasterised inside the SVG to
+keep it small) and ``energy_vs_reduced_volume.png``/``.svg`` (with the reference curves and, where
+a shape was computed at several ε, its ε → 0 extrapolation).
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import xarray as xr
+
+from analysis import io, plotting
+from analysis.extrapolation import fit_sharp_interface_limit
+from analysis.inclination import grid_spacing
+from analysis.reference import BRANCHES, equilibrium_reference, reference_reduced_energy
+from analysis.regimes import classify
+from analysis.runfile import RunFileError, open_run, run_parameter
+from analysis.shapes import describe_shape, principal_frame_mesh
+from analysis.variables import attributes
+
+__all__ = ["build_catalog", "catalog_row", "plot_shapes", "plot_energy"]
+
+log = logging.getLogger(__name__)
+
+_NO_FLOW = 1e-12
+_FLOAT_COLUMNS = (
+    "reduced_volume",
+    "interface_width",
+    "viscosity_ratio",
+    "final_reduced_volume",
+    "reduced_bending_energy",
+    "reference_reduced_bending_energy",
+    "semi_axis_1",
+    "semi_axis_2",
+    "semi_axis_3",
+    "asphericity",
+    "triaxiality",
+    "convexity",
+    "asymmetry",
+)
+_STRING_COLUMNS = ("run_id", "branch", "status", "regime", "regime_reason", "shape_class",
+                   "shape_variant", "source_file")
+
+
+def _empty_row(path: Path) -> dict:
+    row = {name: math.nan for name in _FLOAT_COLUMNS}
+    row.update({name: "" for name in _STRING_COLUMNS})
+    row["run_id"] = path.stem
+    row["source_file"] = str(path)
+    return row
+
+
+def catalog_row(path) -> tuple[dict | None, tuple | None]:
+    """Return (row, display mesh) of one run; (None, None) if the run has flow.
+
+    Unreadable files give a row with status ``failed`` and the reason, and no mesh.
+    """
+    path = Path(path)
+    row = _empty_row(path)
+    try:
+        ds = open_run(path)
+    except RunFileError as error:
+        log.warning("catalog: %s", error)
+        row.update(status="failed", regime="failed", regime_reason=str(error))
+        return row, None
+    with ds:
+        capillary = float(run_parameter(ds, "capillary_number"))
+        if capillary > _NO_FLOW:
+            return None, None
+        row.update(
+            run_id=str(ds.attrs.get("run_id", path.stem)),
+            branch=str(ds.attrs.get("initial_shape", "")),
+            status=str(ds.attrs["status"]),
+            reduced_volume=float(run_parameter(ds, "reduced_volume")),
+            interface_width=float(run_parameter(ds, "interface_width")),
+            viscosity_ratio=float(run_parameter(ds, "viscosity_ratio")),
+        )
+        result = classify(ds)
+        row.update(regime=result.regime, regime_reason=result.reason)
+        if row["status"] == "failed":
+            return row, None
+        energy = np.asarray(ds["bending_energy"].values, dtype=float)
+        energy = energy[np.isfinite(energy)]
+        if energy.size:
+            row["reduced_bending_energy"] = float(energy[-1] / (8.0 * math.pi))
+        phi = ds["phi_final"].values if "phi_final" in ds else (
+            ds["phi"].isel(snapshot=-1).values if "phi" in ds else None)
+        if phi is None:
+            row["regime_reason"] += "; no final phase field"
+            return row, None
+        h = grid_spacing(ds)
+        try:
+            shape = describe_shape(phi, h)
+            mesh = principal_frame_mesh(phi, h)
+        except ValueError as error:
+            row["regime_reason"] += f"; shape not measured: {error}"
+            return row, None
+        measured = np.asarray(ds["reduced_volume_measured"].values, dtype=float)
+        measured = measured[np.isfinite(measured)]
+        row.update(
+            final_reduced_volume=float(measured[-1]) if measured.size else shape.reduced_volume,
+            semi_axis_1=shape.semi_axes[0],
+            semi_axis_2=shape.semi_axes[1],
+            semi_axis_3=shape.semi_axes[2],
+            asphericity=shape.asphericity,
+            triaxiality=shape.triaxiality,
+            convexity=shape.convexity,
+            asymmetry=shape.asymmetry,
+            shape_class=shape.shape_class,
+            shape_variant=shape.variant,
+        )
+        if row["branch"] in BRANCHES:
+            row["reference_reduced_bending_energy"] = reference_reduced_energy(
+                row["final_reduced_volume"], row["branch"])
+        return row, mesh
+
+
+_DESCRIPTIONS = {
+    "reduced_volume": attributes("reduced_volume"),
+    "interface_width": attributes("interface_width"),
+    "viscosity_ratio": attributes("viscosity_ratio"),
+    "final_reduced_volume": attributes("final_reduced_volume"),
+    "reduced_bending_energy": attributes("reduced_bending_energy"),
+    "reference_reduced_bending_energy": {
+        "long_name": "reference E_b/(8 pi kappa) of the branch at the measured reduced volume "
+                     "(literature.md section 2)", "units": "1"},
+    "semi_axes": attributes("semi_axes"),
+    "asphericity": attributes("asphericity"),
+    "triaxiality": {"long_name": "triaxiality (a1^2 - a2^2)/(a1^2 - a3^2)", "units": "1"},
+    "convexity": attributes("convexity"),
+    "asymmetry": {"long_name": "largest |skewness| of the interior along a principal axis",
+                  "units": "1"},
+    "run_id": attributes("run_id"),
+    "branch": {"long_name": "initial shape (branch)"},
+    "status": attributes("status"),
+    "regime": {"long_name": "regime (equilibrium: energy settled)"},
+    "regime_reason": attributes("regime_reason"),
+    "shape_class": attributes("shape_class"),
+    "shape_variant": {"long_name": "shape variant (convex, discocyte, dumbbell, cup, triaxial)"},
+    "source_file": {"long_name": "run file"},
+}
+
+
+def _dataset(frame: pd.DataFrame) -> xr.Dataset:
+    n = len(frame)
+    data = {}
+    for name in _FLOAT_COLUMNS:
+        if name.startswith("semi_axis_"):
+            continue
+        data[name] = ("run", frame[name].to_numpy(dtype=float), _DESCRIPTIONS[name])
+    axes = frame[["semi_axis_1", "semi_axis_2", "semi_axis_3"]].to_numpy(dtype=float)
+    data["semi_axes"] = (("run", "axis"), axes.reshape(n, 3), _DESCRIPTIONS["semi_axes"])
+    for name in _STRING_COLUMNS:
+        data[name] = ("run", frame[name].astype(str).to_numpy(dtype=object), _DESCRIPTIONS[name])
+    ds = xr.Dataset(data, coords={"run": np.arange(n), "axis": np.arange(3)})
+    ds.attrs.update({
+        "Conventions": "CF-1.10",
+        "title": "vesicle-sweeps: equilibrium shape catalog (capillary_number = 0)",
+        "reference": "analysis/data/equilibrium_shapes_c0.csv (literature.md section 2)",
+    })
+    return ds
+
+
+def build_catalog(run_paths, out_dir) -> xr.Dataset:
+    """Build the equilibrium-shape catalog of the runs with ``capillary_number`` = 0.
+
+    Parameters
+    ----------
+    run_paths : run files; those with flow are ignored, unreadable ones are listed as failed.
+    out_dir : output directory (created).
+
+    Returns
+    -------
+    The catalog dataset (dim ``run``), also written to ``out_dir/catalog.nc`` with
+    ``catalog.csv``, ``shapes.png``/``.svg`` and ``energy_vs_reduced_volume.png``/``.svg``.
+    """
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    rows, meshes = [], []
+    for path in run_paths:
+        row, mesh = catalog_row(path)
+        if row is None:
+            log.debug("catalog: %s has flow, skipped", path)
+            continue
+        rows.append(row)
+        meshes.append(mesh)
+    frame = pd.DataFrame(rows, columns=[*_STRING_COLUMNS, *_FLOAT_COLUMNS])
+    order = frame.sort_values(["branch", "reduced_volume", "interface_width"],
+                              ascending=[True, False, True]).index
+    frame = frame.loc[order].reset_index(drop=True)
+    meshes = [meshes[i] for i in order]
+    log.info("catalog: %d runs without flow", len(frame))
+    ds = _dataset(frame)
+    encoding = {name: {"dtype": str} for name in _STRING_COLUMNS}
+    io.write_netcdf(ds, out / "catalog.nc", encoding=encoding)
+    io.write_csv(frame, out / "catalog.csv")
+    plot_shapes(frame, meshes, out / "shapes")
+    plot_energy(frame, out / "energy_vs_reduced_volume")
+    return ds
+
+
+# --------------------------------------------------------------------------- figures
+
+
+def _shade(vertices, faces, color=(0.55, 0.7, 0.9)):
+    normals = np.cross(vertices[faces[:, 1]] - vertices[faces[:, 0]],
+                       vertices[faces[:, 2]] - vertices[faces[:, 0]])
+    normals /= np.maximum(np.linalg.norm(normals, axis=1, keepdims=True), 1e-300)
+    light = np.array([-0.4, -0.5, 0.77])
+    light /= np.linalg.norm(light)
+    intensity = 0.35 + 0.65 * np.clip(normals @ light, 0.0, 1.0)
+    return np.clip(np.outer(intensity, color), 0.0, 1.0)
+
+
+def plot_shapes(frame: pd.DataFrame, meshes, path_stem) -> list:
+    """Draw the φ = 0 surfaces: columns by reduced volume (descending), rows by branch.
+
+    Where a (branch, reduced volume) was run at several ε, the finest ε is shown.
+    """
+    from mpl_toolkits.mplot3d.art3d import Poly3DCollection
+
+    have = [i for i, m in enumerate(meshes) if m is not None]
+    if not have:
+        fig, (ax,) = plotting.new_figure()
+        ax.text(0.5, 0.5, "no equilibrium shape to show", ha="center", va="center")
+        ax.set_axis_off()
+        return plotting.save_figure(fig, path_stem)
+    sub = frame.loc[have]
+    branches = sorted(sub["branch"].unique(),
+                      key=lambda b: (BRANCHES.index(b) if b in BRANCHES else len(BRANCHES), b))
+    volumes = sorted(sub["reduced_volume"].unique(), reverse=True)
+    extent = max(float(np.abs(meshes[i][0]).max()) for i in have)
+    fig = plotting.blank_figure(2.4 * len(volumes) + 0.6, 2.5 * len(branches) + 0.4)
+    for r, branch in enumerate(branches):
+        for c, volume in enumerate(volumes):
+            ax = fig.add_subplot(len(branches), len(volumes), r * len(volumes) + c + 1,
+                                 projection="3d")
+            ax.set_axis_off()
+            candidates = sub[(sub["branch"] == branch) & (sub["reduced_volume"] == volume)]
+            if candidates.empty:
+                continue
+            i = int(candidates.sort_values("interface_width").index[0])
+            vertices, faces = meshes[i]
+            poly = Poly3DCollection(vertices[faces], facecolors=_shade(vertices, faces),
+                                    edgecolors="none", rasterized=True)
+            ax.add_collection3d(poly)
+            for setter in (ax.set_xlim, ax.set_ylim, ax.set_zlim):
+                setter(-extent, extent)
+            ax.set_box_aspect((1, 1, 1), zoom=1.5)
+            ax.view_init(elev=20, azim=-65)
+            row = frame.loc[i]
+            ax.set_title(
+                f"{branch}, $\\tau$ = {volume:g} (meas. {row['final_reduced_volume']:.3f})\n"
+                f"{row['shape_class']} ({row['shape_variant']}), "
+                f"$E_b/8\\pi\\kappa$ = {row['reduced_bending_energy']:.3f}",
+                fontsize="x-small",
+            )
+    fig.suptitle("Equilibrium shapes ($C_\\kappa$ = 0), $\\phi$ = 0 isosurfaces", fontsize="small")
+    return plotting.save_figure(fig, path_stem)
+
+
+def plot_energy(frame: pd.DataFrame, path_stem) -> list:
+    """Plot E_b/(8πκ) against the measured reduced volume with the reference branches."""
+    fig, (ax,) = plotting.new_figure(width_per_panel=5.6, height_per_panel=4.2)
+    table = equilibrium_reference()
+    styles = {"prolate": ("#1f77b4", "o"), "oblate": ("#d62728", "s")}
+    v_fine = np.linspace(table["reduced_volume"].min(), 1.0, 200)
+    for branch in BRANCHES:
+        color, marker = styles[branch]
+        ax.plot(v_fine, reference_reduced_energy(v_fine, branch), "-", color=color, lw=1,
+                alpha=0.6)
+        ax.plot(table["reduced_volume"], table[f"{branch}_reduced_energy"], marker, color=color,
+                ms=3, alpha=0.6, label=f"{branch}, reference (literature.md §2)")
+    ok = frame[np.isfinite(frame["reduced_bending_energy"].to_numpy(dtype=float))]
+    for branch, group in ok.groupby("branch"):
+        color, marker = styles.get(branch, ("#2ca02c", "^"))
+        eps_values = sorted(group["interface_width"].unique())
+        for k, eps in enumerate(eps_values):
+            points = group[group["interface_width"] == eps]
+            ax.plot(points["final_reduced_volume"], points["reduced_bending_energy"], marker,
+                    color=color, alpha=1.0 - 0.5 * k / max(1, len(eps_values) - 1) ** 1,
+                    mfc=color if k == 0 else "none",
+                    label=f"{branch}, $\\epsilon$ = {eps:g}")
+        for volume, same in group.groupby("reduced_volume"):
+            if same["interface_width"].nunique() < 2:
+                continue
+            e_fit = fit_sharp_interface_limit(same["interface_width"],
+                                              same["reduced_bending_energy"])
+            v_fit = fit_sharp_interface_limit(same["interface_width"],
+                                              same["final_reduced_volume"])
+            if np.isfinite(e_fit.value) and np.isfinite(v_fit.value):
+                ax.errorbar([v_fit.value], [e_fit.value],
+                            yerr=[e_fit.error if np.isfinite(e_fit.error) else 0.0],
+                            fmt="*", ms=10, color=color, capsize=3,
+                            label=f"{branch}, $\\epsilon\\to 0$" if volume == group[
+                                "reduced_volume"].max() else None)
+    if ok.empty:
+        ax.text(0.5, 0.5, "no equilibrium run with an energy", ha="center", va="center",
+                transform=ax.transAxes)
+    ax.set_xlabel("reduced volume of the $\\phi$ = 0 surface, $\\tau$")
+    ax.set_ylabel("bending energy, $E_b/8\\pi\\kappa$")
+    ax.set_title("Equilibrium bending energy ($c_0$ = 0)", fontsize="medium")
+    ax.legend(fontsize="x-small")
+    return plotting.save_figure(fig, path_stem)

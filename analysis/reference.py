@@ -1,0 +1,49 @@
+"""Reference equilibrium shapes (c0 = 0) shipped with the package, for the catalog figures.
+
+The table ``analysis/data/equilibrium_shapes_c0.csv`` holds the reduced bending energy
+E/(8πκ) and aspect ratios of the prolate and oblate branches of the spontaneous-curvature model at
+c0 = 0, from ``shared/reference/literature.md`` section 2 (axisymmetric Helfrich minimisation,
+consistent with Seifert, Berndl & Lipowsky, PRA 44, 1182 (1991)); the file header gives the source.
+"""
+
+from __future__ import annotations
+
+import math
+from functools import lru_cache
+from importlib import resources
+
+import numpy as np
+import pandas as pd
+from scipy.interpolate import PchipInterpolator
+
+__all__ = ["equilibrium_reference", "reference_reduced_energy", "REFERENCE_FILE", "BRANCHES"]
+
+REFERENCE_FILE = "equilibrium_shapes_c0.csv"
+
+#: Branches with a reference curve.
+BRANCHES = ("prolate", "oblate")
+
+
+@lru_cache(maxsize=1)
+def equilibrium_reference() -> pd.DataFrame:
+    """Return the reference table (one row per reduced volume, ascending)."""
+    with resources.files("analysis").joinpath("data", REFERENCE_FILE).open("r") as handle:
+        frame = pd.read_csv(handle, comment="#")
+    return frame.sort_values("reduced_volume").reset_index(drop=True)
+
+
+def reference_reduced_energy(reduced_volume, branch: str) -> np.ndarray | float:
+    """Return E/(8πκ) of the reference branch at reduced volume v (monotone cubic interpolation).
+
+    NaN outside the tabulated range [0.6, 1] or for a branch without a reference curve.
+    """
+    v = np.asarray(reduced_volume, dtype=float)
+    if branch not in BRANCHES:
+        out = np.full(v.shape, math.nan)
+    else:
+        table = equilibrium_reference()
+        x = table["reduced_volume"].to_numpy()
+        interpolate = PchipInterpolator(x, table[f"{branch}_reduced_energy"].to_numpy(),
+                                        extrapolate=False)
+        out = interpolate(v)
+    return out if out.ndim else float(out)

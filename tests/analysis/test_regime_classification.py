@@ -1,0 +1,172 @@
+"""Regime classification of synthetic θ(t) series: robust to noise and transients, honest when short."""
+
+import math
+
+import numpy as np
+import pytest
+from synthetic_runs import keller_skalak_tumbling, make_run_dataset, tank_treading_series
+
+from analysis.inclination import wrap_angle
+from analysis.regimes import ClassifierSettings, classify, classify_series
+from analysis.timeseries import find_settled_window, fit_oscillation, half_turn_period
+
+T = np.arange(0.0, 30.0, 0.01)
+DEG = math.pi / 180
+
+
+def test_constant_with_transient_and_noise_is_tank_treading():
+    theta = tank_treading_series(T, theta_inf=25 * DEG, theta0=-10 * DEG, relax=2.0,
+                                 noise=0.5 * DEG, seed=1)
+    result = classify_series(T, wrap_angle(theta), capillary_number=1.0)
+    assert result.regime == "tank_treading", result.reason
+    assert math.degrees(result.inclination_angle) == pytest.approx(25.0, abs=0.1)
+    assert math.degrees(result.inclination_angle_std) == pytest.approx(0.5, rel=0.15)
+    assert result.settled_start_time >= 15.0  # never on the transient
+    assert math.isnan(result.tumbling_period) and math.isnan(result.oscillation_amplitude)
+
+
+def test_noise_alone_is_not_mistaken_for_swinging():
+    for seed in range(5):
+        theta = tank_treading_series(T, theta_inf=10 * DEG, theta0=10 * DEG, noise=1.5 * DEG,
+                                     seed=seed)
+        result = classify_series(T, theta, capillary_number=2.0)
+        assert result.regime == "tank_treading", result.reason
+
+
+def test_tank_treading_near_plus_half_pi_does_not_jump_branches():
+    rng = np.random.default_rng(0)
+    theta = wrap_angle(89.7 * DEG + rng.normal(0, 0.4 * DEG, T.size))  # wraps to ≈ −90°
+    result = classify_series(T, theta, capillary_number=1.0)
+    assert result.regime == "tank_treading", result.reason
+    assert abs(math.degrees(wrap_angle(result.inclination_angle - 89.7 * DEG))) < 0.1
+
+
+@pytest.mark.parametrize("b", [0.3, 0.8])
+def test_keller_skalak_tumbling_and_its_period(b):
+    gamma = 1.5
+    theta = keller_skalak_tumbling(T, b=b, gamma=gamma)
+    expected = 2 * math.pi / (gamma * math.sqrt(1 - b * b))
+    rng = np.random.default_rng(2)
+    noisy = wrap_angle(theta + rng.normal(0, 0.3 * DEG, T.size))
+    result = classify_series(T, noisy, capillary_number=gamma)
+    assert result.regime == "tumbling", result.reason
+    assert result.tumbling_period == pytest.approx(expected, rel=0.02)
+    assert math.isnan(result.inclination_angle)
+
+
+def test_half_turn_period_is_exact_for_nonuniform_rotation():
+    t = np.linspace(0, 40, 8001)
+    theta = keller_skalak_tumbling(t, b=0.9, gamma=1.0)
+    period, turns = half_turn_period(t, theta)
+    assert turns >= 2
+    assert period == pytest.approx(2 * math.pi / math.sqrt(1 - 0.81), rel=1e-3)
+
+
+def test_swinging_amplitude_and_period():
+    rng = np.random.default_rng(5)
+    period, amplitude, mean = 3.7, 7.0 * DEG, 4.0 * DEG
+    envelope = 1 - np.exp(-T / 2.0)  # grows from a start at θ = mean
+    theta = mean + amplitude * envelope * np.sin(2 * np.pi * T / period + 0.4)
+    theta += rng.normal(0, 0.5 * DEG, T.size)
+    a1 = 1.5 + 0.05 * envelope * np.sin(2 * np.pi * T / period)
+    axes = np.column_stack([a1, 0.9 - 0.02 * np.sin(2 * np.pi * T / period),
+                            np.full(T.size, 0.8)])
+    result = classify_series(T, theta, capillary_number=3.0, semi_axes=axes)
+    assert result.regime == "vacillating_breathing", result.reason
+    assert result.oscillation_amplitude == pytest.approx(amplitude, rel=0.02)
+    assert result.oscillation_period == pytest.approx(period, rel=0.02)
+    assert result.shape_oscillation_amplitude == pytest.approx(0.05, rel=0.05)
+    assert result.shape_oscillation_period == pytest.approx(period, rel=0.02)
+    assert math.degrees(result.mean_angle) == pytest.approx(4.0, abs=0.3)
+    assert math.isnan(result.inclination_angle)  # not tank-treading
+
+
+def test_large_swinging_about_zero_is_not_tumbling():
+    # vacillating-breathing: θ oscillates about 0 with a large amplitude but never turns over
+    theta = 60 * DEG * np.sin(2 * np.pi * T / 5.0)
+    result = classify_series(T, wrap_angle(theta), capillary_number=1.0)
+    assert result.regime == "vacillating_breathing", result.reason
+    assert result.oscillation_amplitude == pytest.approx(60 * DEG, rel=0.02)
+
+
+def test_too_few_samples_is_undetermined_with_reason():
+    result = classify_series(T[:12], np.zeros(12), capillary_number=1.0)
+    assert result.regime == "undetermined"
+    assert "12 time samples" in result.reason
+
+
+def test_still_relaxing_is_undetermined():
+    t = T[T < 4.0]
+    theta = tank_treading_series(t, theta_inf=25 * DEG, theta0=0.0, relax=3.0)
+    result = classify_series(t, theta, capillary_number=1.0)
+    assert result.regime == "undetermined"
+    assert "not settled" in result.reason
+
+
+def test_fewer_than_two_periods_is_undetermined():
+    t = np.arange(0.0, 6.0, 0.01)
+    theta = 10 * DEG * np.sin(2 * np.pi * t / 2.5)  # window t >= 3 holds 1.2 periods
+    result = classify_series(t, theta, capillary_number=1.0)
+    assert result.regime == "undetermined"
+    assert "periods" in result.reason and "run longer" in result.reason
+
+
+def test_decaying_oscillation_is_undetermined():
+    theta = 20 * DEG + 10 * DEG * np.exp(-T / 8.0) * np.sin(2 * np.pi * T / 2.0)
+    result = classify_series(T, theta, capillary_number=1.0)
+    assert result.regime == "undetermined"
+    assert "amplitude changes" in result.reason
+
+
+def test_less_than_a_half_turn_is_not_called_tumbling():
+    t = np.arange(0.0, 10.0, 0.01)
+    theta = -0.25 * t  # only 1.25 rad in the last half
+    result = classify_series(t, theta, capillary_number=1.0)
+    assert result.regime == "undetermined"
+    assert "tumbling" in result.reason
+
+
+def test_equilibrium_needs_a_settled_energy():
+    t = np.arange(0.0, 10.0, 0.01)
+    settled = 8 * np.pi * (1.19 + 0.2 * np.exp(-t / 0.5))
+    result = classify_series(t, np.full(t.size, np.nan), 0.0, bending_energy=settled)
+    assert result.regime == "equilibrium", result.reason
+    relaxing = 8 * np.pi * (1.19 + 0.2 * np.exp(-t / 5.0))
+    result = classify_series(t, np.full(t.size, np.nan), 0.0, bending_energy=relaxing)
+    assert result.regime == "undetermined"
+    assert "still relaxing" in result.reason
+
+
+def test_failed_and_running_status():
+    result = classify_series(T, np.zeros(T.size), 1.0, status="failed",
+                             failure_reason="blow-up at t = 3.2")
+    assert result.regime == "failed" and "blow-up" in result.reason
+    result = classify_series(T, np.zeros(T.size), 1.0, status="running")
+    assert result.regime == "undetermined" and "running" in result.reason
+
+
+def test_classify_reads_a_run_dataset():
+    t = np.arange(0.0, 20.0, 0.02)
+    ds = make_run_dataset(time=t, theta=keller_skalak_tumbling(t, b=0.5, gamma=2.0),
+                          capillary_number=2.0, viscosity_ratio=10.0)
+    result = classify(ds)
+    assert result.regime == "tumbling"
+    assert result.code == 3
+    assert result.tumbling_period == pytest.approx(2 * math.pi / (2.0 * math.sqrt(0.75)),
+                                                   rel=0.02)
+
+
+def test_settings_are_honoured():
+    theta = 20 * DEG + 0.8 * DEG * np.sin(2 * np.pi * T / 2.0)
+    assert classify_series(T, theta, 1.0).regime == "vacillating_breathing"
+    lenient = ClassifierSettings(amplitude_tolerance=1.0 * DEG)
+    assert classify_series(T, theta, 1.0, settings=lenient).regime == "tank_treading"
+
+
+def test_settled_window_and_oscillation_fit_primitives():
+    window = find_settled_window(T, tank_treading_series(T, relax=1.0), drift_tolerance=1e-3)
+    assert window.settled and window.start_time >= 15.0
+    fit = fit_oscillation(T, 0.3 * np.cos(2 * np.pi * T / 1.3) + 0.01 * T)
+    assert fit.period == pytest.approx(1.3, rel=1e-4)
+    assert fit.amplitude == pytest.approx(0.3, rel=1e-3)
+    assert fit.slope == pytest.approx(0.01, rel=1e-2)

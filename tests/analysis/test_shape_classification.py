@@ -1,0 +1,74 @@
+"""Shape classes of synthetic phase fields: spheroids, triaxial ellipsoids, a cup, a discocyte."""
+
+import math
+
+import numpy as np
+import pytest
+from synthetic_runs import cup_phi, discocyte_phi, ellipsoid_phi, oblate_axes, prolate_axes
+
+from analysis.shapes import asphericity, classify_shape, describe_shape, triaxiality
+
+N, L, EPS = 32, 4.0, 0.15
+H = L / N
+
+
+@pytest.mark.parametrize(
+    "axes, inclination, expected",
+    [
+        ((1.0, 1.0, 1.0), 0.0, "sphere"),
+        (prolate_axes(0.9), 0.6, "prolate"),
+        (prolate_axes(0.8), -1.2, "prolate"),
+        (oblate_axes(0.9), 0.3, "oblate"),
+        (oblate_axes(0.8), 0.0, "oblate"),
+        ((1.6, 1.1, 0.6), 0.5, "other"),
+        ((1.6, 1.2, 0.6), -0.4, "other"),
+    ],
+)
+def test_ellipsoids(axes, inclination, expected):
+    box = 5.0  # room for the long prolate axis
+    phi = ellipsoid_phi(N, box, axes, EPS, inclination=inclination, tilt=0.2)
+    shape = describe_shape(phi, box / N)
+    assert shape.shape_class == expected, shape
+    assert shape.convexity > 0.98
+    assert shape.asymmetry < 0.05
+    if expected == "other":
+        assert shape.variant == "triaxial"
+
+
+def test_mesh_reduced_volume_of_a_spheroid():
+    phi = ellipsoid_phi(N, L, prolate_axes(0.9), EPS)
+    shape = describe_shape(phi, H)
+    assert shape.reduced_volume == pytest.approx(0.9, abs=0.005)
+    assert shape.volume == pytest.approx(4 * math.pi / 3, rel=0.015)
+
+
+def test_cup_is_a_stomatocyte():
+    shape = describe_shape(cup_phi(N, L, 0.12), H)
+    assert shape.shape_class == "stomatocyte", shape
+    assert shape.variant == "cup"
+    assert shape.convexity < 0.85
+
+
+def test_biconcave_disc_is_an_oblate_discocyte():
+    shape = describe_shape(discocyte_phi(N, L, 0.12), H)
+    assert (shape.shape_class, shape.variant) == ("oblate", "discocyte"), shape
+    assert shape.convexity < 0.98
+    assert shape.asymmetry < 0.1
+
+
+def test_classify_from_semi_axes_alone():
+    assert classify_shape((1.5, 0.8, 0.8)) == ("prolate", "unknown convexity")
+    assert classify_shape((1.2, 1.2, 0.7), convexity=0.9, asymmetry=0.0) == ("oblate",
+                                                                            "discocyte")
+    assert classify_shape((1.0, 1.0, 0.98), convexity=0.7, asymmetry=0.4) == ("stomatocyte",
+                                                                             "cup")
+    assert classify_shape((1.0, 1.0, 0.99), convexity=0.999) == ("sphere", "convex")
+
+
+def test_asphericity_and_triaxiality_limits():
+    assert asphericity((1, 1, 1)) == pytest.approx(0.0)
+    assert asphericity((1, 1e-6, 1e-6)) == pytest.approx(1.0, abs=1e-9)
+    assert asphericity((1, 1, 1e-6)) == pytest.approx(0.25, abs=1e-9)
+    assert triaxiality((2, 1, 1)) == pytest.approx(1.0)
+    assert triaxiality((2, 2, 1)) == pytest.approx(0.0)
+    assert np.isnan(triaxiality((1, 1, 1)))
