@@ -16,13 +16,19 @@ SNAKEMAKE = Path(sys.executable).with_name("snakemake")
 sys.path.insert(0, str(REPO / "workflow" / "scripts"))
 
 
-def snakemake(workdir: Path, *args: str, configfile: Path | None = None, timeout: float = 300):
+def snakemake(
+    workdir: Path,
+    *args: str,
+    configfile: Path | None = None,
+    timeout: float = 300,
+    env: dict | None = None,
+):
     """Run Snakemake on the project's Snakefile with ``workdir`` as working directory."""
     command = [str(SNAKEMAKE), "--snakefile", str(REPO / "Snakefile"), "--directory", str(workdir)]
     if configfile is not None:
         command += ["--configfile", str(configfile)]
     command += list(args)
-    return subprocess.run(command, capture_output=True, text=True, timeout=timeout, check=False)
+    return subprocess.run(command, capture_output=True, text=True, timeout=timeout, check=False, env=env)
 
 
 def planned_jobs(output: str) -> dict[str, int]:

@@ -20,6 +20,8 @@ rule summarize:
         runtime=10,
     log:
         "logs/summarize/{run_id}.log",
+    benchmark:
+        "benchmarks/summarize/{run_id}.tsv"
     conda:
         "../envs/vesicle.yaml"
     script:

@@ -1,0 +1,152 @@
+"""A tiny real sweep, end to end, every job an independent batch submission.
+
+The workflow runs through snakemake-executor-plugin-cluster-generic with ``local_submit.sh`` as
+the submit command: each job is started as its own background process that re-reads the
+Snakefile and config, exactly as a job submitted with sbatch would on a cluster. The sweep has
+six simulations on a 20³ grid (tests/workflow/config_tiny.yaml), two of them failing on purpose.
+"""
+
+from __future__ import annotations
+
+import os
+import re
+import time
+from pathlib import Path
+from types import SimpleNamespace
+
+import pytest
+import runtable
+from conftest import HERE, REPO, load_config, planned_jobs, planned_run_ids, snakemake, write_config
+
+xr = pytest.importorskip("xarray")
+for _module in ("analysis.summary", "analysis.sweep", "analysis.catalog", "analysis.phase_diagram"):
+    pytest.importorskip(_module)
+
+TINY = HERE / "config_tiny.yaml"
+SWEEP_AXES = ("reduced_volume", "capillary_number", "viscosity_ratio", "interface_width")
+#: Variables of results/sweep.nc documented in DATA_MODEL.md.
+SWEEP_VARIABLES = (
+    "regime",
+    "inclination_angle",
+    "inclination_angle_std",
+    "tumbling_period",
+    "oscillation_amplitude",
+    "final_bending_energy",
+    "final_reduced_volume",
+    "shape_class",
+    "status",
+)
+
+
+def cluster_args(workdir: Path) -> list[str]:
+    return [
+        "--workflow-profile",
+        str(REPO / "workflow" / "profiles" / "default"),
+        "--executor",
+        "cluster-generic",
+        "--cluster-generic-submit-cmd",
+        str(HERE / "local_submit.sh"),
+        "--jobs",
+        "2",
+        # the default of 10 s between checks would dominate a sweep of 2-second jobs
+        "--seconds-between-status-checks",
+        "1",
+    ]
+
+
+@pytest.fixture(scope="module")
+def tiny_sweep(tmp_path_factory):
+    workdir = tmp_path_factory.mktemp("tiny_sweep")
+    env = {**os.environ, "SUBMIT_LOG_DIR": str(workdir / "submissions")}
+    start = time.monotonic()
+    done = snakemake(workdir, *cluster_args(workdir), configfile=TINY, env=env, timeout=900)
+    seconds = time.monotonic() - start
+    assert done.returncode == 0, done.stdout[-5000:] + done.stderr[-5000:]
+    table = runtable.build_run_table(_validated(load_config("config_tiny.yaml")))
+    return SimpleNamespace(workdir=workdir, done=done, seconds=seconds, table=table, env=env)
+
+
+def _validated(config):
+    from snakemake.utils import validate
+
+    validate(config, str(REPO / "workflow" / "schemas" / "config.schema.yaml"))
+    return config
+
+
+def test_every_job_is_an_independent_batch_submission(tiny_sweep):
+    submitted = (tiny_sweep.workdir / "submissions" / "submissions.txt").read_text().splitlines()
+    outputs = sorted((tiny_sweep.workdir / "submissions").glob("*.out"))
+    rules = []
+    for out in outputs:
+        match = re.search(r"--target-jobs (\w+):", out.read_text())
+        assert match, out.read_text()[-2000:]
+        rules.append(match.group(1))
+    runs = len(tiny_sweep.table)
+    assert len(submitted) == len(outputs) == 2 * runs + 4
+    assert sorted(rules) == sorted(
+        ["warm_cache", "aggregate", "catalog", "figures"] + ["simulate", "summarize"] * runs
+    )
+
+
+def test_sweep_dataset_has_the_four_axes_and_the_documented_variables(tiny_sweep):
+    with xr.open_dataset(tiny_sweep.workdir / "results" / "sweep.nc") as sweep:
+        assert tuple(sweep["regime"].dims) == SWEEP_AXES
+        assert set(SWEEP_VARIABLES) <= set(sweep.data_vars)
+        meanings = sweep["regime"].attrs["flag_meanings"].split()
+        assert meanings[:2] == ["failed", "equilibrium"]
+        for run_id, row in tiny_sweep.table.iterrows():
+            point = sweep.sel({a: row[a] for a in SWEEP_AXES})
+            assert str(point["run_id"].item()) == run_id
+            assert str(point["status"].item()) in ("completed", "failed")
+
+
+def test_failed_runs_stay_in_the_sweep_with_their_reason(tiny_sweep):
+    workdir, table = tiny_sweep.workdir, tiny_sweep.table
+    fragile, after = (
+        table.index[table["sweeps"].map(lambda names, n=name: names == (n,))][0]
+        for name in ("fragile", "after_fragile")
+    )
+    # The solver failed and wrote its run file: kept. The seeded run could not start: no file.
+    assert (workdir / "results" / "runs" / f"{fragile}.nc").exists()
+    assert not (workdir / "results" / "runs" / f"{after}.nc").exists()
+    with xr.open_dataset(workdir / "results" / "sweep.nc") as sweep:
+        for run_id, reason in ((fragile, "max_area_drift"), (after, "a seed must be a completed")):
+            point = sweep.sel({a: table.loc[run_id, a] for a in SWEEP_AXES})
+            assert str(point["status"].item()) == "failed"
+            assert meanings_of(sweep)[int(point["regime"].item())] == "failed"
+            assert reason in str(point["regime_reason"].item())
+        completed = [i for i in table.index if i not in (fragile, after)]
+        for run_id in completed:
+            point = sweep.sel({a: table.loc[run_id, a] for a in SWEEP_AXES})
+            assert str(point["status"].item()) == "completed"
+
+
+def meanings_of(sweep):
+    return sweep["regime"].attrs["flag_meanings"].split()
+
+
+def test_catalog_figures_and_report(tiny_sweep):
+    workdir = tiny_sweep.workdir
+    assert list((workdir / "results" / "catalog").glob("*.png"))
+    assert list((workdir / "results" / "figures").glob("*.png"))
+    done = snakemake(workdir, "--report", "report.html", configfile=TINY)
+    assert done.returncode == 0, done.stderr[-3000:]
+    assert (workdir / "report.html").stat().st_size > 10_000
+
+
+def test_a_finished_sweep_replans_nothing_and_an_edit_only_its_runs(tiny_sweep):
+    workdir = tiny_sweep.workdir
+    done = snakemake(workdir, "-n", configfile=TINY)
+    assert planned_jobs(done.stdout) == {}, done.stdout
+    config = load_config("config_tiny.yaml")
+    config["sweeps"]["shear"]["grid"]["viscosity_ratio"] = [1.0, 4.0, 8.0]
+    done = snakemake(workdir, "-n", configfile=write_config(workdir / "edited.yaml", config))
+    assert planned_jobs(done.stdout) == {
+        "simulate": 1,
+        "summarize": 1,
+        "aggregate": 1,
+        "figures": 1,
+        "all": 1,
+    }
+    (new,) = planned_run_ids(done.stdout)
+    assert new.startswith("shear-tau0.9-Ck0.5-lam8-")
