@@ -1,7 +1,7 @@
 """Process-wide runtime policy: threading layer, OpenMP wait policy, the Numba compile wrapper.
 
-Imported first by the package so that the environment is set before Numba or pyFFTW load an OpenMP
-runtime. Two OpenMP runtimes can share the process (pyFFTW's wheel ships its own libgomp); with the
+Imported first by the package so that the environment is set before Numba, NumPy's BLAS or pyFFTW
+load their thread pools. Two OpenMP runtimes can share the process (pyFFTW's wheel ships its own libgomp); with the
 default active wait policy their spinning threads fight for the cores, so the passive policy is the
 default here (PERFORMANCE_NOTES.md). Users may override any of these variables in the environment.
 """
@@ -12,6 +12,10 @@ import os
 
 os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
 os.environ.setdefault("NUMBA_THREADING_LAYER", "omp")
+# BLAS is only used for the small dot products of GMRES: its own thread pool would spin against
+# the kernels' threads (a 10⁵-element dot product took 10 ms instead of 20 µs with it).
+for _variable in ("OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_variable, "1")
 
 import numba  # noqa: E402
 

@@ -117,8 +117,8 @@ def _warmup() -> int:
     start = time.perf_counter()
     for ratio, bending in ((1.0, "helfrich"), (2.0, "variational")):
         parameters = SimulationParameters(
-            reduced_volume=0.95, capillary_number=0.5, viscosity_ratio=ratio, interface_width=0.3,
-            grid_points=16, box_length=4.0, end_time=0.002, output_interval=0.001,
+            reduced_volume=0.95, capillary_number=0.5, viscosity_ratio=ratio, interface_width=0.25,
+            grid_points=24, width_to_spacing=1.0, end_time=0.002, output_interval=0.001,
             bending_force=bending, fftw_planning="estimate",
         )
         Simulation(parameters).run()
