@@ -16,9 +16,9 @@ import math
 
 import numpy as np
 import xarray as xr
-from vesiclecore import shape_measures
 
 from analysis.timeseries import find_settled_window, unwrap_angle
+from vesiclecore import shape_measures
 
 __all__ = [
     "DEFAULT_DRIFT_TOLERANCE",

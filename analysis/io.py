@@ -11,7 +11,10 @@ import os
 import uuid
 from pathlib import Path
 
-__all__ = ["atomic_path", "write_netcdf", "write_csv", "save_figure"]
+import numpy as np
+
+__all__ = ["atomic_path", "write_netcdf", "write_csv", "save_figure", "netcdf_encoding"]
+
 
 
 @contextlib.contextmanager
@@ -58,3 +61,20 @@ def save_figure(fig, path_stem, formats=("png", "svg"), dpi: int = 150) -> list:
             fig.savefig(tmp, format=fmt, dpi=dpi)
         paths.append(path)
     return paths
+
+
+def netcdf_encoding(ds) -> dict:
+    """Return the netCDF encoding of a summary or sweep dataset (one place for all of it).
+
+    ``regime`` is stored as int8 with _FillValue −1 (grid points never run read back as NaN);
+    floats as float64 with NaN fill; strings as variable-length strings.
+    """
+    encoding = {}
+    for name, var in ds.data_vars.items():
+        if name == "regime":
+            encoding[name] = {"dtype": "int8", "_FillValue": np.int8(-1)}
+        elif var.dtype.kind == "f":
+            encoding[name] = {"dtype": "float64", "_FillValue": np.nan}
+        elif var.dtype.kind in "OUS":
+            encoding[name] = {"dtype": str}
+    return encoding

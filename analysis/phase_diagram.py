@@ -142,7 +142,7 @@ def plot_regime_map(sweep_ds: xr.Dataset, x: str, y: str, path_stem, **fixed) ->
     xv = np.asarray(sub[x].values, dtype=float)
     yv = np.asarray(sub[y].values, dtype=float)
     xx, yy = np.meshgrid(xv, yv)
-    fig, (ax,) = plotting.new_figure(width_per_panel=5.4, height_per_panel=4.2)
+    fig, (ax,) = plotting.new_figure(width_per_panel=6.6, height_per_panel=4.2)
     for regime in REGIMES:
         mask = names == regime
         if mask.any():
@@ -174,7 +174,7 @@ def plot_regime_map(sweep_ds: xr.Dataset, x: str, y: str, path_stem, **fixed) ->
     ax.set_ylabel(plotting.axis_label(sweep_ds[y]))
     title = _title(chosen, sweep_ds)
     ax.set_title(f"Regimes{': ' + title if title else ''}", fontsize="medium")
-    ax.legend(fontsize="x-small", loc="best")
+    ax.legend(fontsize="x-small", loc="upper left", bbox_to_anchor=(1.02, 1.0))
     return plotting.save_figure(fig, path_stem)
 
 

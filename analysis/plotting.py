@@ -62,7 +62,14 @@ def blank_figure(width: float, height: float):
 
 
 def save_figure(fig, path_stem, dpi: int = 150) -> list:
-    """Write ``path_stem.png`` and ``path_stem.svg`` atomically; return the two paths."""
+    """Write ``path_stem.png`` and ``path_stem.svg`` atomically; return the two paths.
+
+    The constrained layout is computed once and then frozen, so that the two formats share it
+    (and the layout is not solved twice).
+    """
+    if fig.get_layout_engine() is not None:
+        fig.draw_without_rendering()
+        fig.set_layout_engine("none")
     return io.save_figure(fig, path_stem, formats=("png", VECTOR_FORMAT), dpi=dpi)
 
 

@@ -20,7 +20,9 @@ Regimes and how each is decided (PHYSICS.md, "Inclination angle and regimes"), i
     θ stays bounded and oscillates coherently in the candidate window: a fitted sinusoid explains
     at least ``min_r_squared`` of the variance, its amplitude exceeds ``amplitude_tolerance``, the
     window holds at least ``min_periods`` periods, and the amplitude is stationary (first and second
-    halves of the window within ``amplitude_stationarity``). The amplitude is that of the
+    halves of the window within ``amplitude_stationarity``). A fit with less than one cycle in the
+    window is a trend, not an oscillation; one with 1 to ``min_periods`` cycles, or a changing
+    amplitude, makes the run ``undetermined`` ("run longer"). The amplitude is that of the
     fundamental harmonic; the shape oscillation is fitted the same way on the longest semi-axis.
 ``tank_treading``
     θ stays bounded, shows no coherent oscillation and has a settled window

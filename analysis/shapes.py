@@ -31,6 +31,7 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 from scipy.spatial import ConvexHull, QhullError
+
 from vesiclecore import shape_measures
 
 __all__ = [

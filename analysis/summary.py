@@ -20,41 +20,20 @@ from analysis import io
 from analysis.regimes import ClassifierSettings, RegimeResult, classify
 from analysis.runfile import RunFileError, open_run, run_parameter
 from analysis.shapes import describe_shape
-from analysis.variables import REGIMES, SWEEP_AXES, attributes
+from analysis.variables import (
+    REGIMES,
+    STRING_VARIABLES,
+    SUMMARY_VARIABLES,
+    SWEEP_AXES,
+    attributes,
+    regime_attributes,
+)
 
-__all__ = ["summarize_run", "write_summary", "SUMMARY_VARIABLES", "STRING_VARIABLES",
-           "regime_attributes"]
+__all__ = ["summarize_run", "write_summary", "SUMMARY_VARIABLES", "STRING_VARIABLES"]
 
 log = logging.getLogger(__name__)
 
-#: Float variables of a summary point, in file order.
-SUMMARY_VARIABLES = (
-    "inclination_angle",
-    "inclination_angle_std",
-    "tumbling_period",
-    "oscillation_amplitude",
-    "oscillation_period",
-    "shape_oscillation_amplitude",
-    "shape_oscillation_period",
-    "settled_start_time",
-    "end_time",
-    "final_bending_energy",
-    "final_reduced_volume",
-    "asphericity",
-)
-
-#: String variables of a summary point.
-STRING_VARIABLES = ("shape_class", "status", "regime_reason", "run_id")
-
 _PARAMETER_RTOL = 1e-9
-
-
-def regime_attributes() -> dict:
-    """Return the CF flag attributes of ``regime`` (int8 codes 0..5)."""
-    attrs = attributes("regime")
-    attrs["flag_values"] = np.arange(len(REGIMES), dtype=np.int8)
-    attrs["flag_meanings"] = " ".join(REGIMES)
-    return attrs
 
 
 def _point(coords: dict, regime: str, values: dict, strings: dict, attrs: dict) -> xr.Dataset:
@@ -244,23 +223,6 @@ def _summarize_open(ds, path, parameters, settings) -> xr.Dataset:
     return _point(coords, result.regime, values, strings, attrs)
 
 
-def summary_encoding(ds: xr.Dataset) -> dict:
-    """Return the netCDF encoding of a summary or sweep dataset (one place for all of it).
-
-    ``regime`` is stored as int8 with _FillValue −1 (grid points never run read back as NaN);
-    floats as float64 with NaN fill; strings as variable-length strings.
-    """
-    encoding = {}
-    for name, var in ds.data_vars.items():
-        if name == "regime":
-            encoding[name] = {"dtype": "int8", "_FillValue": np.int8(-1)}
-        elif var.dtype.kind == "f":
-            encoding[name] = {"dtype": "float64", "_FillValue": np.nan}
-        elif var.dtype.kind in "OUS":
-            encoding[name] = {"dtype": str}
-    return encoding
-
-
 def write_summary(ds: xr.Dataset, path) -> Path:
     """Write a summary point atomically (temporary name in the same directory, then os.replace)."""
-    return io.write_netcdf(ds, path, encoding=summary_encoding(ds))
+    return io.write_netcdf(ds, path, encoding=io.netcdf_encoding(ds))

@@ -22,8 +22,7 @@ import numpy as np
 import xarray as xr
 
 from analysis import io
-from analysis.summary import STRING_VARIABLES, summary_encoding
-from analysis.variables import REGIMES, SWEEP_AXES
+from analysis.variables import REGIMES, STRING_VARIABLES, SWEEP_AXES
 
 __all__ = ["combine_summaries", "write_sweep", "open_sweep", "regime_names"]
 
@@ -86,7 +85,7 @@ def write_sweep(ds: xr.Dataset, path) -> Path:
     Missing grid points get empty strings and ``regime`` _FillValue −1 (NaN on reading).
     """
     ds = _fill_strings(ds.load())
-    return io.write_netcdf(ds, path, encoding=summary_encoding(ds))
+    return io.write_netcdf(ds, path, encoding=io.netcdf_encoding(ds))
 
 
 def open_sweep(path) -> xr.Dataset:

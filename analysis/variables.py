@@ -7,6 +7,8 @@ energies in κ, angles in rad (figures show degrees).
 
 from __future__ import annotations
 
+import numpy as np
+
 __all__ = [
     "SWEEP_AXES",
     "REGIMES",
@@ -14,6 +16,9 @@ __all__ = [
     "SHAPE_CLASSES",
     "METADATA",
     "attributes",
+    "regime_attributes",
+    "SUMMARY_VARIABLES",
+    "STRING_VARIABLES",
 ]
 
 #: The four sweep axes, in the order of the sweep dataset's dimensions.
@@ -74,3 +79,31 @@ def attributes(name: str) -> dict:
     if symbol:
         attrs["symbol"] = symbol
     return attrs
+
+
+def regime_attributes() -> dict:
+    """Return the CF flag attributes of ``regime`` (int8 codes 0..5)."""
+    attrs = attributes("regime")
+    attrs["flag_values"] = np.arange(len(REGIMES), dtype=np.int8)
+    attrs["flag_meanings"] = " ".join(REGIMES)
+    return attrs
+
+
+#: Float variables of a summary point, in file order.
+SUMMARY_VARIABLES = (
+    "inclination_angle",
+    "inclination_angle_std",
+    "tumbling_period",
+    "oscillation_amplitude",
+    "oscillation_period",
+    "shape_oscillation_amplitude",
+    "shape_oscillation_period",
+    "settled_start_time",
+    "end_time",
+    "final_bending_energy",
+    "final_reduced_volume",
+    "asphericity",
+)
+
+#: String variables of a summary point.
+STRING_VARIABLES = ("shape_class", "status", "regime_reason", "run_id")

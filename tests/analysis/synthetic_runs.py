@@ -14,6 +14,7 @@ import numpy as np
 import xarray as xr
 
 SQRT2 = math.sqrt(2.0)
+TWENTY_FIVE_DEGREES = math.radians(25.0)
 
 
 def cell_coordinates(n: int, box_length: float) -> np.ndarray:
@@ -227,7 +228,7 @@ def write_run(path, **kwargs) -> Path:
 # ----------------------------------------------------------------------------- time series
 
 
-def tank_treading_series(t, theta_inf=math.radians(25.0), theta0=0.0, relax=1.5, noise=0.0,
+def tank_treading_series(t, theta_inf=TWENTY_FIVE_DEGREES, theta0=0.0, relax=1.5, noise=0.0,
                          seed=0):
     """θ(t) relaxing exponentially to θ∞ with Gaussian noise (rad)."""
     rng = np.random.default_rng(seed)
@@ -266,8 +267,14 @@ def synthetic_sweep(
     tuples (τ, C_κ, λ, ε) of grid points left empty or marked failed.
     """
     from analysis import theory
-    from analysis.summary import STRING_VARIABLES, SUMMARY_VARIABLES, regime_attributes
-    from analysis.variables import REGIME_CODES, SWEEP_AXES, attributes
+    from analysis.variables import (
+        REGIME_CODES,
+        STRING_VARIABLES,
+        SUMMARY_VARIABLES,
+        SWEEP_AXES,
+        attributes,
+        regime_attributes,
+    )
 
     axes = dict(zip(SWEEP_AXES, (reduced_volume, capillary_number, viscosity_ratio,
                                  interface_width), strict=True))
@@ -312,3 +319,27 @@ def synthetic_sweep(
     data.update({k: (dims, v, attributes(k)) for k, v in strings.items()})
     coords = {k: (k, np.asarray(v, dtype=float), attributes(k)) for k, v in axes.items()}
     return xr.Dataset(data, coords=coords, attrs={"Conventions": "CF-1.10"})
+
+
+def write_summary_files(directory, **sweep_kwargs) -> Path:
+    """Write every run point of :func:`synthetic_sweep` as its own summary file; return the dir.
+
+    Default grid: τ = 0.9, C_κ = 1, λ ∈ {1, 3, 8}, ε ∈ {0.1, 0.2}: 4 tank-treading points, 2
+    tumbling ones, minus the ``missing`` ones.
+    """
+    from analysis.summary import write_summary
+    from analysis.variables import SWEEP_AXES
+
+    directory = Path(directory)
+    directory.mkdir(parents=True, exist_ok=True)
+    kwargs = dict(reduced_volume=(0.9,), capillary_number=(1.0,), viscosity_ratio=(1.0, 3.0, 8.0),
+                  interface_width=(0.1, 0.2))
+    kwargs.update(sweep_kwargs)
+    sweep = synthetic_sweep(**kwargs)
+    shape = tuple(sweep.sizes[a] for a in SWEEP_AXES)
+    for index in np.ndindex(shape):
+        point = sweep.isel({a: [i] for a, i in zip(SWEEP_AXES, index, strict=True)})
+        run_id = str(point["run_id"].values.ravel()[0])
+        if run_id:
+            write_summary(point, directory / f"{run_id}.nc")
+    return directory

@@ -103,8 +103,10 @@ def test_equal_values_in_different_spelling_line_up(tmp_path):
     assert float(summary["interface_width"].item()) == 0.1
 
 
-def build_sweep(tmp_path):
-    """Four run points on a 2×3 (λ, C_κ) grid, one corrupt file, one grid point never run."""
+@pytest.fixture(scope="module")
+def summary_files(tmp_path_factory):
+    """Summaries of five runs and a corrupt file, filling a 2×3 (λ, C_κ) grid."""
+    tmp_path = tmp_path_factory.mktemp("sweep")
     runs = {
         (1.0, 1.0): dict(theta=tank_treading_series(T, noise=1e-3)),
         (1.0, 2.0): dict(theta=tank_treading_series(T, theta_inf=0.35, noise=1e-3)),
@@ -127,8 +129,8 @@ def build_sweep(tmp_path):
     return paths
 
 
-def test_combine_and_write_sweep_round_trip(tmp_path):
-    paths = build_sweep(tmp_path)
+def test_combine_and_write_sweep_round_trip(summary_files, tmp_path):
+    paths = summary_files
     sweep = combine_summaries(paths)
     assert sweep["inclination_angle"].chunks is not None  # lazy, dask-backed
     assert dict(sweep.sizes) == {"reduced_volume": 1, "capillary_number": 3,
@@ -143,7 +145,7 @@ def test_combine_and_write_sweep_round_trip(tmp_path):
         2 * math.pi / (2.0 * math.sqrt(1 - 0.16)), rel=0.02)
 
     out = write_sweep(sweep, tmp_path / "sweep.nc")
-    assert not list(tmp_path.glob(".sweep.nc.*"))  # no temporary left behind
+    assert [p.name for p in tmp_path.iterdir()] == ["sweep.nc"]  # no temporary left behind
     back = open_sweep(out).load()
     point = back.squeeze().sel(viscosity_ratio=10.0, capillary_number=0.0)
     assert point["status"].item() == "failed"
@@ -157,10 +159,9 @@ def test_combine_and_write_sweep_round_trip(tmp_path):
         assert back[name].values.tolist() == sweep[name].values.tolist()
 
 
-def test_missing_grid_point_is_nan(tmp_path):
-    paths = build_sweep(tmp_path)
+def test_missing_grid_point_is_nan(summary_files, tmp_path):
     # drop the (λ = 10, C_κ = 1) summary: that grid point was never run
-    paths = [p for p in paths if p.name != "summary_10.0_1.0.nc"]
+    paths = [p for p in summary_files if p.name != "summary_10.0_1.0.nc"]
     sweep = combine_summaries(paths)
     regime = sweep["regime"].squeeze().sel(viscosity_ratio=10.0, capillary_number=1.0)
     assert np.isnan(float(regime))
@@ -173,3 +174,13 @@ def test_missing_grid_point_is_nan(tmp_path):
 def test_combine_needs_files():
     with pytest.raises(ValueError, match="no summary files"):
         combine_summaries([])
+
+
+def test_atomic_write_leaves_nothing_on_failure(tmp_path):
+    from analysis import io
+
+    target = tmp_path / "out.nc"
+    with pytest.raises(RuntimeError), io.atomic_path(target) as tmp:
+        tmp.write_text("partial")
+        raise RuntimeError("writer died")
+    assert list(tmp_path.iterdir()) == []
