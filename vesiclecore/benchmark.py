@@ -146,7 +146,7 @@ def _measure_size(points, repeats, threads, numpy_reference):
         _current, peak_memory = tracemalloc.get_traced_memory()
         tracemalloc.stop()
         ffts_before = model.stokes.fft_count
-        step = _timed(lambda: stepper.step(phi, sigma, dt), repeats)
+        step = _timed(lambda s=stepper, f=phi, g=sigma, d=dt: s.step(f, g, d), repeats)
         ffts_per_step = (model.stokes.fft_count - ffts_before) / (repeats + 1)
         out[label] = {"step_seconds": step, "ffts_per_step": ffts_per_step,
                       "gmres_iterations_last_stage": model.stokes.last_iterations}
@@ -162,7 +162,7 @@ def _measure_size(points, repeats, threads, numpy_reference):
                                       "triad_bandwidth_bytes_per_second": bandwidth}
             out["peak_memory_bytes"] = peak_memory
             if numpy_reference:
-                reference = _timed(lambda m=model, p=params: _numpy_rates(m, p, phi, sigma),
+                reference = _timed(lambda m=model, p=params, f=phi, g=sigma: _numpy_rates(m, p, f, g),
                                    max(1, repeats // 2))["median"]
                 compiled = out["breakdown_seconds"]["rate_evaluation"]
                 out["numpy_rate_evaluation_seconds"] = reference

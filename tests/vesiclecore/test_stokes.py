@@ -76,7 +76,9 @@ def _spectral_residual(u, phi, force, ratio, shear, grid):
     k = [kx[None, None, :], ky[None, :, None], kz[:, None, None]]
     eta = 0.5 * (1 + phi) + ratio * 0.5 * (1 - phi)
     spec = [np.fft.rfftn(u[c]) for c in range(3)]
-    grad = [[np.fft.irfftn(1j * k[b] * spec[a], s=grid.shape, axes=(0, 1, 2)) for b in range(3)] for a in range(3)]
+    axes = (0, 1, 2)
+    grad = [[np.fft.irfftn(1j * k[b] * spec[a], s=grid.shape, axes=axes) for b in range(3)]
+            for a in range(3)]
     grad[0][1] = grad[0][1] + shear  # ∂_y v_x of the applied flow
     stress = [[eta * (grad[a][b] + grad[b][a]) for b in range(3)] for a in range(3)]
     total = []
