@@ -2,8 +2,9 @@
 
 Imported first by the package so that the environment is set before Numba, NumPy's BLAS or pyFFTW
 load their thread pools. Two OpenMP runtimes can share the process (pyFFTW's wheel ships its own
-libgomp); with the default active wait policy their spinning threads fight for the cores, so the passive policy is the
-default here (PERFORMANCE_NOTES.md). Users may override any of these variables in the environment.
+libgomp); with the default active wait policy their spinning threads fight for the cores, so the
+passive policy is the default here (PERFORMANCE_NOTES.md). Users may override any of these
+variables in the environment.
 """
 
 from __future__ import annotations
