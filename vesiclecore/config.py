@@ -23,7 +23,7 @@ INITIAL_SHAPES = ("prolate", "oblate", "sphere", "ellipsoid")
 STOKES_SOLVERS = ("auto", "direct", "relaxation")
 BENDING_FORCES = ("helfrich", "variational")
 FFTW_PLANNING = ("measure", "estimate", "patient")
-TIME_INTEGRATORS = ("rk4",)
+TIME_INTEGRATORS = ("rk4", "rkc2")
 #: T (κ/R²) of relaxation runs and the floor of the T derived from C_T under shear
 DEFAULT_TENSION_STIFFNESS = 500.0
 #: smallest accepted ε/h: below it the tanh profile is not resolved and the curvature is wrong
@@ -32,6 +32,10 @@ MIN_WIDTH_TO_SPACING = 0.8
 RK4_REAL_STABILITY = 2.785
 #: automatic dt is this fraction of the tightest stability estimate
 TIME_STEP_SAFETY = 0.5
+#: RKC2's automatic dt keeps dt |v|/h below this (near-neutral advection, see integrator.RKC2Stepper)
+RKC_ADVECTION_NUMBER = 0.1
+#: a user's RKC2 step beyond dt |v|/h = 0.5 is refused (|R(iy)| − 1 ≈ 3e-3 per step there)
+RKC_MAX_ADVECTION_NUMBER = 0.5
 
 
 def interface_half_width(interface_width: float) -> float:
@@ -53,6 +57,12 @@ class TimeStepLimits:
     @property
     def tightest(self) -> float:
         return min(self.tension, self.bending, self.advection, self.phase_field)
+
+    @property
+    def stiff_spectral_radius(self) -> float:
+        """ρ of the stiff real-axis processes, with the factor-2 margin of the RK4 step (1/τ_κ)."""
+        return RK4_REAL_STABILITY / (TIME_STEP_SAFETY * min(self.tension, self.bending,
+                                                            self.phase_field))
 
     @property
     def limiting_process(self) -> str:
@@ -133,7 +143,8 @@ class SimulationParameters:
     stokes_solver: str = "auto"
     stokes_tolerance: float = 1e-8
     bending_force: str = "helfrich"
-    time_integrator: str = "rk4"
+    time_integrator: str = "rkc2"
+    rkc_max_time_step: float = 5e-3
     output_interval: float = 0.01
     snapshot_interval: float = 0.25
     threads: int = 1
@@ -177,6 +188,7 @@ class SimulationParameters:
             "settle_tolerance",
             "settle_window",
             "checkpoint_wall_seconds",
+            "rkc_max_time_step",
         ):
             _check_positive(name, getattr(self, name))
         if not isinstance(self.spontaneous_curvature, int | float) or not math.isfinite(
@@ -259,7 +271,21 @@ class SimulationParameters:
                 f"plus the interface zone); must be >= {needed:.4g}"
             )
         if self.time_step is not None and self.check_time_step:
-            limit = self.time_step_limits()
+            self.check_time_step_against(self.time_step_limits(), self.grid_spacing,
+                                         self.resolved_box_length)
+
+    def check_time_step_against(self, limit: TimeStepLimits, spacing: float, box_length: float):
+        """Refuse a time step outside the stable range of the chosen integrator."""
+        if self.time_integrator == "rkc2":
+            speed = self.capillary_number * box_length / 2.0 + 1.0
+            bound = RKC_MAX_ADVECTION_NUMBER * spacing / speed
+            if self.time_step > bound:
+                raise ValueError(
+                    f"time_step = {self.time_step!r}: beyond the advection limit of RKC2 on this "
+                    f"grid (must be <= {bound:.3g} = {RKC_MAX_ADVECTION_NUMBER} h/|v|); leave "
+                    "time_step unset to choose it automatically"
+                )
+        else:
             if self.time_step > limit.tightest:
                 raise ValueError(
                     f"time_step = {self.time_step!r}: beyond the stable range of RK4 on this grid "
@@ -321,7 +347,14 @@ class SimulationParameters:
         down so that an integer number of steps fits into ``output_interval``."""
         if self.time_step is not None:
             return float(self.time_step)
-        dt = TIME_STEP_SAFETY * self.time_step_limits(spacing, box_length).tightest
+        limits = self.time_step_limits(spacing, box_length)
+        if self.time_integrator == "rkc2":
+            # stiffness is absorbed by the stage count; dt follows advection and accuracy
+            speed = self.capillary_number * (box_length or self.resolved_box_length) / 2.0 + 1.0
+            h = spacing if spacing is not None else self.grid_spacing
+            dt = min(RKC_ADVECTION_NUMBER * h / speed, self.rkc_max_time_step)
+        else:
+            dt = TIME_STEP_SAFETY * limits.tightest
         steps = math.ceil(self.output_interval / dt)
         return self.output_interval / steps
 

@@ -84,3 +84,134 @@ class RK4Stepper:
         _stage(phi, sigma, k_phi, k_sigma, dt, acc_phi, acc_sigma, 2.0, st_phi, st_sigma, False)
         model.rates(st_phi, st_sigma, k_phi, k_sigma)
         _finish(phi, sigma, acc_phi, acc_sigma, k_phi, k_sigma, dt)
+
+
+# ----------------------------------------------------------------------------- RKC2
+#: damping of the Runge–Kutta–Chebyshev polynomial (Sommeijer, Shampine & Verwer 1997)
+RKC_DAMPING = 2.0 / 13.0
+#: real stability interval of damped RKC2 with s stages ≈ RKC_BETA s²
+RKC_BETA = 0.653
+
+
+def rkc2_coefficients(stages: int, damping: float = RKC_DAMPING):
+    """Return (μ̃_1, [(μ_j, ν_j, μ̃_j, γ̃_j) for j = 2..s]) of the second-order RKC scheme.
+
+    Chebyshev polynomials T_j at w0 = 1 + damping/s², w1 = T_s'(w0)/T_s''(w0),
+    b_j = T_j''(w0)/T_j'(w0)² (b_0 = b_1 = b_2), a_j = 1 − b_j T_j(w0);
+    μ_j = 2 b_j w0/b_{j−1}, ν_j = −b_j/b_{j−2}, μ̃_j = 2 b_j w1/b_{j−1}, γ̃_j = −a_{j−1} μ̃_j.
+    """
+    s = int(stages)
+    if s < 2:
+        raise ValueError(f"rkc stages = {s}: must be >= 2")
+    w0 = 1.0 + damping / s**2
+    t, dt_, d2t = [1.0, w0], [0.0, 1.0], [0.0, 0.0]
+    for j in range(2, s + 1):
+        t.append(2 * w0 * t[j - 1] - t[j - 2])
+        dt_.append(2 * t[j - 1] + 2 * w0 * dt_[j - 1] - dt_[j - 2])
+        d2t.append(4 * dt_[j - 1] + 2 * w0 * d2t[j - 1] - d2t[j - 2])
+    w1 = dt_[s] / d2t[s]
+    b = [0.0] * (s + 1)
+    for j in range(2, s + 1):
+        b[j] = d2t[j] / dt_[j] ** 2
+    b[0] = b[1] = b[2]
+    a = [1.0 - b[j] * t[j] for j in range(s + 1)]
+    stages_out = []
+    for j in range(2, s + 1):
+        mu = 2 * b[j] * w0 / b[j - 1]
+        nu = -b[j] / b[j - 2]
+        mu_tilde = 2 * b[j] * w1 / b[j - 1]
+        stages_out.append((mu, nu, mu_tilde, -a[j - 1] * mu_tilde))
+    return b[1] * w1, stages_out
+
+
+def rkc2_stages_for(time_step: float, spectral_radius: float) -> int:
+    """Return the number of stages that makes RKC2 stable for dt·ρ (with one stage of margin)."""
+    return max(2, int(np.ceil(np.sqrt(time_step * spectral_radius / RKC_BETA))) + 1)
+
+
+@jit_parallel
+def _rkc_first(y0_a, y0_b, f0_a, f0_b, c, out_a, out_b):
+    flat = y0_a.size
+    ya, yb = y0_a.reshape(flat), y0_b.reshape(flat)
+    fa, fb = f0_a.reshape(flat), f0_b.reshape(flat)
+    oa, ob = out_a.reshape(flat), out_b.reshape(flat)
+    for idx in numba.prange(flat):
+        oa[idx] = ya[idx] + c * fa[idx]
+        ob[idx] = yb[idx] + c * fb[idx]
+
+
+@jit_parallel
+def _rkc_stage(y0_a, y0_b, y1_a, y1_b, y2_a, y2_b, f_a, f_b, f0_a, f0_b, c0, c1, c2, cf, cf0):
+    """y2 ← c0 y0 + c1 y1 + c2 y2 + cf F(y1) + cf0 F(y0), in place over y2 (both fields)."""
+    flat = y0_a.size
+    ya0, yb0 = y0_a.reshape(flat), y0_b.reshape(flat)
+    ya1, yb1 = y1_a.reshape(flat), y1_b.reshape(flat)
+    ya2, yb2 = y2_a.reshape(flat), y2_b.reshape(flat)
+    fa, fb = f_a.reshape(flat), f_b.reshape(flat)
+    fa0, fb0 = f0_a.reshape(flat), f0_b.reshape(flat)
+    for idx in numba.prange(flat):
+        ya2[idx] = c0 * ya0[idx] + c1 * ya1[idx] + c2 * ya2[idx] + cf * fa[idx] + cf0 * fa0[idx]
+        yb2[idx] = c0 * yb0[idx] + c1 * yb1[idx] + c2 * yb2[idx] + cf * fb[idx] + cf0 * fb0[idx]
+
+
+class RKC2Stepper:
+    """Second-order Runge–Kutta–Chebyshev steps (Sommeijer, Shampine & Verwer 1997).
+
+    The stiff processes of the model — membrane tension and bending relaxation, phase-field
+    diffusion — have real negative eigenvalues of modulus up to ρ. RKC2 with s stages is stable
+    for dt·ρ ≲ 0.653 s², against 2.785 for the four stages of RK4, so a step of s stages can be
+    ~s²/4 times longer than the RK4 step at s/4 times its cost. The number of stages follows the
+    spectral-radius estimate ρ of :func:`vesiclecore.config.time_step_limits` (with the same
+    factor-2 margin as the RK4 step), and the accuracy is second order (verified against RK4 in
+    the tests). Weakly damped advection modes (σ far from the membrane) grow by at most
+    |R(iy)| − 1 ≈ 4e-6 per step at y = dt|v|/h = 0.1, which the automatic dt respects.
+    """
+
+    def __init__(self, model: VesicleModel, spectral_radius: float):
+        self.model = model
+        self.spectral_radius = float(spectral_radius)
+        shape = model.grid.shape
+        self._f0_phi, self._f0_sigma = np.zeros(shape), np.zeros(shape)
+        self._f_phi, self._f_sigma = np.zeros(shape), np.zeros(shape)
+        self._y0_phi, self._y0_sigma = np.zeros(shape), np.zeros(shape)
+        self._y1_phi, self._y1_sigma = np.zeros(shape), np.zeros(shape)
+        self._first_rate_ready = False
+        self._coefficients = {}
+        self.last_stages = 0
+
+    def prepare(self, phi: np.ndarray, sigma: np.ndarray) -> None:
+        """Evaluate the rates at the current state; the model then holds its geometry and flow."""
+        self.model.rates(phi, sigma, self._f0_phi, self._f0_sigma)
+        self._first_rate_ready = True
+
+    def stages_for(self, dt: float) -> int:
+        return rkc2_stages_for(dt, self.spectral_radius)
+
+    def step(self, phi: np.ndarray, sigma: np.ndarray, dt: float) -> None:
+        """Advance (φ, σ) in place by one RKC2 step (stage count from dt and ρ)."""
+        s = self.stages_for(dt)
+        if s not in self._coefficients:
+            self._coefficients[s] = rkc2_coefficients(s)
+        mu_tilde_1, stages = self._coefficients[s]
+        model = self.model
+        f0_a, f0_b = self._f0_phi, self._f0_sigma
+        if not self._first_rate_ready:
+            model.rates(phi, sigma, f0_a, f0_b)
+        self._first_rate_ready = False
+        y0_a, y0_b = self._y0_phi, self._y0_sigma
+        y0_a[...], y0_b[...] = phi, sigma
+        # Two buffers alternate: Y_j overwrites Y_{j−2}, so Y_j lives in `even` for even j and in
+        # `odd` for odd j; (phi, sigma) is chosen as the buffer that ends up holding Y_s.
+        spare = (self._y1_phi, self._y1_sigma)
+        even, odd = ((phi, sigma), spare) if s % 2 == 0 else (spare, (phi, sigma))
+        if s % 2 == 1:
+            even[0][...], even[1][...] = y0_a, y0_b  # Y_0 into the even buffer
+        _rkc_first(y0_a, y0_b, f0_a, f0_b, mu_tilde_1 * dt, odd[0], odd[1])  # Y_1
+        for j, (mu, nu, mu_tilde, gamma_tilde) in enumerate(stages, start=2):
+            previous = odd if j % 2 == 0 else even  # Y_{j−1}
+            target = even if j % 2 == 0 else odd  # holds Y_{j−2}, receives Y_j
+            model.rates(previous[0], previous[1], self._f_phi, self._f_sigma)
+            _rkc_stage(y0_a, y0_b, previous[0], previous[1], target[0], target[1],
+                       self._f_phi, self._f_sigma, f0_a, f0_b,
+                       1.0 - mu - nu, mu, nu, mu_tilde * dt, gamma_tilde * dt)
+        self.last_stages = s

@@ -28,7 +28,7 @@ from vesiclecore._runtime import get_threads, set_threads
 from vesiclecore.config import SimulationParameters
 from vesiclecore.diagnostics import Sample, measure
 from vesiclecore.grid import Grid
-from vesiclecore.integrator import RK4Stepper
+from vesiclecore.integrator import RK4Stepper, RKC2Stepper
 from vesiclecore.io import RunFileError, load_state, utc_now, write_run_file
 from vesiclecore.model import VesicleModel
 from vesiclecore.shapes import ellipsoid_phase_field
@@ -82,13 +82,10 @@ class Simulation:
             self.grid = parameters.grid()
         self.time_step = parameters.resolved_time_step(self.grid.spacing, self.grid.box_length)
         if parameters.seed_run is not None and parameters.time_step is not None:
-            limits = parameters.time_step_limits(self.grid.spacing, self.grid.box_length)
-            if parameters.check_time_step and parameters.time_step > limits.tightest:
-                raise ValueError(
-                    f"time_step = {parameters.time_step!r}: beyond the stable range of RK4 on the "
-                    f"seed grid (must be <= {limits.tightest:.3g}, limited by "
-                    f"{limits.limiting_process})"
-                )
+            if parameters.check_time_step:
+                parameters.check_time_step_against(
+                    parameters.time_step_limits(self.grid.spacing, self.grid.box_length),
+                    self.grid.spacing, self.grid.box_length)
         self.steps_per_output = max(1, round(parameters.output_interval / self.time_step))
         self.steps_per_snapshot = max(
             self.steps_per_output,
@@ -96,7 +93,12 @@ class Simulation:
         )
         self.total_steps = max(1, round(parameters.end_time / self.time_step))
         self.model = VesicleModel(parameters, self.grid)
-        self.stepper = RK4Stepper(self.model)
+        if parameters.time_integrator == "rkc2":
+            radius = parameters.time_step_limits(self.grid.spacing,
+                                                 self.grid.box_length).stiff_spectral_radius
+            self.stepper = RKC2Stepper(self.model, radius)
+        else:
+            self.stepper = RK4Stepper(self.model)
         if seed is not None:
             _dataset, phi, sigma, u = seed
             self.phi, self.sigma = phi.copy(), sigma.copy()
@@ -376,7 +378,10 @@ class Simulation:
             "threads": get_threads(),
             "fftw_planning": self.model.stokes.planning,
             "stokes_method": "direct" if self.model._direct else "gmres-relaxation",
-            "time_integrator": "classical RK4, quasi-static Stokes flow per stage",
+            "time_integrator_description": (
+                "classical RK4" if self.parameters.time_integrator == "rk4" else
+                f"RKC2 with {self.stepper.stages_for(self.time_step)} stages"
+            ) + ", quasi-static Stokes flow per stage",
             "created": utc_now(),
             "history": f"{utc_now()} vesicle run (vesicle-sweeps {__version__})",
         }

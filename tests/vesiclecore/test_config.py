@@ -21,7 +21,10 @@ BAD_INPUTS = [
     ({"box_length": 2.0}, r"box_length = 2: too small for the initial prolate"),
     ({"grid_points": 33}, r"grid_points = 33: must be an even integer in \[8, 512\]"),
     ({"grid_points": 4}, r"grid_points = 4: must be an even integer"),
-    ({"time_step": 0.5}, r"time_step = 0\.5: beyond the stable range of RK4"),
+    ({"time_step": 0.5, "time_integrator": "rk4"},
+     r"time_step = 0\.5: beyond the stable range of RK4 on this grid \(must be <= "),
+    ({"time_step": 0.5}, r"time_step = 0\.5: beyond the advection limit of RKC2"),
+    ({"time_integrator": "euler"}, r"time_integrator = 'euler': must be one of rk4, rkc2"),
     ({"time_step": -1e-3}, r"time_step = -0\.001: must be > 0"),
     ({"end_time": 0.0}, r"end_time = 0\.0: must be > 0"),
     ({"tension_stiffness": -5.0}, r"tension_stiffness = -5\.0: must be > 0"),
@@ -67,13 +70,13 @@ def test_derived_grid_follows_the_interface_width():
 
 
 def test_automatic_time_step_is_stable_and_fits_the_output_interval():
-    p = SimulationParameters(reduced_volume=0.9, interface_width=0.1)
+    p = SimulationParameters(reduced_volume=0.9, interface_width=0.1, time_integrator="rk4")
     dt = p.resolved_time_step()
     assert dt <= 0.5 * p.time_step_limits().tightest + 1e-15
     steps = p.output_interval / dt
     assert steps == pytest.approx(round(steps), abs=1e-9)
     # the tension limit scales like h, so halving ε halves dt
-    finer = SimulationParameters(reduced_volume=0.9, interface_width=0.05)
+    finer = SimulationParameters(reduced_volume=0.9, interface_width=0.05, time_integrator="rk4")
     assert finer.time_step_limits().tension == pytest.approx(0.5 * p.time_step_limits().tension)
 
 
@@ -82,3 +85,11 @@ def test_tension_stiffness_follows_the_tension_capillary_number_under_shear():
     assert SimulationParameters(capillary_number=5.0).resolved_tension_stiffness == 5000.0
     assert SimulationParameters(capillary_number=5.0,
                                 tension_stiffness=800.0).resolved_tension_stiffness == 800.0
+
+
+def test_rkc2_time_step_follows_advection_not_stiffness():
+    p = SimulationParameters(reduced_volume=0.9, interface_width=0.1, capillary_number=0.5)
+    rk4 = p.replace(time_integrator="rk4")
+    assert p.resolved_time_step() > 5 * rk4.resolved_time_step()
+    speed = 0.5 * p.resolved_box_length / 2 + 1
+    assert p.resolved_time_step() <= 0.1 * p.grid_spacing / speed + 1e-15

@@ -50,6 +50,7 @@ def test_sphere_at_rest_for_half_a_bending_time(tmp_path):
 
 def test_unstable_time_step_is_caught_and_reported(tmp_path):
     result, ds = _run(tmp_path, reduced_volume=0.9, time_step=0.05, check_time_step=False,
+                      time_integrator="rk4",
                       end_time=2.0, output_interval=0.05, snapshot_interval=0.5,
                       max_area_drift=1.0, max_volume_drift=1.0)
     assert result.status == "failed"
