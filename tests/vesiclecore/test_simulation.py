@@ -83,11 +83,13 @@ def _interrupt_after(simulation, steps):
     simulation.stepper.step = step
 
 
-@pytest.mark.parametrize("stop_after", [7, 16])
-def test_sigterm_checkpoint_and_restart_equal_an_uninterrupted_run(tmp_path, stop_after):
+@pytest.mark.parametrize(("integrator", "stop_after"), [("rk4", 7), ("rk4", 16), ("rkc2", 3)])
+def test_sigterm_checkpoint_and_restart_equal_an_uninterrupted_run(tmp_path, integrator,
+                                                                  stop_after):
     """SIGTERM mid-run writes a checkpoint; rerunning resumes from it; the result is
     bit-identical to the uninterrupted run (λ = 1: direct Stokes solve, same thread count)."""
-    changes = dict(reduced_volume=0.95, capillary_number=0.5, end_time=0.04)
+    changes = dict(reduced_volume=0.95, capillary_number=0.5, end_time=0.04,
+                   time_integrator=integrator)
     _result, reference = _run(tmp_path, "reference.nc", **changes)
     params = SimulationParameters(**{**TINY, **changes})
     target = tmp_path / "interrupted.nc"
