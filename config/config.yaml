@@ -1,4 +1,4 @@
-# The default sweep of vesicle-sweeps (`snakemake` from the repository root).
+# The default sweep of vesicle-sweeps (docs/workflow.md: how to run it).
 # Validated against workflow/schemas/config.schema.yaml (every key there has a description; unknown
 # keys are errors). Parameter names and meanings: docs/interfaces.md. Workflow: docs/workflow.md.
 #
@@ -19,16 +19,19 @@ sweeps:
   equilibrium:
     description: Equilibrium shapes on the prolate branch for three reduced volumes.
     grid:
-      reduced_volume: [0.8, 0.9, 0.95]
+      reduced_volume: [0.8, 0.9, 0.95]   # 40³, 36³ and 32³ grids (the box follows the shape)
     parameters:
       capillary_number: 0.0    # no flow
-      viscosity_ratio: 1.0     # irrelevant at rest; 1 selects the direct Stokes solver
+      viscosity_ratio: 1.0     # irrelevant at rest; 1 selects the fast direct Stokes solver
       initial_shape: prolate
-      end_time: 2.0            # τ_κ of relaxation (the slow bending modes relax in ~1 τ_κ)
+      end_time: 0.3            # τ_κ of relaxation, ~330 steps, about a minute per run
+      output_interval: 0.005   # 60 samples (the regime analysis needs at least 20)
 
-  # Simple shear at one capillary number for a few viscosity ratios: tank-treading at λ = 1 and
-  # towards tumbling / swinging as λ grows. Each run starts from the equilibrium shape of the
-  # same reduced volume (seed_from), so the DAG runs `equilibrium` first.
+  # Simple shear at one capillary number for a few viscosity ratios (tank-treading at λ = 1,
+  # towards tumbling / swinging as λ grows). Each run starts from the equilibrium shape of the
+  # same reduced volume (seed_from), so the DAG runs `equilibrium` first. The runs are short:
+  # a strain of γ t = 0.1 (λ ≠ 1 needs the iterative Stokes solver, ~1-2 s per step at 36³ on
+  # one core); classifying the regimes needs a strain of several units (end_time 5-10).
   shear_viscosity_ratio:
     description: Shear flow, small sweep in the viscosity ratio from equilibrium shapes.
     grid:
@@ -36,7 +39,9 @@ sweeps:
       viscosity_ratio: {start: 1.0, stop: 9.0, num: 3}   # 1, 5, 9
     parameters:
       capillary_number: 1.0    # shear rate γ = 1 / τ_κ
-      end_time: 4.0            # τ_κ of shear (a few rotations of the membrane)
+      end_time: 0.1            # τ_κ of shear
+      output_interval: 0.0025  # 40 samples
+      stokes_tolerance: 1.0e-5 # the iterative Stokes solve to 1e-5 (default 1e-8): 40 % faster
     # Initial state: the final state of the run of `equilibrium` with the same seed_match values.
     seed_from: equilibrium
     seed_match: [reduced_volume, interface_width]
@@ -53,8 +58,7 @@ parameters:
   box_length: null           # L in R; null: the solver fits the box to the initial shape
   grid_points: null          # null: N = L / h rounded up to an FFT-friendly size
   time_step: null            # null: the solver picks dt from its stability limits
-  output_interval: 0.02      # τ_κ between time-series samples
-  snapshot_interval: 0.5     # τ_κ between φ snapshots
+  snapshot_interval: 0.1     # τ_κ between φ snapshots
 
 # How each simulation job runs.
 simulate:
@@ -69,9 +73,10 @@ numba_cache_dir: null
 # Constants of the scheduler's resource estimate per simulation (mem_mb, runtime); measured on
 # the project's 2-core machine. Only the scheduler (cluster profiles) uses them.
 resource_model:
-  default_box_length: 4.0        # L assumed when box_length is null
-  base_mem_mb: 400               # interpreter, Numba, FFTW
+  default_box_length: 6.5        # L assumed when box_length is null (solver: shape + interface)
+  base_mem_mb: 400               # interpreter, Numba, FFTW (measured max RSS: 320-360 MB at 32-40³)
   bytes_per_point: 1200          # all fields and buffers per grid point
-  startup_seconds: 5             # imports, cache load, FFT planning, output
-  seconds_per_point_step: 2.0e-6 # one time step per grid point on one thread
-  runtime_safety_factor: 2.0     # margin on the runtime estimate
+  startup_seconds: 10            # imports, cache load, FFT planning, output
+  seconds_per_point_step: 6.0e-6 # one direct-Stokes time step per grid point on one thread
+  iterative_stokes_factor: 8     # λ ≠ 1: the iterative Stokes solve (measured 2.2 s/step at 36³)
+  runtime_safety_factor: 3.0     # margin on the runtime estimate (shared machines vary 2x)

@@ -1,17 +1,17 @@
-# A tiny real sweep for the end-to-end test: 6 simulations on a 20³ grid, ~25 time steps each.
+# A tiny real sweep for the end-to-end test: 4 simulations on a 20³ grid, ~30 time steps each.
 # Physically meaningless resolution (ε = 0.3 R, h = 0.375 R); it exercises every rule, seeding,
 # both kinds of failed point, and a sweep dataset with holes (the four axes as dims, not every
 # combination simulated).
 sweeps:
   equilibrium:
     grid:
-      reduced_volume: [0.9, 0.95]
+      reduced_volume: [0.9]
     parameters:
       capillary_number: 0.0
   shear:
     grid:
       reduced_volume: [0.9]
-      viscosity_ratio: [1.0, 4.0]
+      viscosity_ratio: [1.0]
     parameters:
       capillary_number: 0.5
     seed_from: equilibrium

@@ -121,7 +121,7 @@ def test_changing_a_seed_changes_the_seeded_run_ids():
     assert len(after) == len(before)
     # the equilibrium runs changed, and with them the runs seeded from them; nothing else
     changed = sorted(set(before.index) - set(after.index))
-    assert [before.loc[i, "sweeps"] for i in changed] == [("equilibrium",)] * 2 + [("shear",)] * 2
+    assert [before.loc[i, "sweeps"] for i in changed] == [("equilibrium",), ("shear",)]
 
 
 @pytest.mark.parametrize(

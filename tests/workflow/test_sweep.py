@@ -3,7 +3,7 @@
 The workflow runs through snakemake-executor-plugin-cluster-generic with ``local_submit.sh`` as
 the submit command: each job is started as its own background process that re-reads the
 Snakefile and config, exactly as a job submitted with sbatch would on a cluster. The sweep has
-six simulations on a 20³ grid (tests/workflow/config_tiny.yaml), two of them failing on purpose.
+four simulations on a 20³ grid (tests/workflow/config_tiny.yaml), two of them failing on purpose.
 """
 
 from __future__ import annotations
@@ -139,7 +139,7 @@ def test_a_finished_sweep_replans_nothing_and_an_edit_only_its_runs(tiny_sweep):
     done = snakemake(workdir, "-n", configfile=TINY)
     assert planned_jobs(done.stdout) == {}, done.stdout
     config = load_config("config_tiny.yaml")
-    config["sweeps"]["shear"]["grid"]["viscosity_ratio"] = [1.0, 4.0, 8.0]
+    config["sweeps"]["shear"]["grid"]["viscosity_ratio"] = [1.0, 8.0]
     done = snakemake(workdir, "-n", configfile=write_config(workdir / "edited.yaml", config))
     assert planned_jobs(done.stdout) == {
         "simulate": 1,

@@ -85,7 +85,7 @@ properties:
         description: Box side L in R assumed when box_length is null (the solver derives it).
         type: number
         exclusiveMinimum: 0
-        default: 4.0
+        default: 6.5
       base_mem_mb:
         description: Memory of the interpreter, Numba and FFTW before any field is allocated.
         type: number
@@ -100,19 +100,26 @@ properties:
         description: Imports, cache loading, FFT planning and output, per run.
         type: number
         minimum: 0
-        default: 5
+        default: 10
       seconds_per_point_step:
         description: >
           Wall time of one time step per grid point on one thread (the number of steps is
           estimated like the solver's automatic time step: tension and bending limits).
         type: number
         exclusiveMinimum: 0
-        default: 2.0e-6
+        default: 6.0e-6
+      iterative_stokes_factor:
+        description: >
+          Cost of a time step with the iterative Stokes solver (viscosity_ratio ≠ 1) relative to
+          the direct one.
+        type: number
+        minimum: 1
+        default: 8
       runtime_safety_factor:
         description: Factor on the estimated runtime (scheduler limits must not kill good runs).
         type: number
         minimum: 1
-        default: 2.0
+        default: 3.0
 
 $defs:
   sweep:

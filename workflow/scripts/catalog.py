@@ -1,7 +1,7 @@
 """Snakemake adapter of rule ``catalog``: equilibrium run files -> ``results/catalog/``.
 
-Only run files that exist are catalogued: a run that left none has no shape to show (its point is
-still in the sweep dataset, marked failed).
+Every run with capillary_number = 0 is passed on, also those that failed or left no run file:
+``analysis.catalog.build_catalog`` lists an unreadable run as failed, so the catalog shows it.
 """
 
 from pathlib import Path
@@ -14,12 +14,10 @@ def main(smk) -> None:
     from analysis.catalog import build_catalog
 
     run_files = [Path(p) for p in smk.params.run_files]
-    present = [p for p in run_files if p.exists()]
-    for missing in sorted(set(run_files) - set(present)):
-        log.warning("no run file %s: left out of the catalog", missing)
-    Path(smk.output[0]).mkdir(parents=True, exist_ok=True)
-    build_catalog(present, smk.output[0])
-    log.info("catalog of %d runs in %s", len(present), smk.output[0])
+    for missing in (p for p in run_files if not p.exists()):
+        log.warning("no run file %s: listed as failed in the catalog", missing)
+    catalog = build_catalog(run_files, smk.output[0])
+    log.info("catalog of %d runs in %s", catalog.sizes.get("run", 0), smk.output[0])
 
 
 if __name__ == "__main__":

@@ -371,14 +371,21 @@ def estimate_resources(
 
     ``model`` holds the calibration constants of the config's ``resource_model`` (measured with
     the solver on the project's 2-core machine): base memory, bytes per grid point, start-up
-    seconds, seconds per grid point and time step on one thread, and a safety factor.
+    seconds, seconds per grid point and time step on one thread (times a factor for the iterative
+    Stokes solver that a viscosity contrast needs), and a safety factor.
     """
     n = estimate_grid_points(parameters, model["default_box_length"])
     box = parameters.get("box_length") or model["default_box_length"]
     points = n**3
     mem_mb = model["base_mem_mb"] + points * model["bytes_per_point"] / 1e6
     steps = parameters.get("end_time", 1.0) / estimate_time_step(parameters, box / n)
-    seconds = model["startup_seconds"] + steps * points * model["seconds_per_point_step"] / threads
+    per_point_step = model["seconds_per_point_step"]
+    iterative = parameters.get("stokes_solver", "auto") == "relaxation" or (
+        parameters.get("stokes_solver", "auto") == "auto" and parameters["viscosity_ratio"] != 1
+    )
+    if iterative:  # a viscosity contrast needs the iterative Stokes solve
+        per_point_step *= model["iterative_stokes_factor"]
+    seconds = model["startup_seconds"] + steps * points * per_point_step / threads
     minutes = seconds * model["runtime_safety_factor"] / 60
     return {"mem_mb": int(math.ceil(mem_mb)), "runtime": max(1, int(math.ceil(minutes)))}
 
