@@ -9,7 +9,9 @@ variables in the environment.
 
 from __future__ import annotations
 
+import functools
 import os
+import types
 
 os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
 os.environ.setdefault("NUMBA_THREADING_LAYER", "omp")
@@ -20,7 +22,7 @@ for _variable in ("OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
 
 import numba  # noqa: E402
 
-__all__ = ["jit", "jit_parallel", "set_threads", "get_threads"]
+__all__ = ["jit", "jit_inline", "jit_parallel", "set_threads", "get_threads"]
 
 #: Compile policy shared by all kernels: cached on disk so that every job of a sweep reuses the
 #: machine code; fastmath restricted to flags that keep NaN/Inf semantics (blow-up detection relies
@@ -33,13 +35,42 @@ def jit(func):
     return numba.njit(cache=True, fastmath=_FASTMATH, nogil=True)(func)
 
 
-def jit_parallel(func):
-    """Compile a kernel whose outer loop is a ``numba.prange`` (module-level, cached).
+def jit_inline(func):
+    """Compile a small point-wise helper that is inlined into the kernels calling it.
 
-    A function must be compiled with one policy only: serial and parallel variants of the same
-    Python function would share one cache entry (numba issue #6845).
+    Inlining at Numba's IR level (``inline="always"``) removes the call and the tuple packing per
+    grid point that the separately compiled helper costs inside the stencil loops.
     """
-    return numba.njit(cache=True, fastmath=_FASTMATH, nogil=True, parallel=True)(func)
+    return numba.njit(inline="always", fastmath=_FASTMATH, nogil=True)(func)
+
+
+def jit_parallel(func):
+    """Compile a grid kernel whose outer loop is a ``numba.prange``, serial and threaded.
+
+    Two machine-code variants are built from the one Python function and chosen per call by the
+    current thread count: with one thread the serial variant is 2–2.5× faster than the threaded
+    one (the parallel transform of the loop nest costs vectorisation), so the threaded variant is
+    only used when threads are asked for. The threaded variant is compiled from a renamed copy of
+    the function so that the two do not share one cache entry (numba issue #6845).
+    """
+    serial = numba.njit(cache=True, fastmath=_FASTMATH, nogil=True)(func)
+    renamed = types.FunctionType(func.__code__, func.__globals__, func.__name__ + "_threaded",
+                                 func.__defaults__, func.__closure__)
+    renamed.__qualname__ = func.__qualname__ + "_threaded"
+    renamed.__module__ = func.__module__
+    renamed.__doc__ = func.__doc__
+    threaded = numba.njit(cache=True, fastmath=_FASTMATH, nogil=True, parallel=True)(renamed)
+
+    @functools.wraps(func)
+    def kernel(*args):
+        if numba.get_num_threads() > 1:
+            return threaded(*args)
+        return serial(*args)
+
+    kernel.serial = serial
+    kernel.threaded = threaded
+    kernel.py_func = func
+    return kernel
 
 
 def set_threads(threads: int) -> None:

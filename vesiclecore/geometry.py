@@ -25,7 +25,7 @@ import math
 import numba
 import numpy as np
 
-from vesiclecore._runtime import jit, jit_parallel
+from vesiclecore._runtime import jit_inline, jit_parallel
 from vesiclecore.operators import (
     grad_at,
     gradient_reference,
@@ -61,13 +61,24 @@ def normal_cutoff(interface_width: float) -> float:
     return 1e-4 / (2.0 * math.sqrt(2.0) * interface_width)
 
 
-@jit
+#: |φ| below which the gate is 1 to double precision (|r*| < 2.5: tanh(−15) = −1 + 2e-13)
+GATE_ONE_BELOW = math.tanh(2.5)
+#: |φ| above which the gate is exactly 0 (|r*| > 5)
+GATE_ZERO_ABOVE = math.tanh(GATE_CUTOFF)
+
+
+@jit_inline
 def gate_function(phi_value):
-    """Return the gate f(r) of Eq. C16 at one point from φ (r* = artanh φ)."""
-    p = min(max(phi_value, -PHI_CLIP), PHI_CLIP)
-    r_star = abs(math.atanh(p))
-    if r_star > GATE_CUTOFF:
+    """Return the gate f(r) of Eq. C16 at one point from φ (r* = artanh φ).
+
+    The transcendental functions are only evaluated in the thin shell where f is neither 1 nor 0.
+    """
+    magnitude = abs(phi_value)
+    if magnitude < GATE_ONE_BELOW:
+        return 1.0
+    if magnitude > GATE_ZERO_ABOVE:
         return 0.0
+    r_star = math.atanh(min(magnitude, PHI_CLIP))
     return 0.5 * (1.0 - math.tanh(10.0 * (r_star - GATE_RADIUS)))
 
 
@@ -103,7 +114,7 @@ def normal_field(phi, h, interface_width, grad, absgrad, normal, gate, delta):
     )
 
 
-@jit
+@jit_inline
 def _flipped(nx, ny, nz, i, j, k, ax, ay, az):
     """Return the normal at (i, j, k), reversed when it points against (ax, ay, az)."""
     bx, by, bz = nx[i, j, k], ny[i, j, k], nz[i, j, k]
@@ -112,7 +123,7 @@ def _flipped(nx, ny, nz, i, j, k, ax, ay, az):
     return bx, by, bz
 
 
-@jit
+@jit_inline
 def regularised_jacobian_at(nx, ny, nz, i, im, ip, j, jm, jp, k, km, kp, inv12h):
     """Return J_ab = ∂_b n̂_a at one point (isotropic stencil, neighbours flipped to n̂_i's side).
 
@@ -204,7 +215,7 @@ def regularised_jacobian_at(nx, ny, nz, i, im, ip, j, jm, jp, k, km, kp, inv12h)
     return jxx, jxy, jxz, jyx, jyy, jyz, jzx, jzy, jzz
 
 
-@jit
+@jit_inline
 def gaussian_curvature_invariant(j, nx, ny, nz):
     """Return ½[(tr A)² − tr(A²)] with A = P J P, P = 1 − n̂n̂ (J as a row-major 9-tuple)."""
     p00, p11, p22 = 1.0 - nx * nx, 1.0 - ny * ny, 1.0 - nz * nz
@@ -277,7 +288,7 @@ def projected_gradient(f, normal, h, out):
     _projected_gradient_kernel(f, normal, h, plus, minus, out)
 
 
-@jit
+@jit_inline
 def projected_divergence_at(w, normal, i, im, ip, j, jm, jp, k, km, kp, inv12h):
     """Return Σ_ab (δ_ab − n_a n_b) ∂_b w_a at one point."""
     ax = grad_at(w[0], i, im, ip, j, jm, jp, k, km, kp, inv12h)

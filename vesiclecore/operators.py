@@ -16,7 +16,7 @@ from __future__ import annotations
 import numba
 import numpy as np
 
-from vesiclecore._runtime import jit, jit_parallel
+from vesiclecore._runtime import jit_inline, jit_parallel
 
 __all__ = [
     "neighbour_tables",
@@ -35,7 +35,7 @@ def neighbour_tables(n: int) -> tuple[np.ndarray, np.ndarray]:
     return (idx + 1) % n, (idx - 1) % n
 
 
-@jit
+@jit_inline
 def grad_at(g, i, im, ip, j, jm, jp, k, km, kp, inv12h):
     """Return the isotropic gradient (∂x, ∂y, ∂z) of g at (i, j, k) = (z, y, x)."""
     gx = (
@@ -62,7 +62,7 @@ def grad_at(g, i, im, ip, j, jm, jp, k, km, kp, inv12h):
     return gx, gy, gz
 
 
-@jit
+@jit_inline
 def lap_at(g, i, im, ip, j, jm, jp, k, km, kp, inv6h2):
     """Return the isotropic 19-point Laplacian of g at (i, j, k) = (z, y, x)."""
     faces = g[i, j, kp] + g[i, j, km] + g[i, jp, k] + g[i, jm, k] + g[ip, j, k] + g[im, j, k]

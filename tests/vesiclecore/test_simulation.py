@@ -144,3 +144,19 @@ def test_seed_with_another_interface_width_is_refused(tmp_path):
                                   seed_run=str(tmp_path / "eq.nc"))
     with pytest.raises(ValueError, match=r"seed_run = .*eq\.nc.*interface_width = 0\.25 differs"):
         Simulation(params)
+
+
+def test_run_stops_when_its_regime_has_settled(tmp_path):
+    """With stop_when_settled the run ends once θ has varied less than settle_tolerance over the
+    last settle_window (after at least two windows), and records when."""
+    result, ds = _run(tmp_path, reduced_volume=0.95, capillary_number=0.5, end_time=1.0,
+                      stop_when_settled=True, settle_window=0.03, settle_tolerance=0.05)
+    assert result.status == "completed"
+    assert 0.06 - 1e-9 <= result.time < 1.0
+    assert ds.attrs["settled_time"] == pytest.approx(result.time)
+    late = ds["inclination_angle_unwrapped"].where(ds["time"] >= result.time - 0.03, drop=True)
+    assert float(late.max() - late.min()) < 0.05
+    strict, _ = _run(tmp_path, "strict.nc", reduced_volume=0.95, capillary_number=0.5,
+                     end_time=0.1, stop_when_settled=True, settle_window=0.03,
+                     settle_tolerance=1e-9)
+    assert strict.time == pytest.approx(0.1)  # never settled to 1e-9 rad: runs to the end
