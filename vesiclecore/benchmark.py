@@ -5,7 +5,8 @@ C_κ = 0.5) and measures, as medians over repeats with min–max:
 
 - the full RK4 step (4 rate evaluations: geometry, both forces, Stokes solve, tension and
   phase-field rates, RK combination), for λ = 1 (direct Stokes) and λ = 2 (GMRES, viscosity
-  contrast), as seconds per step and grid-point updates per second;
+  contrast), as seconds per step and grid-point updates per second; and the RKC2 step of the
+  default integrator with its longer dt, as seconds per unit of simulated time against RK4's;
 - a breakdown of one rate evaluation by phase (geometry, forces, Stokes FFTs, pointwise updates);
 - the floor: the FFT time of the transforms one step needs with the solver's own plans and
   threads, plus the time to stream the bytes a fully fused step must read and write once, at the
@@ -30,7 +31,7 @@ import numpy as np
 
 from vesiclecore._runtime import get_threads, set_threads
 from vesiclecore.config import SimulationParameters
-from vesiclecore.integrator import RK4Stepper
+from vesiclecore.integrator import RK4Stepper, RKC2Stepper
 from vesiclecore.model import VesicleModel
 from vesiclecore.shapes import ellipsoid_phase_field
 
@@ -47,6 +48,7 @@ def _parameters(points: int, viscosity_ratio: float = 1.0, threads: int = 1):
     return SimulationParameters(
         reduced_volume=0.9, capillary_number=0.5, viscosity_ratio=viscosity_ratio,
         interface_width=1.2 * box / points, grid_points=points, box_length=box, threads=threads,
+        time_integrator="rk4",
     )
 
 
@@ -150,6 +152,16 @@ def _measure_size(points, repeats, threads, numpy_reference):
         ffts_per_step = (model.stokes.fft_count - ffts_before) / (repeats + 1)
         out[label] = {"step_seconds": step, "ffts_per_step": ffts_per_step,
                       "gmres_iterations_last_stage": model.stokes.last_iterations}
+        if label == "uniform":
+            # the default integrator: one RKC2 step covers dt_rkc2 with s stages
+            radius = params.time_step_limits().stiff_spectral_radius
+            rkc = RKC2Stepper(model, radius)
+            rkc_dt = params.replace(time_integrator="rkc2").resolved_time_step()
+            rkc_step = _timed(lambda s=rkc, f=phi, g=sigma, d=rkc_dt: s.step(f, g, d), repeats)
+            out["rkc2"] = {"step_seconds": rkc_step, "time_step": rkc_dt,
+                           "stages": rkc.stages_for(rkc_dt), "rk4_time_step": dt,
+                           "seconds_per_unit_time": rkc_step["median"] / rkc_dt,
+                           "rk4_seconds_per_unit_time": step["median"] / dt}
         if label == "uniform":
             out["breakdown_seconds"] = _phase_breakdown(model, phi, sigma, repeats)
             single_fft = _timed(lambda m=model: m.stokes._forward[0].execute(), repeats)["median"]
