@@ -33,8 +33,15 @@ def _parameter_fields():
 
 
 def _parse_value(text: str):
-    """Parse an option value with YAML rules (numbers, true/false, null, [lists])."""
-    return yaml.safe_load(text)
+    """Parse an option value with YAML rules (numbers, true/false, null, [lists]); exponent
+    literals without a dot (``2e-3``), which YAML 1.1 leaves as strings, become numbers."""
+    value = yaml.safe_load(text)
+    if isinstance(value, str):
+        try:
+            return float(value)
+        except ValueError:
+            return value
+    return value
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -422,9 +422,15 @@ _FLOAT_FIELDS = {
 
 
 def _coerce(key, value):
-    """Accept ints for floats (YAML writes 1 for 1.0) and lists for the axis-ratio pair."""
+    """Accept ints for floats (YAML writes 1 for 1.0), exponent literals such as ``1e-5`` that
+    YAML 1.1 reads as strings, and lists for the axis-ratio pair."""
     if key in _FLOAT_FIELDS and isinstance(value, int) and not isinstance(value, bool):
         return float(value)
+    if key in _FLOAT_FIELDS and isinstance(value, str):
+        try:
+            return float(value)
+        except ValueError:
+            return value  # refused with a clear message by the validation
     if key == "initial_axis_ratios" and isinstance(value, list):
         return tuple(float(v) for v in value)
     if key == "grid_points" and isinstance(value, float) and value.is_integer():

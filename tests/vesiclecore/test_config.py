@@ -60,6 +60,10 @@ def test_mapping_accepts_yaml_numbers_and_lists():
     assert p.viscosity_ratio == 1.0 and isinstance(p.viscosity_ratio, float)
     assert p.initial_axis_ratios == (0.8, 0.6)
     assert p.grid_points == 64
+    # YAML 1.1 reads 1e-5 (no dot) as a string
+    assert SimulationParameters.from_mapping({"stokes_tolerance": "1e-5"}).stokes_tolerance == 1e-5
+    with pytest.raises(ValueError, match=r"end_time = 'long': must be a finite number"):
+        SimulationParameters.from_mapping({"end_time": "long"})
 
 
 def test_derived_grid_follows_the_interface_width():
