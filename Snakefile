@@ -2,9 +2,9 @@
 # Misbah 2005). The sweeps are data in config/config.yaml (validated against
 # workflow/schemas/config.schema.yaml); this file only wires the rules together.
 #
-#   snakemake                                  # the default sweep, default profile (local)
-#   snakemake --configfile config/other.yaml   # another sweep (replaces config/config.yaml)
-#   snakemake --workflow-profile workflow/profiles/slurm
+#   snakemake --workflow-profile workflow/profiles/default     # the default sweep, locally
+#   snakemake --workflow-profile workflow/profiles/default --configfile config/other.yaml
+#   snakemake --workflow-profile workflow/profiles/slurm       # on a SLURM cluster
 #
 # See docs/workflow.md.
 

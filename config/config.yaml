@@ -24,14 +24,15 @@ sweeps:
       capillary_number: 0.0    # no flow
       viscosity_ratio: 1.0     # irrelevant at rest; 1 selects the fast direct Stokes solver
       initial_shape: prolate
-      end_time: 0.3            # τ_κ of relaxation, ~330 steps, about a minute per run
-      output_interval: 0.005   # 60 samples (the regime analysis needs at least 20)
+      end_time: 2.0            # τ_κ of relaxation (the slowest shape modes relax in ~1 τ_κ)
+      output_interval: 0.02    # 100 samples (the regime analysis needs at least 20)
+      snapshot_interval: 0.5
 
   # Simple shear at one capillary number for a few viscosity ratios (tank-treading at λ = 1,
   # towards tumbling / swinging as λ grows). Each run starts from the equilibrium shape of the
-  # same reduced volume (seed_from), so the DAG runs `equilibrium` first. The runs are short:
-  # a strain of γ t = 0.1 (λ ≠ 1 needs the iterative Stokes solver, ~1-2 s per step at 36³ on
-  # one core); classifying the regimes needs a strain of several units (end_time 5-10).
+  # same reduced volume (seed_from), so the DAG runs `equilibrium` first. The runs reach a strain
+  # of γ t = 1: enough for the inclination to settle at λ = 1; tumbling periods need longer runs
+  # (end_time 5-10; λ ≠ 1 needs the iterative Stokes solver, ~5x the cost of λ = 1).
   shear_viscosity_ratio:
     description: Shear flow, small sweep in the viscosity ratio from equilibrium shapes.
     grid:
@@ -39,9 +40,10 @@ sweeps:
       viscosity_ratio: {start: 1.0, stop: 9.0, num: 3}   # 1, 5, 9
     parameters:
       capillary_number: 1.0    # shear rate γ = 1 / τ_κ
-      end_time: 0.1            # τ_κ of shear
-      output_interval: 0.0025  # 40 samples
-      stokes_tolerance: 1.0e-5 # the iterative Stokes solve to 1e-5 (default 1e-8): 40 % faster
+      end_time: 1.0            # τ_κ of shear
+      output_interval: 0.01    # 100 samples
+      snapshot_interval: 0.25
+      stokes_tolerance: 1.0e-5 # iterative Stokes solve to 1e-5 (default 1e-8): ~40 % faster
     # Initial state: the final state of the run of `equilibrium` with the same seed_match values.
     seed_from: equilibrium
     seed_match: [reduced_volume, interface_width]
@@ -58,7 +60,6 @@ parameters:
   box_length: null           # L in R; null: the solver fits the box to the initial shape
   grid_points: null          # null: N = L / h rounded up to an FFT-friendly size
   time_step: null            # null: the solver picks dt from its stability limits
-  snapshot_interval: 0.1     # τ_κ between φ snapshots
 
 # How each simulation job runs.
 simulate:
@@ -77,6 +78,6 @@ resource_model:
   base_mem_mb: 400               # interpreter, Numba, FFTW (measured max RSS: 320-360 MB at 32-40³)
   bytes_per_point: 1200          # all fields and buffers per grid point
   startup_seconds: 10            # imports, cache load, FFT planning, output
-  seconds_per_point_step: 6.0e-6 # one direct-Stokes time step per grid point on one thread
-  iterative_stokes_factor: 8     # λ ≠ 1: the iterative Stokes solve (measured 2.2 s/step at 36³)
+  seconds_per_point_per_time: 1.0e-3  # per grid point and τ_κ at h = 1/6 (36³ under shear: 42 s/τ_κ)
+  iterative_stokes_factor: 7     # λ ≠ 1: the iterative Stokes solve (36³: 250-300 s/τ_κ)
   runtime_safety_factor: 3.0     # margin on the runtime estimate (shared machines vary 2x)

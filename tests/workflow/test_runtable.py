@@ -227,17 +227,14 @@ def test_resource_estimate_follows_the_grid():
     model = validated({"sweeps": {"s": {}}})["resource_model"]
     coarse = {"interface_width": 0.2, "viscosity_ratio": 1.0, "end_time": 1.0, "box_length": 8}
     fine = {**coarse, "interface_width": 0.1}
-    small, large = (runtable.estimate_resources(p, 1, model) for p in (coarse, fine))
-    assert large["mem_mb"] > small["mem_mb"] and large["runtime"] >= small["runtime"]
-    assert runtable.estimate_grid_points(coarse, 4.0) == 48
-    # the estimate's grid and time step are the solver's when the box is given
+    contrast = {**coarse, "viscosity_ratio": 5.0}
+    small, large, slow = (runtable.estimate_resources(p, 1, model) for p in (coarse, fine, contrast))
+    assert large["mem_mb"] > small["mem_mb"]
+    assert large["runtime"] > 10 * small["runtime"]  # 8x the points, 2x the steps
+    assert slow["runtime"] > small["runtime"] and slow["mem_mb"] == small["mem_mb"]
+    assert runtable.estimate_resources(coarse, 2, model)["runtime"] < small["runtime"]
+    # the estimated grid is the solver's when the box is given
     config_module = pytest.importorskip("vesiclecore.config")
-    for params in (
-        coarse,
-        fine,
-        {**coarse, "width_to_spacing": 1.0, "viscosity_ratio": 4.0, "tension_stiffness": 800.0},
-    ):
+    for params in (coarse, fine, {**coarse, "width_to_spacing": 1.0, "box_length": 6.0}):
         solver = config_module.SimulationParameters.from_mapping(params)
         assert runtable.estimate_grid_points(params, 4.0) == solver.resolved_grid_points
-        estimate = runtable.estimate_time_step(params, solver.grid_spacing)
-        assert estimate == pytest.approx(solver.resolved_time_step(), rel=0.3)

@@ -79,9 +79,14 @@ def final_targets():
 # ---------------------------------------------------------------------------------------------
 # Per-run functions (wildcards -> values)
 # ---------------------------------------------------------------------------------------------
+# Plain dicts for the per-job lookups: Snakemake calls the functions below several times per job
+# while it builds the DAG, and DataFrame.loc costs ~0.1 ms a call.
+_ROWS = RUNS.to_dict("index")
+
+
 def run_row(wildcards):
     try:
-        return RUNS.loc[wildcards.run_id]
+        return _ROWS[wildcards.run_id]
     except KeyError:
         raise WorkflowError(
             f"run {wildcards.run_id} is not in the run table of this config"

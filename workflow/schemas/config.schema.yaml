@@ -101,20 +101,20 @@ properties:
         type: number
         minimum: 0
         default: 10
-      seconds_per_point_step:
+      seconds_per_point_per_time:
         description: >
-          Wall time of one time step per grid point on one thread (the number of steps is
-          estimated like the solver's automatic time step: tension and bending limits).
+          Wall time per grid point and unit of simulated time (τ_κ) on one thread, with the
+          direct Stokes solver, at grid spacing h = 1/6 R (scaled like 1/h for other grids).
         type: number
         exclusiveMinimum: 0
-        default: 6.0e-6
+        default: 1.0e-3
       iterative_stokes_factor:
         description: >
           Cost of a time step with the iterative Stokes solver (viscosity_ratio ≠ 1) relative to
           the direct one.
         type: number
         minimum: 1
-        default: 8
+        default: 7
       runtime_safety_factor:
         description: Factor on the estimated runtime (scheduler limits must not kill good runs).
         type: number
@@ -322,8 +322,14 @@ $defs:
         exclusiveMinimum: 0
         exclusiveMaximum: 0.01
       time_integrator:
-        description: Time integration scheme.
-        enum: [rk4]
+        description: >
+          Time integration scheme: rkc2 (Runge-Kutta-Chebyshev, stages from the stiffness, the
+          solver's default) or rk4 (classical, dt from the stability limits).
+        enum: [rkc2, rk4]
+      rkc_max_time_step:
+        description: Largest time step of rkc2 in τ_κ.
+        type: number
+        exclusiveMinimum: 0
       fftw_planning:
         description: FFTW planning effort (plans are cached as wisdom across runs).
         enum: [measure, estimate, patient]

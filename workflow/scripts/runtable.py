@@ -254,6 +254,7 @@ def build_run_table(config: Mapping[str, Any]) -> pd.DataFrame:
     for name in _seed_order(sweeps):
         sweep = sweeps[name]
         by_sweep[name] = []
+        seen: set[str] = set()
         for params in sweep_points(name, sweep, fixed):
             seed_id = None
             if sweep.get("seed_from") is not None:
@@ -278,7 +279,8 @@ def build_run_table(config: Mapping[str, Any]) -> pd.DataFrame:
             for key in ("mem_mb", "runtime"):
                 if (sweep.get("resources") or {}).get(key) is not None:
                     row[key] = max(row[key] or 0, sweep["resources"][key])
-            if not any(r is row for r in by_sweep[name]):
+            if run_id not in seen:
+                seen.add(run_id)
                 by_sweep[name].append(row)
     records = list(rows.values())
     columns = [
@@ -345,47 +347,31 @@ def estimate_grid_points(parameters: Mapping[str, Any], default_box_length: floa
     return next_fft_size(math.ceil(box / spacing - 1e-9))
 
 
-#: Tension stiffness T (κ/R²) assumed by the estimate when the solver derives it (its floor).
-DEFAULT_TENSION_STIFFNESS = 500.0
-
-
-def estimate_time_step(parameters: Mapping[str, Any], spacing: float) -> float:
-    """Estimate the solver's automatic time step: half the RK4 limit of tension and bending.
-
-    Only for the scheduler's runtime estimate; the solver chooses the real one
-    (vesiclecore.config.time_step_limits: T q/(1 + λ) and q³/(2(1 + λ)) with q = 1/h).
-    """
-    if parameters.get("time_step"):
-        return float(parameters["time_step"])
-    viscosity_sum = 1.0 + parameters["viscosity_ratio"]
-    stiffness = parameters.get("tension_stiffness") or DEFAULT_TENSION_STIFFNESS
-    tension = 2.785 * viscosity_sum * spacing / stiffness
-    bending = 2.785 * 2.0 * viscosity_sum * spacing**3
-    return 0.5 * min(tension, bending)
+#: Grid spacing (R) at which ``seconds_per_point_per_time`` is measured (ε = 0.2, ε/h = 1.2).
+REFERENCE_SPACING = 1.0 / 6.0
 
 
 def estimate_resources(
     parameters: Mapping[str, Any], threads: int, model: Mapping[str, float]
 ) -> dict[str, int]:
-    """Estimate ``mem_mb`` and ``runtime`` (minutes) of one simulation from its grid and end time.
+    """Estimate ``mem_mb`` and ``runtime`` (minutes) of one simulation for the scheduler.
 
-    ``model`` holds the calibration constants of the config's ``resource_model`` (measured with
-    the solver on the project's 2-core machine): base memory, bytes per grid point, start-up
-    seconds, seconds per grid point and time step on one thread (times a factor for the iterative
-    Stokes solver that a viscosity contrast needs), and a safety factor.
+    Memory: a base plus bytes per grid point. Time: a start-up plus the simulated time times the
+    cost of one τ_κ per grid point, measured at the spacing REFERENCE_SPACING and scaled like 1/h
+    (the solver's time step falls like h), times a factor for the iterative Stokes solver that a
+    viscosity contrast needs, divided by the threads, times a safety factor. The constants are
+    the config's ``resource_model``; they describe the solver as measured, not its algorithm, so
+    a sweep far from the calibration should set its own ``resources``.
     """
     n = estimate_grid_points(parameters, model["default_box_length"])
     box = parameters.get("box_length") or model["default_box_length"]
     points = n**3
     mem_mb = model["base_mem_mb"] + points * model["bytes_per_point"] / 1e6
-    steps = parameters.get("end_time", 1.0) / estimate_time_step(parameters, box / n)
-    per_point_step = model["seconds_per_point_step"]
-    iterative = parameters.get("stokes_solver", "auto") == "relaxation" or (
-        parameters.get("stokes_solver", "auto") == "auto" and parameters["viscosity_ratio"] != 1
-    )
-    if iterative:  # a viscosity contrast needs the iterative Stokes solve
-        per_point_step *= model["iterative_stokes_factor"]
-    seconds = model["startup_seconds"] + steps * points * per_point_step / threads
+    cost = model["seconds_per_point_per_time"] * REFERENCE_SPACING / (box / n)
+    solver = parameters.get("stokes_solver", "auto")
+    if solver == "relaxation" or (solver == "auto" and parameters["viscosity_ratio"] != 1):
+        cost *= model["iterative_stokes_factor"]
+    seconds = model["startup_seconds"] + parameters.get("end_time", 1.0) * points * cost / threads
     minutes = seconds * model["runtime_safety_factor"] / 60
     return {"mem_mb": int(math.ceil(mem_mb)), "runtime": max(1, int(math.ceil(minutes)))}
 

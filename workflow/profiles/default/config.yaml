@@ -1,5 +1,7 @@
-# Default profile: used automatically by `snakemake` run from the repository root (Snakemake reads
-# workflow/profiles/default unless --workflow-profile names another one or `none`).
+# Default profile for local runs: `snakemake --workflow-profile workflow/profiles/default`.
+# (Snakemake picks a workflow profile up by itself only from profiles/default next to the Snakefile
+# or in the working directory; a link profiles/default -> workflow/profiles/default makes plain
+# `snakemake` use this one.)
 
 # All cores of this machine; each simulation takes simulate.threads of them (config.yaml).
 cores: all
