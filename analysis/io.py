@@ -1,36 +1,20 @@
 """Every file the analysis writes goes through here, atomically (STYLE.md, habit 8).
 
-Each writer produces a temporary file in the destination directory and renames it into place with
-:func:`os.replace`, so a reader (or a Snakemake rule that dies half-way) never sees a partial file.
+Each writer goes through :func:`vesiclecore.io.atomic_path`: a temporary file in the destination
+directory renamed into place, so a reader (or a Snakemake rule that dies half-way) never sees a
+partial file.
 """
 
 from __future__ import annotations
 
-import contextlib
-import os
-import uuid
 from pathlib import Path
 
 import numpy as np
 
+from vesiclecore.io import atomic_path
+
 __all__ = ["atomic_path", "write_netcdf", "write_csv", "save_figure", "netcdf_encoding"]
 
-
-
-@contextlib.contextmanager
-def atomic_path(path):
-    """Yield a temporary path next to ``path``; on success rename it to ``path``, else delete it."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    # A unique name, created by the writer itself so that it gets the user's umask permissions.
-    tmp = path.with_name(f".{path.name}.{os.getpid()}.{uuid.uuid4().hex[:12]}.tmp")
-    try:
-        yield tmp
-        os.replace(tmp, path)
-    except BaseException:
-        with contextlib.suppress(FileNotFoundError):
-            tmp.unlink()
-        raise
 
 
 def write_netcdf(ds, path, encoding: dict | None = None) -> Path:

@@ -11,11 +11,12 @@ from __future__ import annotations
 import logging
 import os
 import pickle
-import tempfile
 from pathlib import Path
 
 import numpy as np
 import pyfftw
+
+from vesiclecore.io import atomic_path
 
 __all__ = ["make_plans", "cache_directory", "PLANNING_FLAGS"]
 
@@ -54,10 +55,8 @@ def _load_wisdom() -> None:
 def _save_wisdom() -> None:
     path = _wisdom_file()
     try:
-        fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=".wisdom-", suffix=".tmp")
-        with os.fdopen(fd, "wb") as handle:
+        with atomic_path(path) as tmp, open(tmp, "wb") as handle:
             pickle.dump(pyfftw.export_wisdom(), handle)
-        os.replace(tmp, path)
     except OSError as error:
         log.warning("could not save FFTW wisdom to %s (%s)", path, error)
 

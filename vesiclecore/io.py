@@ -8,10 +8,10 @@ version and names the file in every error.
 
 from __future__ import annotations
 
+import contextlib
 import datetime as _dt
-import math
 import os
-import tempfile
+import uuid
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 
@@ -27,6 +27,7 @@ __all__ = [
     "write_run_file",
     "open_run_file",
     "load_state",
+    "atomic_path",
     "atomic_write_dataset",
 ]
 
@@ -69,21 +70,30 @@ def _attribute_value(value):
     return value
 
 
-def atomic_write_dataset(dataset: xr.Dataset, path: str | os.PathLike, encoding=None) -> Path:
-    """Write ``dataset`` to ``path`` through a temporary file in the same directory and a rename."""
+@contextlib.contextmanager
+def atomic_path(path: str | os.PathLike):
+    """Yield a temporary path next to ``path``; on success flush it to disk and rename it over
+    ``path``, on any error (or interruption) delete it. Readers see the old or the new file only."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    os.close(fd)
+    # unique per writer, so that concurrent jobs writing the same target never share a temporary
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.{uuid.uuid4().hex[:12]}.tmp")
     try:
-        dataset.to_netcdf(tmp, engine="netcdf4", format="NETCDF4", encoding=encoding)
+        yield tmp
         with open(tmp, "rb+") as handle:  # the rename must not overtake the data on disk
             os.fsync(handle.fileno())
         os.replace(tmp, path)
     except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
+        with contextlib.suppress(FileNotFoundError):
+            tmp.unlink()
         raise
+
+
+def atomic_write_dataset(dataset: xr.Dataset, path: str | os.PathLike, encoding=None) -> Path:
+    """Write ``dataset`` to netCDF-4 at ``path`` atomically (see :func:`atomic_path`)."""
+    path = Path(path)
+    with atomic_path(path) as tmp:
+        dataset.to_netcdf(tmp, engine="netcdf4", format="NETCDF4", encoding=encoding)
     return path
 
 
@@ -212,7 +222,3 @@ def load_state(path: str | os.PathLike):
 def utc_now() -> str:
     """Return the current UTC time in ISO 8601."""
     return _dt.datetime.now(_dt.UTC).replace(microsecond=0).isoformat()
-
-
-def finite_or_nan(value: float) -> float:
-    return float(value) if math.isfinite(value) else float("nan")
