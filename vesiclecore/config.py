@@ -141,6 +141,7 @@ class SimulationParameters:
     initial_inclination: float = 0.0
     seed_run: str | None = None
     stokes_solver: str = "auto"
+    conserve_volume: bool = False
     stokes_tolerance: float = 1e-8
     bending_force: str = "helfrich"
     time_integrator: str = "rkc2"
@@ -227,7 +228,7 @@ class SimulationParameters:
                 raise ValueError(
                     f"initial_axis_ratios = {list(ratios)!r}: need 0 < c/a <= b/a <= 1, not both 1"
                 )
-        for name in ("check_time_step", "stop_when_settled"):
+        for name in ("check_time_step", "stop_when_settled", "conserve_volume"):
             if not isinstance(getattr(self, name), bool):
                 raise ValueError(f"{name} = {getattr(self, name)!r}: must be true or false")
         if not isinstance(self.threads, int) or isinstance(self.threads, bool) or self.threads < 1:

@@ -231,4 +231,19 @@ class VesicleModel:
             dphi,
             dsigma,
         )
+        if p.conserve_volume:
+            self._enforce_volume(dphi)
         self.evaluations += 1
+
+    def _enforce_volume(self, dphi: np.ndarray) -> None:
+        """Add c f|∇φ| to ∂φ/∂t with c such that the diffuse volume ∫(1 − φ)/2 is constant.
+
+        The continuous model conserves volume (∇·v = 0, and the relaxation term moves no level set
+        to leading order); the discretisation loses a little (O(h²) per τ_κ). This correction is a
+        uniform normal displacement of the membrane, the Lagrange multiplier of the volume
+        constraint; it is off by default (the paper has none).
+        """
+        weight = self.gate * self.absgrad
+        total_weight = float(weight.sum())
+        if total_weight > 0.0:
+            dphi -= (float(dphi.sum()) / total_weight) * weight

@@ -160,3 +160,16 @@ def test_run_stops_when_its_regime_has_settled(tmp_path):
                      end_time=0.1, stop_when_settled=True, settle_window=0.03,
                      settle_tolerance=1e-9)
     assert strict.time == pytest.approx(0.1)  # never settled to 1e-9 rad: runs to the end
+
+
+def test_volume_correction_conserves_the_diffuse_volume(tmp_path):
+    """Under shear on a coarse grid the diffuse volume drifts; with conserve_volume it does not."""
+    drifts = {}
+    for flag in (False, True):
+        _result, ds = _run(tmp_path, f"v{flag}.nc", reduced_volume=0.9, capillary_number=0.5,
+                           initial_inclination=0.4, end_time=0.3, output_interval=0.05,
+                           snapshot_interval=0.3, conserve_volume=flag)
+        volume = ds["diffuse_volume"].values
+        drifts[flag] = abs(volume[-1] / volume[0] - 1)
+    assert drifts[False] > 1e-3
+    assert drifts[True] < 1e-9
