@@ -30,3 +30,5 @@ rule all:
     input:
         final_targets(),
     default_target: True
+
+include: "workflow/rules/validate.smk"

@@ -1,0 +1,919 @@
+"""Validation against the literature: measurements, verdicts, tables, figures and the report.
+
+Library code (no Snakemake): ``workflow/scripts/validation_report.py`` calls :func:`build_report`
+with the validation config, its plan (runs and bisections) and the run directory, and this module
+writes ``docs/validation.md`` and its figures. The five cases (docs/validation.md):
+
+1. sphere at rest: E_b = 8πκ, mean curvature −2/R, area and volume kept; order of convergence in h;
+2. equilibrium shapes (c0 = 0): E_b/(8πκ) against ``analysis.reference`` after ε → 0
+   (``analysis.extrapolation.fit_sharp_interface_limit``), shape classes (``analysis.catalog``);
+3. tank-treading at λ = 1: θ(τ) against ``analysis.theory`` (Keller–Skalak, small deformation);
+4. tumbling threshold: bisection steps decided by :func:`tumbling_verdict`;
+5. local inextensibility: max local stretch and area drift against ε.
+
+Units as in the run files: lengths R, times τ_κ, energies κ, angles rad (the report shows degrees).
+In code units the shear rate is γ = C_κ.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+from collections.abc import Mapping
+from pathlib import Path
+
+import numpy as np
+
+from analysis import theory
+from analysis.catalog import catalog_row
+from analysis.extrapolation import fit_sharp_interface_limit
+from analysis.inclination import grid_spacing, inclination_series
+from analysis.io import atomic_path, save_figure
+from analysis.plotting import new_figure
+from analysis.reference import reference_reduced_energy
+from analysis.regimes import classify
+from analysis.runfile import RunFileError, open_run
+
+__all__ = [
+    "fit_keller_skalak_b",
+    "tumbling_verdict",
+    "mean_curvature",
+    "run_record",
+    "sphere_results",
+    "equilibrium_results",
+    "tank_treading_results",
+    "tumbling_results",
+    "inextensibility_results",
+    "build_report",
+]
+
+log = logging.getLogger(__name__)
+
+REFERENCE_SOURCE_SPHERE = "exact (E_b = 8πκ, ĉ = −2/R)"
+REFERENCE_SOURCE_SHAPES = ("axisymmetric Helfrich minimisation, c0 = 0 (analysis/data/"
+                           "equilibrium_shapes_c0.csv; Seifert, Berndl & Lipowsky 1991)")
+REFERENCE_SOURCE_KS = "Keller & Skalak 1982, prolate spheroid of the same τ (analysis.theory)"
+REFERENCE_SOURCE_SD = "small-deformation theory, Misbah 2006 / Vlahovska & Gracia 2007"
+
+
+# --------------------------------------------------------------------------- per-run measures
+def fit_keller_skalak_b(time, theta, shear_rate: float) -> tuple[float, float]:
+    """Fit dθ/dt = (γ/2)(−1 + B cos 2θ) to θ(t) and return (B, rms residual of dθ/dt in rad/τ_κ).
+
+    The Keller–Skalak equation (literature notes §3.2) used as a local model of the measured angle:
+    B ≥ 1 means a fixed point (tank-treading at cos 2θ = 1/B), B < 1 none (tumbling). Least
+    squares on the central differences of θ; NaN when fewer than 3 finite samples.
+    """
+    t = np.asarray(time, dtype=float)
+    y = np.asarray(theta, dtype=float)
+    ok = np.isfinite(t) & np.isfinite(y)
+    t, y = t[ok], y[ok]
+    if t.size < 3 or shear_rate <= 0:
+        return math.nan, math.nan
+    rate = np.gradient(y, t)
+    lhs = 2.0 * rate / shear_rate + 1.0
+    c = np.cos(2.0 * y)
+    denominator = float(np.dot(c, c))
+    if denominator == 0.0:
+        return math.nan, math.nan
+    b = float(np.dot(c, lhs) / denominator)
+    residual = rate - 0.5 * shear_rate * (-1.0 + b * c)
+    return b, float(np.sqrt(np.mean(residual**2)))
+
+
+def tumbling_verdict(run, decision_fraction: float = 0.5) -> dict:
+    """Decide whether a shear run is below the tumbling threshold (tank-treading) or beyond it.
+
+    Order: a failed run is ``failed``; regime ``tumbling`` or ``vacillating_breathing``
+    (``analysis.regimes.classify``) or a long axis that crossed the flow direction (θ < 0) is
+    ``beyond``; a settled tank-treading run with θ > 0 is ``tank_treading``. A run that has not
+    settled is decided provisionally by the Keller–Skalak B fitted to the last
+    ``decision_fraction`` of θ(t) (:func:`fit_keller_skalak_b`): B ≥ 1 tank-treading, else beyond.
+
+    Returns a dict: ``side``, ``provisional`` (bool), ``reason``, ``regime``,
+    ``inclination_angle`` (rad, settled mean or last value), ``fitted_b``.
+    """
+    result = classify(run)
+    out = {"regime": result.regime, "fitted_b": math.nan, "inclination_angle": math.nan}
+    if result.regime == "failed":
+        return {**out, "side": "failed", "provisional": True, "reason": result.reason}
+    theta = inclination_series(run)
+    t = np.asarray(theta["time"].values, dtype=float)
+    y = np.asarray(theta.values, dtype=float)
+    shear_rate = float(_parameter(run, "capillary_number"))
+    out["inclination_angle"] = float(y[-1]) if y.size else math.nan
+    if result.regime in {"tumbling", "vacillating_breathing"}:
+        return {**out, "side": "beyond", "provisional": False,
+                "reason": f"regime {result.regime}: {result.reason}"}
+    if y.size and np.nanmin(y) < 0.0:
+        return {**out, "side": "beyond", "provisional": False,
+                "reason": f"the long axis crossed the flow direction (θ = "
+                          f"{math.degrees(np.nanmin(y)):.1f}° at its lowest)"}
+    if result.regime == "tank_treading" and result.inclination_angle > 0.0:
+        out["inclination_angle"] = result.inclination_angle
+        return {**out, "side": "tank_treading", "provisional": False,
+                "reason": f"settled tank-treading at θ = {math.degrees(result.inclination_angle):.1f}°"}
+    start = int(round((1.0 - decision_fraction) * t.size))
+    b, residual = fit_keller_skalak_b(t[start:], y[start:], shear_rate)
+    out["fitted_b"] = b
+    if not math.isfinite(b):
+        return {**out, "side": "undetermined", "provisional": True,
+                "reason": f"not settled ({result.reason}) and too few samples to fit B"}
+    side = "tank_treading" if b >= 1.0 else "beyond"
+    return {**out, "side": side, "provisional": True,
+            "reason": f"not settled; Keller–Skalak B fitted to the last {decision_fraction:.0%} "
+                      f"of θ(t) is {b:.3f} ({'≥' if b >= 1 else '<'} 1)"}
+
+
+def _parameter(run, name: str):
+    if name in run.coords:
+        return run[name].values.item()
+    return run.attrs[name]
+
+
+def mean_curvature(phi, spacing: float, band: float = 0.5) -> tuple[float, float]:
+    """Return (mean, std) of ĉ = −∇·(∇φ/|∇φ|) over the cells with |φ| < ``band`` (1/R).
+
+    φ = −1 inside, +1 outside, so ∇φ/|∇φ| is the outward normal and a sphere of radius R has
+    ĉ = −2/R (literature notes §1). Periodic central differences, weighted by |∇φ|.
+    """
+    phi = np.asarray(phi, dtype=float)
+
+    def grad(f):
+        return [(np.roll(f, -1, axis=a) - np.roll(f, 1, axis=a)) / (2.0 * spacing)
+                for a in range(3)]
+
+    g = grad(phi)
+    norm = np.sqrt(g[0] ** 2 + g[1] ** 2 + g[2] ** 2) + 1e-12
+    divergence = sum(grad(g[a] / norm)[a] for a in range(3))
+    curvature = -divergence
+    mask = np.abs(phi) < band
+    if not mask.any():
+        return math.nan, math.nan
+    w = norm[mask]
+    mean = float(np.sum(w * curvature[mask]) / np.sum(w))
+    std = float(np.sqrt(np.sum(w * (curvature[mask] - mean) ** 2) / np.sum(w)))
+    return mean, std
+
+
+def _finite(values) -> np.ndarray:
+    v = np.asarray(values, dtype=float).ravel()
+    return v[np.isfinite(v)]
+
+
+def run_record(path, parameters: Mapping | None = None) -> dict:
+    """Return what every table reports about one run: status, grid, ε, box, wall time, drifts.
+
+    ``parameters`` (the run's planned parameters) fill ε and the box for a missing run file.
+    """
+    path = Path(path)
+    parameters = parameters or {}
+    record = {"run_file": str(path), "run_id": path.stem, "status": "missing",
+              "reason": "", "grid_points": math.nan, "box_length": math.nan,
+              "grid_spacing": math.nan,
+              "interface_width": float(parameters.get("interface_width", math.nan)),
+              "wall_time_seconds": math.nan, "final_time": math.nan,
+              "area_drift": math.nan, "volume_drift": math.nan,
+              "max_local_stretch": math.nan, "mean_local_stretch": math.nan}
+    try:
+        run = open_run(path)
+    except RunFileError as error:
+        record["reason"] = str(error)
+        return record
+    with run:
+        attrs = run.attrs
+        record.update(
+            status=str(attrs.get("status")), reason=str(attrs.get("failure_reason", "")),
+            grid_points=int(attrs.get("grid_points", 0)) or math.nan,
+            box_length=float(attrs.get("box_length", math.nan)),
+            grid_spacing=float(attrs.get("grid_spacing", math.nan)),
+            interface_width=float(_parameter(run, "interface_width")),
+            wall_time_seconds=float(attrs.get("wall_time_seconds", math.nan)),
+            final_time=float(run["time"].values[-1]) if run.sizes.get("time") else math.nan,
+        )
+        for name, key in (("area", "area_drift"), ("volume", "volume_drift")):
+            v = _finite(run[name].values) if name in run else np.array([])
+            if v.size >= 2:
+                record[key] = float((v[-1] - v[0]) / v[0])
+        if "max_local_stretch" in run:
+            s = _finite(run["max_local_stretch"].values[1:])  # sample 0: the initial shape
+            if s.size:
+                record["max_local_stretch"] = float(s.max())
+                record["mean_local_stretch"] = float(s.mean())
+    return record
+
+
+# --------------------------------------------------------------------------- the cases
+def _runs_of(plan: Mapping, case: str, role: str = "main") -> list[tuple[str, dict]]:
+    return [(run_id, entry["parameters"]) for run_id, entry in sorted(plan["runs"].items())
+            if [case, role] in [list(u) for u in entry["uses"]]]
+
+
+def _path(runs_dir, run_id) -> Path:
+    return Path(runs_dir) / "runs" / f"{run_id}.nc"
+
+
+def _relative(value: float, reference: float) -> float:
+    if not (math.isfinite(value) and math.isfinite(reference)) or reference == 0:
+        return math.nan
+    return (value - reference) / reference
+
+
+def _extrapolate(eps, values) -> dict:
+    eps = np.asarray(eps, dtype=float)
+    values = np.asarray(values, dtype=float)
+    ok = np.isfinite(eps) & np.isfinite(values)
+    if np.unique(eps[ok]).size < 2:
+        return {"value": math.nan, "error": math.nan, "note": "one width: no ε → 0 limit"}
+    fit = fit_sharp_interface_limit(eps[ok], values[ok], degree=1)
+    return {"value": fit.value, "error": fit.error, "note": fit.reason}
+
+
+def sphere_results(plan: Mapping, runs_dir) -> dict:
+    """Case 1: per width E_b/(8πκ), ĉR, area/volume drift; order of convergence of |E/8πκ − 1|."""
+    rows = []
+    for run_id, params in _runs_of(plan, "sphere"):
+        record = run_record(_path(runs_dir, run_id), params)
+        record.update(energy=math.nan, curvature_radius=math.nan, curvature_std=math.nan)
+        if record["status"] == "completed":
+            with open_run(_path(runs_dir, run_id)) as run:
+                energy = _finite(run["bending_energy"].values)
+                record["energy"] = float(energy[-1] / (8 * math.pi)) if energy.size else math.nan
+                volume = _finite(run["volume"].values)
+                radius = (3 * volume[-1] / (4 * math.pi)) ** (1 / 3) if volume.size else math.nan
+                mean, std = mean_curvature(run["phi_final"].values, grid_spacing(run))
+                record.update(curvature_radius=mean * radius, curvature_std=std * radius)
+        record["energy_error"] = _relative(record["energy"], 1.0)
+        record["curvature_error"] = _relative(record["curvature_radius"], -2.0)
+        rows.append(record)
+    rows.sort(key=lambda r: -r["interface_width"])
+    h = np.array([r["grid_spacing"] for r in rows])
+    err = np.abs([r["energy_error"] for r in rows])
+    ok = np.isfinite(h) & np.isfinite(err) & (err > 0)
+    order = math.nan
+    if ok.sum() >= 2:
+        order = float(np.polyfit(np.log(h[ok]), np.log(err[ok]), 1)[0])
+    extrapolated = _extrapolate([r["interface_width"] for r in rows], [r["energy"] for r in rows])
+    return {"rows": rows, "order": order, "energy_limit": extrapolated}
+
+
+def equilibrium_results(plan: Mapping, runs_dir, tolerance: float = 0.03) -> dict:
+    """Case 2: per (branch, τ) E_b/(8πκ) per width, the ε → 0 limit and the reference."""
+    rows = []
+    for role in ("main", "branch_scan"):
+        for run_id, params in _runs_of(plan, "equilibrium", role):
+            path = _path(runs_dir, run_id)
+            record = run_record(path, params)
+            row, _ = catalog_row(path) if path.exists() else (None, None)
+            row = row or {}
+            record.update(
+                branch=str(params.get("initial_shape", "prolate")),
+                reduced_volume=float(params["reduced_volume"]),
+                energy=float(row.get("reduced_bending_energy", math.nan)),
+                measured_reduced_volume=float(row.get("final_reduced_volume", math.nan)),
+                shape_class=str(row.get("shape_class", "")),
+                shape_variant=str(row.get("shape_variant", "")),
+                regime=str(row.get("regime", "")),
+            )
+            rows.append(record)
+    groups = {}
+    for r in rows:
+        groups.setdefault((r["branch"], r["reduced_volume"]), []).append(r)
+    summary = []
+    for (branch, tau), items in sorted(groups.items(), key=lambda kv: (kv[0][0], -kv[0][1])):
+        items.sort(key=lambda r: -r["interface_width"])
+        eps = [r["interface_width"] for r in items]
+        energy = _extrapolate(eps, [r["energy"] for r in items])
+        tau_limit = _extrapolate(eps, [r["measured_reduced_volume"] for r in items])
+        reference = float(reference_reduced_energy(tau, branch))
+        done = [r for r in items if math.isfinite(r["energy"])]
+        finest = done[-1] if done else items[-1]
+        extrapolated = math.isfinite(energy["value"])
+        value = energy["value"] if extrapolated else finest["energy"]
+        expected = _expected_shape(branch, tau)
+        summary.append({
+            "branch": branch, "reduced_volume": tau, "widths": eps,
+            "energies": [r["energy"] for r in items],
+            "measured_reduced_volumes": [r["measured_reduced_volume"] for r in items],
+            "energy_limit": energy["value"], "energy_limit_error": energy["error"],
+            "reduced_volume_limit": tau_limit["value"], "reference": reference,
+            "reference_at_measured": float(reference_reduced_energy(
+                finest["measured_reduced_volume"], branch)) if math.isfinite(
+                    finest["measured_reduced_volume"]) else math.nan,
+            "relative_error": _relative(value, reference),
+            "finest_relative_error": _relative(finest["energy"], reference),
+            "shape_class": finest["shape_class"], "shape_variant": finest["shape_variant"],
+            "expected_shape": expected,
+            "shape_ok": (None if not finest["shape_class"]
+                         else finest["shape_class"] == expected.split(" ")[0]),
+            "within_tolerance": (branch == "prolate" and 0.7 <= tau <= 0.95
+                                 and abs(_relative(value, reference)) <= tolerance),
+            "in_tolerance_range": branch == "prolate" and 0.7 - 1e-9 <= tau <= 0.95 + 1e-9,
+            "value": value, "finest_energy": finest["energy"],
+            "basis": "ε → 0" if extrapolated else f"ε = {finest['interface_width']:g} only",
+            "wall_time_seconds": _total(r["wall_time_seconds"] for r in items),
+            "grids": [r["grid_points"] for r in items], "boxes": [r["box_length"] for r in items],
+            "regimes": [r["regime"] or r["status"] for r in items],
+        })
+    return {"rows": rows, "summary": summary, "tolerance": tolerance}
+
+
+def _total(values) -> float:
+    """Sum of the finite values (NaN when none)."""
+    finite = [v for v in values if math.isfinite(v)]
+    return float(sum(finite)) if finite else math.nan
+
+
+def _expected_shape(branch: str, tau: float) -> str:
+    if branch == "prolate":
+        return "prolate"
+    return "oblate (discocyte)" if tau < 0.88 else "oblate"
+
+
+def tank_treading_results(plan: Mapping, runs_dir) -> dict:
+    """Case 3: θ per (τ, width) and its ε → 0 limit; box and C_κ scans; theory at λ = 1."""
+    def measure(run_id, params, role):
+        path = _path(runs_dir, run_id)
+        record = run_record(path, params)
+        record.update(role=role, reduced_volume=float(params["reduced_volume"]),
+                      capillary_number=float(params["capillary_number"]),
+                      theta=math.nan, theta_last=math.nan, regime="", regime_reason="",
+                      strain=math.nan)
+        if record["status"] in {"completed", "failed"} and path.exists():
+            with open_run(path) as run:
+                result = classify(run)
+                theta = inclination_series(run).values
+                record.update(regime=result.regime, regime_reason=result.reason,
+                              theta=result.inclination_angle,
+                              theta_last=float(np.nanmean(theta[len(theta) // 2:])),
+                              strain=record["final_time"] * record["capillary_number"])
+        return record
+
+    rows = [measure(i, p, "main") for i, p in _runs_of(plan, "tank_treading")]
+    scans = [measure(i, p, role) for role in ("box_scan", "capillary_scan")
+             for i, p in _runs_of(plan, "tank_treading", role)]
+    groups = {}
+    for r in rows:
+        groups.setdefault(r["reduced_volume"], []).append(r)
+    summary = []
+    for tau, items in sorted(groups.items(), reverse=True):
+        items.sort(key=lambda r: -r["interface_width"])
+        # The settled mean where the classifier found one, else the mean of the last half.
+        values = [r["theta"] if math.isfinite(r["theta"]) else r["theta_last"] for r in items]
+        limit = _extrapolate([r["interface_width"] for r in items], values)
+        value = limit["value"] if math.isfinite(limit["value"]) else values[-1]
+        ks = theory.keller_skalak_prolate_angle(tau, 1.0)
+        sd = (theory.small_deformation_angle(tau, 1.0) if theory.small_deformation_valid(tau)
+              else math.nan)
+        summary.append({"reduced_volume": tau, "theta": value, "theta_error": limit["error"],
+                        "settled": all(r["regime"] == "tank_treading" for r in items),
+                        "regimes": [r["regime"] or r["status"] for r in items],
+                        "keller_skalak": ks,
+                        "small_deformation": sd, "relative_error_ks": _relative(value, ks),
+                        "relative_error_sd": _relative(value, sd), "items": items})
+    thetas = [s["theta"] for s in summary]
+    # None: not decidable (a value is missing).
+    monotone = (all(a > b for a, b in zip(thetas, thetas[1:], strict=False))
+                if all(math.isfinite(t) for t in thetas) and len(thetas) >= 2 else None)
+    inside = all(0.0 < t < math.pi / 4 for t in thetas if math.isfinite(t))
+    return {"rows": rows, "scans": scans, "summary": summary, "monotone": monotone,
+            "inside": inside}
+
+
+def tumbling_results(bisections) -> list[dict]:
+    """Case 4: per bisection the steps, the final bracket and λ_c against the theories."""
+    out = []
+    for spec in bisections:
+        tau = float(spec["parameters"]["reduced_volume"])
+        low, high = spec["final_bracket"]
+        steps = []
+        for step in spec["steps"]:
+            record = run_record(step["run_file"])
+            steps.append({**record, **step})
+        out.append({
+            "name": spec.get("name", ""), "parameters": spec["parameters"],
+            "bracket": spec["bracket"], "final_bracket": [low, high],
+            "estimate": 0.5 * (low + high), "half_width": 0.5 * (high - low),
+            "keller_skalak": theory.keller_skalak_prolate_critical_viscosity_ratio(tau),
+            "small_deformation": theory.small_deformation_critical_viscosity_ratio(tau),
+            "provisional": any(s.get("provisional", True) for s in spec["steps"]),
+            "bracket_checked": bool(spec.get("check_bracket")), "steps": steps,
+        })
+    return out
+
+
+def inextensibility_results(plan: Mapping, runs_dir) -> dict:
+    """Case 5: max local stretch and area drift per width, under shear and at rest."""
+    rows = []
+    for run_id, params in _runs_of(plan, "inextensibility"):
+        record = run_record(_path(runs_dir, run_id), params)
+        record["capillary_number"] = float(params["capillary_number"])
+        duration = record["final_time"]
+        record["area_drift_rate"] = (record["area_drift"] / duration
+                                     if duration and math.isfinite(duration) else math.nan)
+        rows.append(record)
+    rows.sort(key=lambda r: -r["interface_width"])
+    stretch = [r["max_local_stretch"] for r in rows]
+    drift = [abs(r["area_drift_rate"]) for r in rows]
+    return {"rows": rows, "stretch_falls": _falls(stretch), "drift_falls": _falls(drift)}
+
+
+def _falls(values) -> bool | None:
+    """Whether values (ordered from the widest to the narrowest ε) fall; None if undecidable."""
+    if len(values) < 2 or not all(math.isfinite(v) for v in values):
+        return None
+    return all(a > b for a, b in zip(values, values[1:], strict=False))
+
+
+def _yes(flag) -> str:
+    return "undecided (missing values)" if flag is None else ("yes" if flag else "no")
+
+
+# --------------------------------------------------------------------------- formatting
+def _f(value, digits: int = 4) -> str:
+    """Format a number for a table (— for NaN)."""
+    if value is None or (isinstance(value, float) and not math.isfinite(value)):
+        return "—"
+    if isinstance(value, (int, np.integer)):
+        return str(int(value))
+    return f"{value:.{digits}g}"
+
+
+def _pct(value) -> str:
+    return "—" if value is None or not math.isfinite(value) else f"{100 * value:+.1f} %"
+
+
+def _deg(value) -> str:
+    return "—" if value is None or not math.isfinite(value) else f"{math.degrees(value):.1f}°"
+
+
+def _table(header: list[str], rows: list[list]) -> str:
+    lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    lines += ["| " + " | ".join(str(c) for c in row) + " |" for row in rows]
+    return "\n".join(lines)
+
+
+def _wall(seconds) -> str:
+    return "—" if seconds is None or not math.isfinite(seconds) else f"{seconds:.0f} s"
+
+
+def _list(values, fmt=_f) -> str:
+    return ", ".join(fmt(v) for v in values)
+
+
+# --------------------------------------------------------------------------- figures
+def _save(fig, figures_dir: Path, name: str) -> str:
+    """Write ``name.png`` (the committed report keeps PNG only) and return its file name."""
+    if fig.get_layout_engine() is not None:
+        fig.draw_without_rendering()
+        fig.set_layout_engine("none")
+    save_figure(fig, figures_dir / name, formats=("png",), dpi=110)
+    return f"{name}.png"
+
+
+def plot_sphere(sphere: dict, figures_dir: Path) -> str | None:
+    rows = [r for r in sphere["rows"] if math.isfinite(r["energy_error"])]
+    if not rows:
+        return None
+    fig, (ax, bx) = new_figure(1, 2)
+    h = [r["grid_spacing"] for r in rows]
+    ax.loglog(h, [abs(r["energy_error"]) for r in rows], "o-", label="|E_b/(8πκ) − 1|")
+    ax.loglog(h, [abs(r["curvature_error"]) for r in rows], "s--", label="|ĉR/(−2) − 1|")
+    ax.set_xlabel("grid spacing h (R)")
+    ax.set_ylabel("relative error")
+    ax.legend(fontsize=8)
+    ax.set_title(f"sphere at rest, order p = {_f(sphere['order'], 2)}", fontsize=9)
+    eps = [r["interface_width"] for r in rows]
+    bx.plot(eps, [100 * r["area_drift"] for r in rows], "o-", label="area")
+    bx.plot(eps, [100 * r["volume_drift"] for r in rows], "s--", label="volume")
+    bx.set_xlabel("interface width ε (R)")
+    bx.set_ylabel("drift over the run (%)")
+    bx.legend(fontsize=8)
+    return _save(fig, figures_dir, "sphere")
+
+
+def plot_equilibrium(equilibrium: dict, figures_dir: Path) -> str | None:
+    if not equilibrium["summary"]:
+        return None
+    fig, (ax,) = new_figure(1, 1, width_per_panel=5.5, height_per_panel=4.0)
+    v = np.linspace(0.6, 0.999, 200)
+    for branch, color in (("prolate", "C0"), ("oblate", "C3")):
+        ax.plot(v, reference_reduced_energy(v, branch), "-", color=color, lw=1,
+                label=f"reference, {branch}")
+        items = [s for s in equilibrium["summary"] if s["branch"] == branch]
+        for s in items:
+            ax.plot([s["reduced_volume"]] * len(s["energies"]), s["energies"], "x", color=color,
+                    ms=5, alpha=0.6)
+            ax.plot(s["measured_reduced_volumes"], s["energies"], ".", color=color, alpha=0.4)
+        limits = [(s["reduced_volume"], s["energy_limit"]) for s in items
+                  if math.isfinite(s["energy_limit"])]
+        if limits:
+            ax.plot(*zip(*limits, strict=True), "o", color=color, mfc="none", ms=8,
+                    label=f"ε → 0, {branch}")
+    ax.set_xlabel("reduced volume τ")
+    ax.set_ylabel("E_b / (8πκ)")
+    ax.set_title("× nominal τ, · measured τ, per interface width", fontsize=9)
+    ax.legend(fontsize=7)
+    return _save(fig, figures_dir, "equilibrium_energy")
+
+
+def plot_tank_treading(tank: dict, runs_dir, figures_dir: Path) -> str | None:
+    if not tank["summary"]:
+        return None
+    fig, (ax, bx) = new_figure(1, 2)
+    v = np.linspace(0.7, 0.99, 60)
+    ax.plot(v, [math.degrees(theory.keller_skalak_prolate_angle(x, 1.0)) for x in v], "-",
+            label="Keller–Skalak")
+    vs = v[v > 0.802]
+    ax.plot(vs, [math.degrees(theory.small_deformation_angle(x, 1.0)) for x in vs], "--",
+            label="small deformation")
+    ax.plot([s["reduced_volume"] for s in tank["summary"]],
+            [math.degrees(s["theta"]) for s in tank["summary"]], "ko", label="this solver")
+    ax.set_xlabel("reduced volume τ")
+    ax.set_ylabel("θ (deg)")
+    ax.legend(fontsize=8)
+    for r in tank["rows"] + tank["scans"]:
+        path = Path(r["run_file"])
+        if not path.exists():
+            continue
+        try:
+            with open_run(path) as run:
+                theta = inclination_series(run)
+                strain = theta["time"].values * r["capillary_number"]
+                label = (f"τ={r['reduced_volume']:g} ε={r['interface_width']:g} "
+                         f"L={r['box_length']:g} C={r['capillary_number']:g}")
+                bx.plot(strain, np.degrees(theta.values), lw=1, label=label)
+        except RunFileError:
+            continue
+    bx.set_xlabel("strain γt")
+    bx.set_ylabel("θ (deg)")
+    if bx.lines:
+        bx.legend(fontsize=6)
+    return _save(fig, figures_dir, "tank_treading")
+
+
+def plot_tumbling(tumbling: list[dict], figures_dir: Path) -> str | None:
+    if not tumbling:
+        return None
+    fig, axes = new_figure(1, len(tumbling))
+    for ax, item in zip(axes, tumbling, strict=True):
+        for step in item["steps"]:
+            path = Path(step["run_file"])
+            if not path.exists():
+                continue
+            try:
+                with open_run(path) as run:
+                    theta = inclination_series(run)
+                    gamma = float(_parameter(run, "capillary_number"))
+                    ax.plot(theta["time"].values * gamma, np.degrees(theta.values),
+                            label=f"λ = {step['viscosity_ratio']:g}: {step['side']}")
+            except RunFileError:
+                continue
+        ax.axhline(0.0, color="0.5", lw=0.5)
+        ax.set_xlabel("strain γt")
+        ax.set_ylabel("θ (deg)")
+        ax.set_title(f"bisection {item['name']}", fontsize=9)
+        ax.legend(fontsize=7)
+    return _save(fig, figures_dir, "tumbling_bisection")
+
+
+def plot_inextensibility(inext: dict, rest: list[dict], figures_dir: Path) -> str | None:
+    rows = inext["rows"]
+    if not rows and not rest:
+        return None
+    fig, (ax, bx) = new_figure(1, 2)
+    if rows:
+        eps = [r["interface_width"] for r in rows]
+        ax.plot(eps, [r["max_local_stretch"] for r in rows], "o-", label="max")
+        ax.plot(eps, [r["mean_local_stretch"] for r in rows], "s--", label="time mean of max")
+        bx.plot(eps, [100 * abs(r["area_drift_rate"]) for r in rows], "o-",
+                label=f"shear, C_κ = {rows[0]['capillary_number']:g}")
+    ax.set_xlabel("interface width ε (R)")
+    ax.set_ylabel("max local stretch |∇_s·v| (1/τ_κ)")
+    ax.legend(fontsize=8)
+    if rest:
+        bx.plot([r["interface_width"] for r in rest],
+                [100 * abs(r["area_drift"]) / r["final_time"] for r in rest], "x",
+                label="at rest (sphere, equilibrium runs)")
+    bx.set_xlabel("interface width ε (R)")
+    bx.set_ylabel("|area drift| per τ_κ (%)")
+    bx.legend(fontsize=8)
+    return _save(fig, figures_dir, "inextensibility")
+
+
+# --------------------------------------------------------------------------- the report
+def _provenance(vconfig: Mapping) -> list[str]:
+    return [
+        f"# Validation against the literature — {vconfig.get('title', vconfig['name'])}",
+        "",
+        "Generated by `snakemake validate` (workflow/rules/validate.smk, report builder "
+        "`analysis.validation.build_report`) from the validation config "
+        f"**`{vconfig['name']}`**: {vconfig.get('description', '').strip()} Do not edit by hand: "
+        "re-run the target. Reference values: the project's literature notes (exact sphere; "
+        "axisymmetric Helfrich minimisation for the equilibrium energies, "
+        "`analysis/data/equilibrium_shapes_c0.csv`; closed-form Keller–Skalak and "
+        "small-deformation theories, `analysis.theory`). Relative error = (ours − reference) / "
+        "reference; ε → 0 values are linear fits in ε (`fit_sharp_interface_limit`, degree 1) "
+        "wherever a case has two or more widths.",
+        "",
+        "Run it with `snakemake validate --cores 1` (the full validation, "
+        "`config/validation.yaml`) or `VESICLE_VALIDATION_CONFIG=config/validation_quick.yaml "
+        "snakemake validate --cores 1` (the quick one); the runs are kept under "
+        f"`results/validation/{vconfig['name']}/`.",
+        "",
+    ]
+
+
+def build_report(vconfig: Mapping, plan: Mapping, runs_dir, bisections, report_path,
+                 figures_dir, notes: str | None = None) -> Path:
+    """Measure every case, draw the figures and write the markdown report; return its path.
+
+    Parameters
+    ----------
+    vconfig : the validation config (config/validation.yaml layout).
+    plan : ``validation_plan.build_plan(vconfig)``: runs (parameters, uses) and bisections.
+    runs_dir : directory with ``runs/<run_id>.nc`` (results/validation/<name>).
+    bisections : the bisection records written by the ``validation_bisect`` rule.
+    report_path : the markdown file to write; figures_dir : its figure directory (created).
+    notes : optional markdown appended as a last section ("Interpretation"); the config's
+        ``scope`` (markdown) becomes a section after the provenance.
+    """
+    report_path = Path(report_path)
+    figures_dir = Path(figures_dir)
+    figures_dir.mkdir(parents=True, exist_ok=True)
+    link = Path(figures_dir.name) if figures_dir.parent == report_path.parent else figures_dir
+    cases = vconfig["cases"]
+    lines = _provenance(vconfig)
+    if vconfig.get("scope"):
+        lines += ["## Scope of this run", "", str(vconfig["scope"]).strip(), ""]
+    summary_rows: list[list] = []
+    findings: list[str] = []
+
+    def figure(name: str | None, caption: str) -> None:
+        if name:
+            body.extend(["", f"![{caption}]({(link / name).as_posix()})", ""])
+
+    sphere = sphere_results(plan, runs_dir) if "sphere" in cases else None
+    equilibrium = (equilibrium_results(plan, runs_dir, float(cases["equilibrium"].get(
+        "tolerance", 0.03))) if "equilibrium" in cases else None)
+    tank = tank_treading_results(plan, runs_dir) if "tank_treading" in cases else None
+    tumbling = tumbling_results(bisections) if "tumbling" in cases else []
+    inext = inextensibility_results(plan, runs_dir) if "inextensibility" in cases else None
+    body: list[str] = []
+
+    # 1. Sphere
+    if sphere is not None:
+        rows = sphere["rows"]
+        body += ["## 1. Sphere at rest", "",
+                 "Reference: " + REFERENCE_SOURCE_SPHERE + ". ĉR uses the radius of the measured "
+                 "volume; ĉ = −∇·(∇φ/|∇φ|) averaged over |φ| < 0.5 (weight |∇φ|). Drifts are over "
+                 "the whole run.", "",
+                 _table(["ε", "h", "grid", "box L", "t_end (τ_κ)", "E_b/(8πκ)", "rel. error",
+                         "ĉR (ref −2)", "rel. error", "area drift", "volume drift", "wall time",
+                         "status"],
+                        [[_f(r["interface_width"]), _f(r["grid_spacing"]),
+                          f"{_f(r['grid_points'])}³", _f(r["box_length"]), _f(r["final_time"]),
+                          _f(r["energy"], 5), _pct(r["energy_error"]),
+                          _f(r["curvature_radius"], 4), _pct(r["curvature_error"]),
+                          _pct(r["area_drift"]), _pct(r["volume_drift"]),
+                          _wall(r["wall_time_seconds"]), r["status"]] for r in rows]),
+                 "", f"Order of convergence of |E_b/(8πκ) − 1| in h: **p = "
+                 f"{_f(sphere['order'], 2)}** (log–log fit over {len(rows)} spacings). "
+                 f"ε → 0 limit of E_b/(8πκ): {_f(sphere['energy_limit']['value'], 5)}."]
+        figure(plot_sphere(sphere, figures_dir), "sphere: errors against h, drifts against ε")
+        finest = rows[-1] if rows else None
+        if finest:
+            summary_rows.append(["1 sphere", "E_b/(8πκ), finest grid", _f(finest["energy"], 5),
+                                 "1", "exact", _pct(finest["energy_error"])])
+            summary_rows.append(["1 sphere", "E_b/(8πκ), ε → 0",
+                                 _f(sphere["energy_limit"]["value"], 5), "1", "exact",
+                                 _pct(_relative(sphere["energy_limit"]["value"], 1.0))])
+            summary_rows.append(["1 sphere", "ĉR, finest grid", _f(finest["curvature_radius"]),
+                                 "−2", "exact", _pct(finest["curvature_error"])])
+            summary_rows.append(["1 sphere", "area drift over the run, finest",
+                                 _pct(finest["area_drift"]), "0", "exact", "—"])
+            summary_rows.append(["1 sphere", "order of convergence in h", _f(sphere["order"], 2),
+                                 "≥ 1", "model: O(ε) to O(ε²)", "—"])
+            worst = max((abs(r["energy_error"]) for r in rows if math.isfinite(
+                r["energy_error"])), default=math.nan)
+            findings.append(
+                f"Sphere: E_b/(8πκ) within {_pct(worst).lstrip('+')} of 1 on every grid; "
+                f"order in h p = {_f(sphere['order'], 2)}; the φ = 0 area drifts by "
+                f"{_pct(finest['area_drift'])} over {_f(finest['final_time'])} τ_κ at rest on the "
+                "finest grid.")
+
+    # 2. Equilibrium shapes
+    if equilibrium is not None:
+        tol = equilibrium["tolerance"]
+        body += ["", "## 2. Equilibrium shapes, c0 = 0", "",
+                 f"Reference: {REFERENCE_SOURCE_SHAPES}, at the nominal τ. Criterion: prolate "
+                 f"branch, τ from 0.95 to 0.7, within {tol:.0%} after ε → 0. Shape class "
+                 "(`analysis.shapes`) on the finest grid; expected: prolate on the prolate branch, "
+                 "oblate (discocyte below τ ≈ 0.88) on the oblate branch. τ_meas is the reduced "
+                 "volume of the φ = 0 surface at the end of the run.", "",
+                 _table(["branch", "τ", "ε", "grid", "box L", "E_b/(8πκ) per ε", "τ_meas per ε",
+                         "ε → 0", "reference", "rel. error", "basis", "rel. error, finest ε",
+                         "within tol.", "shape (expected)",
+                         "regime", "wall time"],
+                        [[s["branch"], _f(s["reduced_volume"]), _list(s["widths"]),
+                          _list(s["grids"]), _list(s["boxes"]), _list(s["energies"]),
+                          _list(s["measured_reduced_volumes"]),
+                          _f(s["energy_limit"]) + (f" ± {_f(s['energy_limit_error'], 2)}"
+                                                   if math.isfinite(s["energy_limit_error"])
+                                                   else ""),
+                          _f(s["reference"]), _pct(s["relative_error"]), s["basis"],
+                          _pct(s["finest_relative_error"]),
+                          ("yes" if s["within_tolerance"] else "**no**")
+                          if s["in_tolerance_range"] else "n/a",
+                          f"{s['shape_class'] or '—'} {s['shape_variant']} ({s['expected_shape']})"
+                          + (" **wrong**" if s["shape_ok"] is False else ""),
+                          ", ".join(s["regimes"]), _wall(s["wall_time_seconds"])]
+                         for s in equilibrium["summary"]])]
+        figure(plot_equilibrium(equilibrium, figures_dir),
+               "equilibrium energies against the reference branches")
+        for s in equilibrium["summary"]:
+            summary_rows.append([f"2 equilibrium, {s['branch']}",
+                                 f"E_b/(8πκ) at τ = {s['reduced_volume']:g}, {s['basis']}",
+                                 _f(s["value"]),
+                                 _f(s["reference"]), "reference table",
+                                 _pct(s["relative_error"])])
+            summary_rows.append([f"2 equilibrium, {s['branch']}",
+                                 f"E_b/(8πκ) at τ = {s['reduced_volume']:g}, finest ε",
+                                 _f(s["finest_energy"]),
+                                 _f(s["reference"]), "reference table",
+                                 _pct(s["finest_relative_error"])])
+        tested = [s for s in equilibrium["summary"] if s["in_tolerance_range"]]
+        passed = [s for s in tested if s["within_tolerance"]]
+        wrong = [s for s in equilibrium["summary"] if s["shape_ok"] is False]
+        drift_tau = [s["measured_reduced_volumes"][-1] - s["reduced_volume"]
+                     for s in equilibrium["summary"] if s["measured_reduced_volumes"]
+                     and math.isfinite(s["measured_reduced_volumes"][-1])]
+        wrong_text = ", ".join(f"{s['branch']} τ = {s['reduced_volume']:g}" for s in wrong)
+        findings.append(
+            f"Equilibrium energies: {len(passed)} of {len(tested)} prolate points in τ ∈ "
+            f"[0.7, 0.95] within {tol:.0%} of the reference after ε → 0; shape classes "
+            f"{'all as expected' if not wrong else 'wrong for ' + wrong_text}. "
+            + (f"The measured reduced volume ends {_f(min(drift_tau), 2)} to "
+               f"{_f(max(drift_tau), 2)} away from the nominal one on the finest grid (area "
+               "loss of the φ = 0 surface raises τ and lowers E_b)." if drift_tau else ""))
+
+    # 3. Tank-treading
+    if tank is not None:
+        body += ["", "## 3. Tank-treading at λ = 1", "",
+                 f"References: {REFERENCE_SOURCE_KS}; {REFERENCE_SOURCE_SD} (only for τ > 0.80). θ "
+                 "is the settled mean of the last half when `analysis.regimes.classify` finds "
+                 "tank-treading, otherwise the mean of the last half of the run (unsettled: the "
+                 "regime column says so). Relative error against Keller–Skalak.", "",
+                 _table(["τ", "C_κ", "ε", "grid", "box L", "strain γt", "θ per ε", "θ (ε → 0)",
+                         "Keller–Skalak", "small def.", "rel. error (KS)", "regime", "wall time"],
+                        [[_f(s["reduced_volume"]), _list([r["capillary_number"] for r in
+                                                          s["items"]]),
+                          _list([r["interface_width"] for r in s["items"]]),
+                          _list([r["grid_points"] for r in s["items"]]),
+                          _list([r["box_length"] for r in s["items"]]),
+                          _list([r["strain"] for r in s["items"]], lambda v: _f(v, 3)),
+                          _list([r["theta"] if math.isfinite(r["theta"]) else r["theta_last"]
+                                 for r in s["items"]], _deg),
+                          _deg(s["theta"]), _deg(s["keller_skalak"]),
+                          _deg(s["small_deformation"]), _pct(s["relative_error_ks"]),
+                          ", ".join(s["regimes"]),
+                          _wall(_total(r["wall_time_seconds"] for r in s["items"]))]
+                         for s in tank["summary"]]),
+                 "", f"θ falls as τ falls: **{_yes(tank['monotone'])}**; θ inside "
+                 f"(0, 45°): **{'yes' if tank['inside'] else 'no'}**."]
+        if tank["scans"]:
+            base = {(r["reduced_volume"], r["interface_width"]): r for r in tank["rows"]}
+            body += ["", "Dependence on the box size and on C_κ (at the widest width; the first "
+                     "row of each τ is the main run):", "",
+                     _table(["scan", "τ", "ε", "C_κ", "box L", "grid", "strain γt", "θ",
+                             "Δθ vs main run", "regime", "wall time"],
+                            [[r["role"], _f(r["reduced_volume"]), _f(r["interface_width"]),
+                              _f(r["capillary_number"]), _f(r["box_length"]),
+                              _f(r["grid_points"]), _f(r["strain"], 3),
+                              _deg(r["theta"] if math.isfinite(r["theta"]) else r["theta_last"]),
+                              _deg(_theta(r) - _theta(base[(r["reduced_volume"],
+                                                            r["interface_width"])]))
+                              if (r["reduced_volume"], r["interface_width"]) in base else "—",
+                              r["regime"], _wall(r["wall_time_seconds"])]
+                             for r in [base[k] for k in base if any(
+                                 (s["reduced_volume"], s["interface_width"]) == k
+                                 for s in tank["scans"])] + tank["scans"]])]
+        figure(plot_tank_treading(tank, runs_dir, figures_dir),
+               "tank-treading angle against τ and θ(t) of every run")
+        for s in tank["summary"]:
+            summary_rows.append(["3 tank-treading", f"θ at τ = {s['reduced_volume']:g}, C_κ = "
+                                 f"{s['items'][0]['capillary_number']:g}", _deg(s["theta"]),
+                                 f"{_deg(s['keller_skalak'])} (KS), {_deg(s['small_deformation'])}"
+                                 " (SD)", "Keller–Skalak / small deformation",
+                                 _pct(s["relative_error_ks"])])
+        unsettled = [s for s in tank["summary"] if not s["settled"]]
+        findings.append(
+            f"Tank-treading: θ {_verb(tank['monotone'], 'falls', 'does not fall monotonically')} "
+            f"as τ falls and {'lies' if tank['inside'] else 'does not lie'} inside (0, 45°)"
+            + (f"; {len(unsettled)} of {len(tank['summary'])} τ values had not settled by the end "
+               "of the run, so their θ is provisional" if unsettled else "") + ".")
+
+    # 4. Tumbling threshold
+    if tumbling:
+        body += ["", "## 4. Tumbling threshold (bisection in λ)", ""]
+        body += ["Each step is one run at the midpoint of the current bracket [tank-treading, "
+                 "beyond]. `tumbling_verdict`: tumbling or swinging regime, or θ < 0 at any time "
+                 "(the long axis crossed the flow direction) → beyond; settled tank-treading → "
+                 "below; an unsettled run is decided provisionally by the Keller–Skalak B fitted "
+                 "to the end of θ(t) (B ≥ 1: a fixed point exists).", ""]
+        for item in tumbling:
+            p = item["parameters"]
+            checked = ("simulated" if item["bracket_checked"]
+                       else "assumed from theory, not simulated")
+            body += [f"**{item['name']}** (τ = {p['reduced_volume']:g}, C_κ = "
+                     f"{p['capillary_number']:g}, ε = {p['interface_width']:g}); initial bracket "
+                     f"{item['bracket']} ({checked}).", "",
+                     _table(["step", "λ", "verdict", "provisional", "why", "θ at the end",
+                             "fitted B", "grid", "box L", "t_end (τ_κ)", "wall time"],
+                            [[s.get("role", ""), _f(s["viscosity_ratio"]), s["side"],
+                              "yes" if s.get("provisional") else "no", s["reason"],
+                              _deg(s.get("inclination_angle", math.nan)),
+                              _f(s.get("fitted_b", math.nan), 3), _f(s["grid_points"]),
+                              _f(s["box_length"]), _f(s["final_time"]),
+                              _wall(s["wall_time_seconds"])] for s in item["steps"]]),
+                     "", f"λ_c ∈ [{_f(item['final_bracket'][0])}, {_f(item['final_bracket'][1])}]"
+                     f", estimate **{_f(item['estimate'])} ± {_f(item['half_width'])}**"
+                     f"{' (provisional)' if item['provisional'] else ''}; Keller–Skalak "
+                     f"{_f(item['keller_skalak'])}, small-deformation "
+                     f"{_f(item['small_deformation'])}.", ""]
+            summary_rows.append(["4 tumbling", f"λ_c at τ = {p['reduced_volume']:g}",
+                                 f"{_f(item['estimate'])} ± {_f(item['half_width'])}",
+                                 f"{_f(item['keller_skalak'])} (KS), "
+                                 f"{_f(item['small_deformation'])} (SD)",
+                                 "Keller–Skalak / small deformation",
+                                 _pct(_relative(item["estimate"], item["keller_skalak"]))
+                                 + " (KS)"])
+            between = (item["final_bracket"][0] <= item["keller_skalak"] <= item["final_bracket"][1]
+                       or item["final_bracket"][0] <= item["small_deformation"]
+                       <= item["final_bracket"][1])
+            findings.append(
+                f"Tumbling threshold at τ = {p['reduced_volume']:g}: λ_c ∈ "
+                f"[{_f(item['final_bracket'][0])}, {_f(item['final_bracket'][1])}]"
+                f"{' (provisional verdicts)' if item['provisional'] else ''}; the bracket "
+                f"{'contains' if between else 'contains neither'} "
+                f"{'a' if between else ''} theoretical value{'' if between else 's'} "
+                f"(KS {_f(item['keller_skalak'])}, SD {_f(item['small_deformation'])}).")
+        figure(plot_tumbling(tumbling, figures_dir), "θ(t) of the bisection steps")
+
+    # 5. Inextensibility
+    if inext is not None:
+        rest = [r for r in (sphere["rows"] if sphere else []) +
+                (equilibrium["rows"] if equilibrium else [])
+                if r["status"] == "completed" and math.isfinite(r["area_drift"])]
+        rows = inext["rows"]
+        body += ["", "## 5. Local inextensibility", "",
+                 "Max local stretch: the largest |surface divergence of the velocity| on the "
+                 "membrane (1/τ_κ; zero for an inextensible membrane), maximum and time mean over "
+                 "the run after the first sample. Area drift: relative change of the φ = 0 area "
+                 "over the run (reference 0). Both should fall as ε → 0.", "",
+                 _table(["ε", "h", "grid", "box L", "C_κ", "t_end (τ_κ)", "max stretch",
+                         "mean stretch", "area drift", "per τ_κ", "volume drift", "wall time"],
+                        [[_f(r["interface_width"]), _f(r["grid_spacing"]), _f(r["grid_points"]),
+                          _f(r["box_length"]), _f(r["capillary_number"]), _f(r["final_time"]),
+                          _f(r["max_local_stretch"], 3), _f(r["mean_local_stretch"], 3),
+                          _pct(r["area_drift"]), _pct(r["area_drift_rate"]),
+                          _pct(r["volume_drift"]), _wall(r["wall_time_seconds"])] for r in rows]),
+                 "", "Max local stretch falls as ε falls: "
+                 f"**{_yes(inext['stretch_falls'])}**; "
+                 f"area drift per τ_κ falls as ε falls: **{_yes(inext['drift_falls'])}**."]
+        figure(plot_inextensibility(inext, rest, figures_dir),
+               "local stretch and area drift against ε")
+        for r in rows:
+            summary_rows.append(["5 inextensibility", f"area drift per τ_κ, ε = "
+                                 f"{r['interface_width']:g}", _pct(r["area_drift_rate"]), "0",
+                                 "exact", "—"])
+            summary_rows.append(["5 inextensibility", f"max local stretch, ε = "
+                                 f"{r['interface_width']:g}", _f(r["max_local_stretch"], 3),
+                                 "0", "exact", "—"])
+        stretch_verb = _verb(inext["stretch_falls"], "falls", "does not fall")
+        drift_verb = _verb(inext["drift_falls"], "falls", "does not fall")
+        findings.append(
+            f"Inextensibility: the max local stretch {stretch_verb} "
+            f"and the area drift rate {drift_verb} as ε falls"
+            + (f" (area drift per τ_κ {_list([r['area_drift_rate'] for r in rows], _pct)} at ε = "
+               f"{_list([r['interface_width'] for r in rows])})" if rows else "") + ".")
+
+    lines += ["## Summary", "", _table(["case", "quantity", "ours", "reference", "source",
+                                        "rel. error"], summary_rows), "",
+              "### What agrees and what does not", ""]
+    lines += [f"- {f}" for f in findings]
+    lines += [""] + body
+    if notes:
+        lines += ["", "## Interpretation", "", notes.strip()]
+    with atomic_path(report_path) as tmp:
+        Path(tmp).write_text("\n".join(lines) + "\n")
+    log.info("validation report written to %s", report_path)
+    return report_path
+
+
+def _verb(flag, yes: str, no: str) -> str:
+    return "(undecided: values missing)" if flag is None else (yes if flag else no)
+
+
+def _theta(record: Mapping) -> float:
+    return record["theta"] if math.isfinite(record["theta"]) else record["theta_last"]

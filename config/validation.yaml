@@ -1,0 +1,87 @@
+# Full validation of the solver against the reference values of the literature
+# (docs/validation.md; reference values: analysis/data/equilibrium_shapes_c0.csv and
+# analysis.theory, from the project's literature notes). Not a sweep config: it is read by
+# workflow/rules/validate.smk only, and selected with the environment variable
+# VESICLE_VALIDATION_CONFIG (default: this file).
+#
+#   snakemake validate --cores 1                                   # this config: hours of CPU
+#   VESICLE_VALIDATION_CONFIG=config/validation_quick.yaml snakemake validate --cores 1
+#
+# Every case runs at several interface widths ε with the grid spacing h = ε / width_to_spacing,
+# and the report extrapolates to ε → 0 (analysis.extrapolation.fit_sharp_interface_limit).
+# Keys of a case: the axes reduced_volume, capillary_number, viscosity_ratio, interface_width,
+# box_length, initial_shape (each a number, a list or {start, stop, num[, spacing]}; the case's
+# runs are their product) and `parameters` (fixed solver parameters, docs/interfaces.md).
+
+name: full                          # results/validation/<name>/ holds the runs
+title: Full validation
+description: >-
+  Three interface widths per case (ε = 0.2, 0.15, 0.1 at ε/h = 1.2), relaxation to 4 τ_κ, shear to
+  a strain of 10, and a bisection of the tumbling threshold in 5 steps.
+report: docs/validation.md          # the generated report
+figures: docs/validation            # its figures (PNG), linked from the report
+
+# Solver parameters shared by all cases (a case's `parameters` and axes override them).
+parameters:
+  width_to_spacing: 1.2             # ε/h, the paper's ratio
+  time_integrator: rkc2
+  output_interval: 0.02             # τ_κ between time-series samples
+  snapshot_interval: 1.0            # τ_κ between φ snapshots (the final state is always kept)
+  max_area_drift: 0.25              # let drifting runs finish: case 5 reports the drift
+  max_volume_drift: 0.25
+
+cases:
+  # 1. A sphere at rest: E_b = 8πκ, curvature −2/R, no force, area and volume kept.
+  sphere:
+    interface_width: [0.2, 0.15, 0.1]
+    reduced_volume: 1.0
+    parameters: {capillary_number: 0.0, initial_shape: sphere, end_time: 1.0}
+
+  # 2. Equilibrium shapes without flow, from prolate and oblate spheroids: E_b/(8πκ) against
+  #    the reference table after ε → 0; the prolate branch (τ 0.95-0.7) must be within `tolerance`.
+  equilibrium:
+    interface_width: [0.2, 0.15, 0.1]
+    reduced_volume: [0.95, 0.9, 0.85, 0.8, 0.7, 0.6]
+    initial_shape: [prolate, oblate]
+    tolerance: 0.03
+    parameters: {capillary_number: 0.0, end_time: 4.0}
+
+  # 3. Tank-treading at λ = 1: θ(τ) at C_κ = 0.5, in (0, 45°), falling as τ falls; plus the
+  #    dependence on the box size and on C_κ at τ = 0.9 (at the widest interface width).
+  tank_treading:
+    interface_width: [0.2, 0.15, 0.1]
+    reduced_volume: [0.95, 0.9, 0.85, 0.8]
+    capillary_number: 0.5
+    parameters:
+      end_time: 20.0                # strain γ t = 10
+      initial_inclination: 0.4
+      stop_when_settled: true
+      settle_window: 1.0
+      settle_tolerance: 2.0e-3
+    box_scan: {reduced_volume: 0.9, box_length: [7.5, 9.0, 11.0]}
+    capillary_scan: {reduced_volume: 0.9, capillary_number: [0.25, 1.0, 2.0], end_time: 10.0}
+
+  # 4. Tumbling threshold at τ = 0.9: bisection in λ (each step one run; the bracket halves
+  #    around the boundary). Theory: small-deformation 2.14, Keller-Skalak 5.27.
+  tumbling:
+    interface_width: 0.15
+    reduced_volume: 0.9
+    capillary_number: 2.0
+    bracket: [1.5, 9.0]             # [λ tank-treading, λ beyond]; check_bracket runs the ends
+    check_bracket: true
+    steps: 5
+    decision_fraction: 0.5          # the last half of θ(t) decides an unsettled run
+    parameters:
+      end_time: 5.0                 # strain 10
+      initial_inclination: 0.4
+      stokes_tolerance: 1.0e-5
+      stop_when_settled: true
+      settle_window: 1.0
+      settle_tolerance: 2.0e-3
+
+  # 5. Local inextensibility under shear: max local stretch and area drift versus ε.
+  inextensibility:
+    interface_width: [0.2, 0.15, 0.1]
+    reduced_volume: 0.9
+    capillary_number: 0.5
+    parameters: {end_time: 4.0, initial_inclination: 0.4}

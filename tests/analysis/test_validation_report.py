@@ -1,0 +1,224 @@
+"""The validation report builder (analysis.validation) on synthetic run files."""
+
+import math
+
+import numpy as np
+import pytest
+from synthetic_runs import (
+    ellipsoid_phi,
+    keller_skalak_tumbling,
+    make_run_dataset,
+    tank_treading_series,
+    write_run,
+)
+
+from analysis import theory
+from analysis.reference import reference_reduced_energy
+from analysis.validation import (
+    build_report,
+    equilibrium_results,
+    fit_keller_skalak_b,
+    mean_curvature,
+    sphere_results,
+    tumbling_verdict,
+)
+
+TAU_EQ = 0.85
+
+
+def keller_skalak_fixed_point_series(t, b, gamma, theta0=0.4):
+    """Integrate dθ/dt = (γ/2)(−1 + B cos 2θ) with RK4 (B ≥ 1: relaxes to a fixed point)."""
+    theta = np.empty_like(t)
+    theta[0] = theta0
+
+    def rate(y):
+        return 0.5 * gamma * (-1.0 + b * math.cos(2 * y))
+
+    for i in range(1, t.size):
+        dt = t[i] - t[i - 1]
+        y = theta[i - 1]
+        k1 = rate(y)
+        k2 = rate(y + 0.5 * dt * k1)
+        k3 = rate(y + 0.5 * dt * k2)
+        k4 = rate(y + dt * k3)
+        theta[i] = y + dt * (k1 + 2 * k2 + 2 * k3 + k4) / 6
+    return theta
+
+
+@pytest.mark.parametrize("b", [0.6, 0.9])
+def test_fit_keller_skalak_b_recovers_tumbling(b):
+    t = np.linspace(0.0, 3.0, 600)
+    theta = keller_skalak_tumbling(t, b=b, gamma=2.0, theta0=0.3)
+    fitted, residual = fit_keller_skalak_b(t, theta, 2.0)
+    assert fitted == pytest.approx(b, abs=0.01)
+    assert residual < 0.05
+
+
+def test_fit_keller_skalak_b_recovers_tank_treading():
+    t = np.linspace(0.0, 2.0, 400)
+    theta = keller_skalak_fixed_point_series(t, 1.4, 2.0)
+    fitted, _ = fit_keller_skalak_b(t, theta, 2.0)
+    assert fitted == pytest.approx(1.4, abs=0.01)
+
+
+def test_tumbling_verdict_sides():
+    t = np.arange(0.0, 20.0, 0.02)
+    tumbling = make_run_dataset(capillary_number=2.0, viscosity_ratio=8.0, time=t,
+                                theta=keller_skalak_tumbling(t, b=0.6, gamma=2.0))
+    verdict = tumbling_verdict(tumbling)
+    assert verdict["side"] == "beyond" and not verdict["provisional"]
+
+    settled = make_run_dataset(capillary_number=0.5, time=t,
+                               theta=tank_treading_series(t, theta0=0.4, relax=1.0))
+    verdict = tumbling_verdict(settled)
+    assert verdict["side"] == "tank_treading" and not verdict["provisional"]
+    assert math.degrees(verdict["inclination_angle"]) == pytest.approx(25.0, abs=0.5)
+
+    # Short, unsettled runs: decided provisionally by the fitted B.
+    short = np.arange(0.0, 0.75, 0.01)
+    below = make_run_dataset(capillary_number=2.0, viscosity_ratio=3.0, time=short,
+                             theta=keller_skalak_fixed_point_series(short, 1.3, 2.0))
+    verdict = tumbling_verdict(below)
+    assert verdict["side"] == "tank_treading" and verdict["provisional"]
+    above = make_run_dataset(capillary_number=2.0, viscosity_ratio=8.0, time=short,
+                             theta=keller_skalak_fixed_point_series(short, 0.8, 2.0))
+    verdict = tumbling_verdict(above)
+    assert verdict["side"] == "beyond" and verdict["provisional"]
+    assert verdict["fitted_b"] == pytest.approx(0.8, abs=0.02)
+
+    failed = make_run_dataset(status="failed", failure_reason="blow-up")
+    assert tumbling_verdict(failed)["side"] == "failed"
+
+
+def test_mean_curvature_of_a_sphere():
+    phi = ellipsoid_phi(40, 4.0, (1.0, 1.0, 1.0), 0.15)
+    mean, std = mean_curvature(phi, 0.1)
+    assert mean == pytest.approx(-2.0, rel=0.05)
+    assert std < 0.3
+
+
+# ------------------------------------------------------------------------------ whole report
+WIDTHS = (0.3, 0.2, 0.1)
+
+
+def _plan_and_runs(tmp_path):
+    """Synthetic runs of all five cases, and the plan (validation_plan layout) naming them."""
+    runs = tmp_path / "runs_dir" / "runs"
+    runs.mkdir(parents=True)
+    plan = {"runs": {}, "bisections": {}}
+
+    def add(run_id, case, parameters, role="main", **run):
+        plan["runs"][run_id] = {"parameters": parameters, "uses": [[case, role]]}
+        if run:
+            write_run(runs / f"{run_id}.nc", **run)
+
+    for eps in WIDTHS:
+        # Sphere: E_b/(8πκ) = 1 + 0.2 ε² on grids with h = ε (second order in h).
+        n = round(4.8 / eps)
+        add(f"sphere-{eps}", "sphere", {"interface_width": eps, "reduced_volume": 1.0},
+            reduced_volume=1.0, capillary_number=0.0, interface_width=eps,
+            box_length=4.8, time=np.arange(0.0, 1.0, 0.02),
+            bending_energy=np.full(50, 8 * np.pi * (1 + 0.2 * eps**2)),
+            phi_final=ellipsoid_phi(n, 4.8, (1.0, 1.0, 1.0), max(eps, 0.2)))
+        # Prolate τ = 0.85: linear in ε towards 1 % above the reference (passes the 3 %).
+        ref = float(reference_reduced_energy(TAU_EQ, "prolate"))
+        add(f"eq-{eps}", "equilibrium", {"interface_width": eps, "reduced_volume": TAU_EQ,
+                                        "initial_shape": "prolate"},
+            reduced_volume=TAU_EQ, capillary_number=0.0, interface_width=eps,
+            time=np.arange(0.0, 2.0, 0.02),
+            bending_energy=np.full(100, 8 * np.pi * ref * (1.01 - 0.5 * eps)))
+    # Prolate τ = 0.95: 10 % too low after ε → 0 (fails the 3 %); one width has no run file.
+    ref95 = float(reference_reduced_energy(0.95, "prolate"))
+    for eps in WIDTHS[:2]:
+        add(f"eq95-{eps}", "equilibrium", {"interface_width": eps, "reduced_volume": 0.95,
+                                          "initial_shape": "prolate"},
+            reduced_volume=0.95, capillary_number=0.0, interface_width=eps,
+            time=np.arange(0.0, 2.0, 0.02), bending_energy=np.full(100, 8 * np.pi * ref95 * 0.9))
+    add("eq95-missing", "equilibrium", {"interface_width": 0.1, "reduced_volume": 0.95,
+                                       "initial_shape": "prolate"})
+    # Tank-treading: θ∞ at the Keller–Skalak value + 1°, settled.
+    t = np.arange(0.0, 20.0, 0.05)
+    for tau in (0.95, 0.9, 0.8):
+        ks = theory.keller_skalak_prolate_angle(tau, 1.0)
+        add(f"tt-{tau}", "tank_treading", {"interface_width": 0.2, "reduced_volume": tau,
+                                          "capillary_number": 0.5},
+            reduced_volume=tau, capillary_number=0.5, interface_width=0.2, time=t,
+            theta=tank_treading_series(t, theta_inf=ks + math.radians(1.0), theta0=0.4))
+    add("tt-box", "tank_treading", {"interface_width": 0.2, "reduced_volume": 0.9,
+                                    "capillary_number": 0.5}, role="box_scan",
+        reduced_volume=0.9, capillary_number=0.5, interface_width=0.2, time=t, box_length=6.0,
+        theta=tank_treading_series(t, theta_inf=math.radians(27.0), theta0=0.4))
+    # Inextensibility: the area drift shrinks with ε.
+    for eps in WIDTHS:
+        ds = make_run_dataset(capillary_number=0.5, interface_width=eps,
+                              time=np.arange(0.0, 1.0, 0.02))
+        ds["area"].values[:] = ds["area"].values[0] * (1 - 0.1 * eps * ds["time"].values)
+        ds["max_local_stretch"].values[:] = eps
+        ds.to_netcdf(runs / f"inext-{eps}.nc")
+        plan["runs"][f"inext-{eps}"] = {"parameters": {"interface_width": eps,
+                                                       "reduced_volume": 0.9,
+                                                       "capillary_number": 0.5},
+                                        "uses": [["inextensibility", "main"]]}
+    # Bisection record of two steps (λ = 5 below, λ = 6.5 beyond).
+    steps = []
+    for lam, b in ((5.0, 1.3), (6.5, 0.8)):
+        short = np.arange(0.0, 0.75, 0.01)
+        path = write_run(runs / f"bisect-{lam}.nc", capillary_number=2.0, viscosity_ratio=lam,
+                         interface_width=0.2, time=short,
+                         theta=keller_skalak_fixed_point_series(short, b, 2.0))
+        from analysis.runfile import open_run
+        with open_run(path) as run:
+            steps.append({"viscosity_ratio": lam, "run_id": path.stem, "run_file": str(path),
+                          "wall_time_seconds": 1.0, "role": "bisection", **tumbling_verdict(run)})
+    bisection = {"name": "tau0.9", "parameters": {"reduced_volume": 0.9, "capillary_number": 2.0,
+                                                  "interface_width": 0.2},
+                 "bracket": [2.0, 8.0], "check_bracket": False, "steps": steps,
+                 "final_bracket": [5.0, 6.5]}
+    return plan, tmp_path / "runs_dir", [bisection]
+
+
+VCONFIG = {
+    "name": "test", "title": "Synthetic validation", "description": "Synthetic runs.",
+    "report": "docs/validation.md", "figures": "docs/validation", "scope": "Synthetic scope.",
+    "cases": {"sphere": {}, "equilibrium": {"tolerance": 0.03}, "tank_treading": {},
+              "tumbling": {}, "inextensibility": {}},
+}
+
+
+def test_sphere_and_equilibrium_measures(tmp_path):
+    plan, runs_dir, _ = _plan_and_runs(tmp_path)
+    sphere = sphere_results(plan, runs_dir)
+    assert sphere["order"] == pytest.approx(2.0, abs=0.01)
+    assert [r["grid_points"] for r in sphere["rows"]] == [16, 24, 48]
+    assert sphere["rows"][-1]["curvature_radius"] == pytest.approx(-2.0, rel=0.05)
+    eq = equilibrium_results(plan, runs_dir, 0.03)
+    by_tau = {s["reduced_volume"]: s for s in eq["summary"]}
+    assert by_tau[TAU_EQ]["energy_limit"] == pytest.approx(
+        1.01 * reference_reduced_energy(TAU_EQ, "prolate"), rel=1e-6)
+    assert by_tau[TAU_EQ]["within_tolerance"] and by_tau[TAU_EQ]["shape_ok"]
+    assert by_tau[0.95]["relative_error"] == pytest.approx(-0.1, abs=1e-6)
+    assert not by_tau[0.95]["within_tolerance"]
+
+
+def test_build_report(tmp_path):
+    plan, runs_dir, bisections = _plan_and_runs(tmp_path)
+    report = tmp_path / "docs" / "validation.md"
+    figures = tmp_path / "docs" / "validation"
+    build_report(VCONFIG, plan, runs_dir, bisections, report, figures, notes="Extra notes.")
+    text = report.read_text()
+    for heading in ("## Summary", "## 1. Sphere at rest", "## 2. Equilibrium shapes",
+                    "## 3. Tank-treading", "## 4. Tumbling threshold", "## 5. Local inextensibility",
+                    "## Interpretation", "## Scope of this run"):
+        assert heading in text, heading
+    for name in ("sphere", "equilibrium_energy", "tank_treading", "tumbling_bisection",
+                 "inextensibility"):
+        path = figures / f"{name}.png"
+        assert path.exists() and path.stat().st_size > 5000, name
+        assert f"](validation/{name}.png)" in text
+    assert "1 of 2 prolate points" in text                  # τ = 0.85 passes, τ = 0.95 fails
+    assert "-10.0 %" in text                                # the τ = 0.95 error
+    assert "missing" in text                                # the run without a file
+    assert "θ falls as τ falls: **yes**" in text
+    assert "λ_c ∈ [5, 6.5], estimate **5.75 ± 0.75** (provisional)" in text
+    assert "Max local stretch falls as ε falls: **yes**" in text
+    assert "area drift per τ_κ falls as ε falls: **yes**" in text

@@ -1,0 +1,145 @@
+"""The validation target: plan of the validation configs, dry runs, config errors, lint."""
+
+from __future__ import annotations
+
+import copy
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+import validation_plan
+import yaml
+from conftest import REPO, planned_jobs, snakemake
+
+QUICK = REPO / "config" / "validation_quick.yaml"
+FULL = REPO / "config" / "validation.yaml"
+SWEEP = REPO / "config" / "config.yaml"
+
+
+def load(path: Path) -> dict:
+    return yaml.safe_load(path.read_text())
+
+
+def uses(plan: dict, case: str, role: str = "main") -> list[str]:
+    return [i for i, e in plan["runs"].items() if [case, role] in e["uses"]]
+
+
+def test_quick_plan_has_every_case():
+    plan = validation_plan.build_plan(load(QUICK))
+    assert len(uses(plan, "sphere")) == 3
+    assert len(uses(plan, "equilibrium")) == 6            # 3 τ × 2 widths, prolate
+    assert len(uses(plan, "equilibrium", "branch_scan")) == 2
+    assert len(uses(plan, "tank_treading")) == 3
+    assert len(uses(plan, "tank_treading", "box_scan")) == 1
+    assert len(uses(plan, "tank_treading", "capillary_scan")) == 1
+    assert len(uses(plan, "inextensibility")) == 2
+    assert len(plan["runs"]) == 18
+    (bisection,) = plan["bisections"].values()
+    assert bisection["bracket"] == [2.0, 8.0] and bisection["steps"] == 2
+    assert "viscosity_ratio" not in bisection["parameters"]
+    widths = {plan["runs"][i]["parameters"]["interface_width"] for i in plan["runs"]}
+    assert widths == {0.3, 0.25, 0.2}
+    for run_id in uses(plan, "equilibrium", "branch_scan"):
+        assert plan["runs"][run_id]["parameters"]["initial_shape"] == "oblate"
+    for run_id in uses(plan, "tank_treading", "capillary_scan"):
+        p = plan["runs"][run_id]["parameters"]
+        assert p["capillary_number"] == 1.0 and p["end_time"] == 1.5
+
+
+def test_full_plan_covers_the_issue():
+    plan = validation_plan.build_plan(load(FULL))
+    eq = [plan["runs"][i]["parameters"] for i in uses(plan, "equilibrium")]
+    assert {p["reduced_volume"] for p in eq} == {0.95, 0.9, 0.85, 0.8, 0.7, 0.6}
+    assert {p["initial_shape"] for p in eq} == {"prolate", "oblate"}
+    assert {p["interface_width"] for p in eq} == {0.2, 0.15, 0.1}
+    tt = [plan["runs"][i]["parameters"] for i in uses(plan, "tank_treading")]
+    assert {p["reduced_volume"] for p in tt} == {0.95, 0.9, 0.85, 0.8}
+    assert {p["capillary_number"] for p in tt} == {0.5}
+    assert len(plan["runs"]) == 3 + 36 + 12 + 3 + 3 + 3
+    (bisection,) = plan["bisections"].values()
+    assert bisection["check_bracket"] and bisection["steps"] == 5
+
+
+def test_shared_runs_are_planned_once():
+    config = load(QUICK)
+    config["cases"]["inextensibility"] = copy.deepcopy(config["cases"]["tank_treading"])
+    for key in ("box_scan", "capillary_scan"):
+        config["cases"]["inextensibility"].pop(key)
+    plan = validation_plan.build_plan(config)
+    shared = uses(plan, "inextensibility")
+    assert len(shared) == 3 and set(shared) == set(uses(plan, "tank_treading"))
+    assert all(len(plan["runs"][i]["uses"]) == 2 for i in shared)
+
+
+@pytest.mark.parametrize(
+    "edit, message",
+    [
+        (lambda c: c.update(extra=1), "unknown top-level keys ['extra']"),
+        (lambda c: c["cases"].update(spheres={}), "cases.spheres: unknown case"),
+        (lambda c: c["cases"]["sphere"].update(end_tme=1), "cases.sphere: unknown keys"),
+        (lambda c: c["cases"]["tumbling"].update(bracket=[5, 2]), "cases.tumbling.bracket"),
+        (lambda c: c["cases"]["tumbling"].update(steps=0), "cases.tumbling.steps"),
+        (lambda c: c["cases"]["sphere"].update(interface_width="wide"),
+         "cases.sphere.interface_width"),
+        (lambda c: c.pop("report"), "report: a non-empty string"),
+    ],
+)
+def test_config_errors_name_the_key(edit, message):
+    config = load(QUICK)
+    edit(config)
+    with pytest.raises(validation_plan.ValidationConfigError, match=None) as info:
+        validation_plan.build_plan(config)
+    assert message in str(info.value)
+
+
+def _env(config: Path | None) -> dict:
+    env = dict(os.environ)
+    env.pop("VESICLE_VALIDATION_CONFIG", None)
+    if config is not None:
+        env["VESICLE_VALIDATION_CONFIG"] = str(config)
+    return env
+
+
+def test_dry_run_of_the_quick_validation(workdir):
+    done = snakemake(workdir, "-n", "validate", configfile=SWEEP, env=_env(QUICK))
+    assert done.returncode == 0, done.stdout + done.stderr
+    assert planned_jobs(done.stdout) == {
+        "warm_cache": 1, "validation_run": 18, "validation_bisect": 1,
+        "validation_report": 1, "validate": 1,
+    }
+    assert "results/validation/quick/outcomes/" in done.stdout
+    assert not (workdir / "results").exists()
+
+
+def test_dry_run_of_the_full_validation(workdir):
+    done = snakemake(workdir, "-n", "validate", configfile=SWEEP, env=_env(None))
+    assert done.returncode == 0, done.stdout + done.stderr
+    jobs = planned_jobs(done.stdout)
+    assert jobs["validation_run"] == 60 and jobs["validation_bisect"] == 1
+    assert "results/validation/full/outcomes/" in done.stdout
+
+
+def test_validation_is_not_the_default_target(workdir):
+    done = snakemake(workdir, "-n", configfile=SWEEP, env=_env(QUICK))
+    assert done.returncode == 0, done.stdout + done.stderr
+    assert not {"validation_run", "validation_bisect", "validate"} & set(planned_jobs(done.stdout))
+
+
+def test_bad_validation_config_stops_before_planning(workdir, tmp_path):
+    config = load(QUICK)
+    config["cases"]["tumbling"]["bracket"] = [9.0, 2.0]
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(yaml.safe_dump(config))
+    done = snakemake(workdir, "-n", "validate", configfile=SWEEP, env=_env(bad))
+    assert done.returncode != 0
+    assert "cases.tumbling.bracket" in done.stdout + done.stderr
+
+
+def test_ruff_is_clean_on_the_validation_code():
+    ruff = Path(sys.executable).with_name("ruff")
+    paths = ["analysis/validation.py", "tests/analysis/test_validation_report.py",
+             "tests/workflow/test_validate.py", "workflow/scripts"]
+    done = subprocess.run([str(ruff), "check", *paths], cwd=REPO, capture_output=True, text=True)
+    assert done.returncode == 0, done.stdout

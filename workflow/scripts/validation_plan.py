@@ -1,0 +1,156 @@
+"""Turn a validation config (config/validation.yaml) into the runs and bisections it needs.
+
+Importable without Snakemake (tests/workflow/test_validate.py uses it); ``workflow/rules/
+validate.smk`` calls :func:`build_plan` once at parse time. Nothing here knows physics beyond the
+names of the solver parameters: a case is a set of runs (the product of its axes, the case's
+``parameters`` on top of the shared ``parameters``), and a bisection is a base parameter set plus
+a bracket in the viscosity ratio. Run ids are those of the sweep workflow (runtable.make_run_id),
+so the same parameter set requested by two cases is one run.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from itertools import product
+from typing import Any
+
+from runtable import RunTableError, canonical_parameters, expand_axis, make_run_id
+
+#: The cases of the validation report, in report order (docs/validation.md).
+CASES = ("sphere", "equilibrium", "tank_treading", "tumbling", "inextensibility")
+#: Keys of a case section that are axes (each a number, a list or a range).
+CASE_AXES = ("reduced_volume", "capillary_number", "viscosity_ratio", "interface_width",
+             "box_length", "initial_shape")
+#: Keys of the top level of a validation config.
+TOP_KEYS = {"name", "title", "description", "scope", "notes", "report", "figures", "parameters",
+            "cases"}
+#: Keys a case section may have besides its axes.
+CASE_KEYS = {"description", "parameters", "tolerance", "box_scan", "capillary_scan", "branch_scan",
+             "bracket", "steps", "check_bracket", "decision_fraction"}
+
+
+#: Extra runs of a case: overrides of its axes and parameters (interface width: the first one).
+SCANS = ("box_scan", "capillary_scan", "branch_scan")
+
+
+class ValidationConfigError(ValueError):
+    """A validation config that cannot be turned into runs; the message names the key."""
+
+
+def _axis(case: str, name: str, spec: Any) -> list:
+    if name == "initial_shape":
+        values = spec if isinstance(spec, (list, tuple)) else [spec]
+        if not values or not all(isinstance(v, str) for v in values):
+            raise ValidationConfigError(f"cases.{case}.initial_shape: {spec!r} is not a name or a "
+                                        "list of names")
+        return list(values)
+    if spec is None:
+        return [None]
+    try:
+        return expand_axis(name, spec)
+    except (RunTableError, TypeError, ValueError, KeyError) as error:
+        raise ValidationConfigError(f"cases.{case}.{name}: {error}") from None
+
+
+def _runs_of(case: str, section: Mapping, shared: Mapping, role: str,
+             override: Mapping | None = None) -> list[dict]:
+    """Return the parameter sets of the product of a case's axes.
+
+    ``override`` replaces axes (keys of CASE_AXES) and fixed parameters (any other key).
+    """
+    override = dict(override or {})
+    axes = {k: section[k] for k in CASE_AXES if k in section}
+    axes.update({k: v for k, v in override.items() if k in CASE_AXES})
+    fixed = {k: v for k, v in override.items() if k not in CASE_AXES}
+    names = list(axes)
+    values = [_axis(case, k, axes[k]) for k in names]
+    runs = []
+    for combo in product(*values):
+        params = {"capillary_number": 0.0, "viscosity_ratio": 1.0, "reduced_volume": 0.9,
+                  "interface_width": 0.1}
+        params.update(shared)
+        params.update(section.get("parameters") or {})
+        params.update(fixed)
+        params.update({k: v for k, v in zip(names, combo, strict=True) if v is not None})
+        runs.append({"case": case, "role": role, "parameters": canonical_parameters(params)})
+    return runs
+
+
+def check_config(vconfig: Mapping) -> None:
+    """Raise ValidationConfigError naming the first unknown or malformed key."""
+    if not isinstance(vconfig, Mapping):
+        raise ValidationConfigError("the validation config must be a mapping")
+    unknown = sorted(set(vconfig) - TOP_KEYS)
+    if unknown:
+        raise ValidationConfigError(f"unknown top-level keys {unknown} (allowed: {sorted(TOP_KEYS)})")
+    for key in ("name", "report", "figures"):
+        if not isinstance(vconfig.get(key), str) or not vconfig[key]:
+            raise ValidationConfigError(f"{key}: a non-empty string is required")
+    cases = vconfig.get("cases") or {}
+    if not isinstance(cases, Mapping) or not cases:
+        raise ValidationConfigError("cases: at least one case is required")
+    for case, section in cases.items():
+        if case not in CASES:
+            raise ValidationConfigError(f"cases.{case}: unknown case (allowed: {list(CASES)})")
+        extra = sorted(set(section) - CASE_KEYS - set(CASE_AXES))
+        if extra:
+            raise ValidationConfigError(f"cases.{case}: unknown keys {extra}")
+    tumbling = cases.get("tumbling")
+    if tumbling is not None:
+        bracket = tumbling.get("bracket")
+        if (not isinstance(bracket, (list, tuple)) or len(bracket) != 2
+                or not 0 < float(bracket[0]) < float(bracket[1])):
+            raise ValidationConfigError(
+                f"cases.tumbling.bracket: {bracket!r} must be [low, high] with 0 < low < high")
+        steps = tumbling.get("steps")
+        if not isinstance(steps, int) or not 1 <= steps <= 20:
+            raise ValidationConfigError(f"cases.tumbling.steps: {steps!r} must be an int in [1, 20]")
+
+
+def build_plan(vconfig: Mapping) -> dict:
+    """Return ``{"runs": {run_id: {...}}, "bisections": {name: {...}}}`` of a validation config.
+
+    Each run records its parameters and the (case, role) pairs that use it; each bisection its
+    base parameters (viscosity ratio left out), bracket, number of steps and whether the bracket
+    ends are simulated first.
+    """
+    check_config(vconfig)
+    shared = dict(vconfig.get("parameters") or {})
+    runs: dict[str, dict] = {}
+
+    def add(items: list[dict]) -> None:
+        for item in items:
+            run_id = make_run_id(item["parameters"])
+            entry = runs.setdefault(run_id, {"parameters": item["parameters"], "uses": []})
+            use = [item["case"], item["role"]]
+            if use not in entry["uses"]:
+                entry["uses"].append(use)
+
+    bisections: dict[str, dict] = {}
+    for case, section in vconfig["cases"].items():
+        if case == "tumbling":
+            base = _runs_of(case, section, shared, "base",
+                            override={"viscosity_ratio": None})
+            for item in base:
+                p = dict(item["parameters"])
+                p.pop("viscosity_ratio", None)
+                name = (f"tau{p['reduced_volume']:g}-Ck{p['capillary_number']:g}"
+                        f"-eps{p['interface_width']:g}")
+                bisections[name] = {
+                    "parameters": p,
+                    "bracket": [float(v) for v in section["bracket"]],
+                    "steps": int(section["steps"]),
+                    "check_bracket": bool(section.get("check_bracket", False)),
+                    "decision_fraction": float(section.get("decision_fraction", 0.5)),
+                }
+            continue
+        add(_runs_of(case, section, shared, "main"))
+        first_width = _axis(case, "interface_width", section.get("interface_width"))[0]
+        for scan in SCANS:
+            spec = section.get(scan)
+            if not spec:
+                continue
+            override = {k: v for k, v in spec.items()}
+            override.setdefault("interface_width", first_width)
+            add(_runs_of(case, section, shared, scan, override=override))
+    return {"runs": runs, "bisections": bisections}
