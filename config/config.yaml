@@ -30,9 +30,10 @@ sweeps:
 
   # Simple shear at one capillary number for a few viscosity ratios (tank-treading at λ = 1,
   # towards tumbling / swinging as λ grows). Each run starts from the equilibrium shape of the
-  # same reduced volume (seed_from), so the DAG runs `equilibrium` first. The runs reach a strain
-  # of γ t = 1: enough for the inclination to settle at λ = 1; tumbling periods need longer runs
-  # (end_time 5-10; λ ≠ 1 needs the iterative Stokes solver, ~5x the cost of λ = 1).
+  # same reduced volume (seed_from), so the DAG runs `equilibrium` first. The runs are short, a
+  # strain of γ t = 0.4, because λ ≠ 1 needs the iterative Stokes solver (~7x the cost of λ = 1:
+  # ~5 min per τ_κ at 36³ on one core): they show the onset, not the regimes; classifying the
+  # regimes needs end_time 5-10 (hours on this machine).
   shear_viscosity_ratio:
     description: Shear flow, small sweep in the viscosity ratio from equilibrium shapes.
     grid:
@@ -40,8 +41,8 @@ sweeps:
       viscosity_ratio: {start: 1.0, stop: 9.0, num: 3}   # 1, 5, 9
     parameters:
       capillary_number: 1.0    # shear rate γ = 1 / τ_κ
-      end_time: 1.0            # τ_κ of shear
-      output_interval: 0.01    # 100 samples
+      end_time: 0.4            # τ_κ of shear
+      output_interval: 0.01    # 40 samples (a multiple of the solver's time step, 1/300)
       snapshot_interval: 0.25
       stokes_tolerance: 1.0e-5 # iterative Stokes solve to 1e-5 (default 1e-8): ~40 % faster
     # Initial state: the final state of the run of `equilibrium` with the same seed_match values.

@@ -2,7 +2,6 @@
 # Everything here is evaluated once when Snakemake parses the workflow (and again in each cluster
 # job, which re-parses it): keep it cheap, in particular never import the solver (Numba) here.
 
-import importlib.util
 import os
 import sys
 from pathlib import Path
@@ -123,12 +122,15 @@ def simulate_runtime(wildcards, threads):
     return minutes
 
 
-def solver_sources():
-    """Return the solver's Python sources, so that the kernel cache is re-warmed after a change.
+def warm_kernel_cache(log_path):
+    """Run ``vesicle warmup`` unless the kernels of this solver are already cached (warmup.py).
 
-    find_spec locates the installed package without importing it (no Numba at parse time).
+    The warm_cache job calls it from its run block, inside a Snakemake process; so it writes to
+    the job's log file and leaves the process's logging alone.
     """
-    spec = importlib.util.find_spec("vesiclecore")
-    if spec is None or not spec.submodule_search_locations:
-        return []
-    return sorted(str(p) for d in spec.submodule_search_locations for p in Path(d).glob("*.py"))
+    from adapter import solver_command
+    from warmup import ensure_warm
+
+    with open(log_path, "a") as log_file:
+        compiled = ensure_warm([*solver_command(SIMULATE["command"]), "warmup"], log_file)
+        print(f"kernel cache {'compiled' if compiled else 'already warm'}", file=log_file)

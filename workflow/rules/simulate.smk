@@ -4,13 +4,13 @@
 rule warm_cache:
     """Compile the solver's Numba kernels once, before any simulation.
 
-    Every job is a new process: without a warm cache, concurrent first jobs would each compile the
-    kernels (tens of seconds) and race to write the same cache entries. Re-runs when the solver's
-    sources change; simulations depend on the flag through ancient(), so re-warming never re-runs
-    a simulation.
+    Every job is a new process: without a warm cache, the first concurrent simulations would each
+    compile the kernels (25-30 s) side by side. The rule has no inputs and a one-line run block on
+    purpose: simulations depend on its flag through ancient(), and Snakemake 9 does not schedule
+    jobs below an ancient() input whose producer has to re-run (they would be left out of that
+    invocation), so this rule must only ever run when its flag is missing. A change of the solver
+    is caught by the simulate adapter instead, which re-warms the cache once (warmup.py).
     """
-    input:
-        solver_sources(),
     output:
         touch(WARM_CACHE_FLAG),
     threads: 1
@@ -18,10 +18,8 @@ rule warm_cache:
         "logs/warm_cache.log",
     benchmark:
         "benchmarks/warm_cache.tsv"
-    conda:
-        "../envs/vesicle.yaml"
-    script:
-        "../scripts/warm_cache.py"
+    run:
+        warm_kernel_cache(log[0])
 
 
 rule simulate:

@@ -10,7 +10,6 @@ the solver left no run file, none is made up: ``summarize`` marks that point fai
 import collections
 import platform
 import shlex
-import shutil
 import signal
 import subprocess
 import sys
@@ -18,25 +17,8 @@ import threading
 import time
 from pathlib import Path
 
-from adapter import setup_logging, write_json, write_yaml
-
-
-def solver_command(configured: str | None) -> list[str]:
-    """Return the command prefix that starts the solver CLI.
-
-    The ``vesicle`` entry point installed next to the running interpreter comes first, so that a
-    workflow started as ``venv/bin/snakemake`` uses that venv's solver without activating it.
-    """
-    if configured:
-        return shlex.split(configured)
-    beside = Path(sys.executable).parent / "vesicle"
-    if beside.exists():
-        return [str(beside)]
-    on_path = shutil.which("vesicle")
-    if on_path:
-        return [on_path]
-    return [sys.executable, "-m", "vesiclecore.cli"]
-
+from adapter import setup_logging, solver_command, write_json, write_yaml
+from warmup import ensure_warm
 
 #: Exit status of ``vesicle run`` after SIGTERM/SIGINT: a checkpoint was written and the same
 #: command resumes the run (vesiclecore/cli.py).
@@ -135,8 +117,13 @@ def main(smk) -> None:
     run_file.parent.mkdir(parents=True, exist_ok=True)
     run_file.unlink(missing_ok=True)
 
+    # Normally a no-op (rule warm_cache ran first); after a change of the solver, the first job
+    # re-compiles the kernels once while the others wait for it.
+    prefix = solver_command(simulate["command"])
+    ensure_warm([*prefix, "warmup"], sys.stderr)
+
     command = [
-        *solver_command(simulate["command"]),
+        *prefix,
         "run",
         "--config",
         str(smk.output.config),
