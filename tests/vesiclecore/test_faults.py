@@ -32,7 +32,7 @@ def test_sigkill_at_random_moments_never_loses_the_state(tmp_path):
     """Kill -9 a run with frequent checkpoints at random moments, rerun it each time: every
     checkpoint left behind is a readable run file, and the finished run equals an
     uninterrupted one bit for bit (λ = 1, one thread)."""
-    end_time = "0.08"
+    end_time = "0.4"  # 80 steps of RKC2, a checkpoint after each
     code, err = _run_to_completion(tmp_path / "reference.nc", end_time)
     assert code == 0, err
     reference = open_run_file(tmp_path / "reference.nc")
@@ -42,13 +42,17 @@ def test_sigkill_at_random_moments_never_loses_the_state(tmp_path):
     for _attempt in range(3):
         process = _vesicle("run", *RUN_OPTIONS, "--end-time", end_time,
                            "--checkpoint-interval", "0.005", "--output", str(target))
-        time.sleep(float(rng.uniform(2.0, 6.0)))
+        for line in process.stderr:  # kill inside the time loop, at a random moment
+            if "vesiclecore.simulation: run:" in line:
+                break
+        time.sleep(float(rng.uniform(0.2, 2.5)))
         if process.poll() is not None:
             break
         process.send_signal(signal.SIGKILL)
         process.communicate()
+        if target.exists():  # it finished just before the kill landed
+            break
         kills += 1
-        assert not target.exists()
         if checkpoint_path(target).exists():
             state = open_run_file(checkpoint_path(target))  # never truncated
             assert state.attrs["status"] == "running"
