@@ -134,10 +134,13 @@ def _numpy_rates(model, params, phi, sigma):
     return dphi, dsigma
 
 
-def _measure_size(points, repeats, threads, numpy_reference):
+def _measure_size(points, repeats, threads, numpy_reference, contrast=True):
     set_threads(threads)
     out = {}
-    for label, ratio in (("uniform", 1.0), ("contrast", 2.0)):
+    variants = (("uniform", 1.0), ("contrast", 2.0)) if contrast else (("uniform", 1.0),)
+    for label, ratio in variants:
+        # the GMRES step costs ~10 uniform steps: fewer repeats on large grids
+        variant_repeats = repeats if label == "uniform" or points <= 64 else max(1, repeats // 3)
         params = _parameters(points, ratio, threads)
         dt = params.resolved_time_step()
         tracemalloc.start()
@@ -148,8 +151,8 @@ def _measure_size(points, repeats, threads, numpy_reference):
         _current, peak_memory = tracemalloc.get_traced_memory()
         tracemalloc.stop()
         ffts_before = model.stokes.fft_count
-        step = _timed(lambda s=stepper, f=phi, g=sigma, d=dt: s.step(f, g, d), repeats)
-        ffts_per_step = (model.stokes.fft_count - ffts_before) / (repeats + 1)
+        step = _timed(lambda s=stepper, f=phi, g=sigma, d=dt: s.step(f, g, d), variant_repeats)
+        ffts_per_step = (model.stokes.fft_count - ffts_before) / (variant_repeats + 1)
         out[label] = {"step_seconds": step, "ffts_per_step": ffts_per_step,
                       "gmres_iterations_last_stage": model.stokes.last_iterations}
         if label == "uniform":
@@ -213,7 +216,7 @@ def run_benchmark(sizes=None, repeats=5, threads=None, progress=True, compile_ti
             report["numpy_reference_speedup"][str(points)] = entry["numpy_reference_speedup"]
     largest = max(sizes)
     if threads > 1:
-        single = _measure_size(largest, repeats, 1, numpy_reference=False)
+        single = _measure_size(largest, repeats, 1, numpy_reference=False, contrast=False)
         report["thread_scaling"] = {
             "size": largest,
             "step_seconds_1_thread": single["step_seconds"],
