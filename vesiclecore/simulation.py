@@ -13,6 +13,7 @@ matches its parameters resumes from it; the checkpoint is removed when the run f
 
 from __future__ import annotations
 
+import dataclasses
 import logging
 import math
 import signal
@@ -41,6 +42,10 @@ log = logging.getLogger(__name__)
 #: parameters that may differ between a checkpoint and the run that resumes it
 _RESUME_IGNORED = {"threads", "checkpoint_interval", "checkpoint_wall_seconds", "end_time"}
 _PROGRESS_SECONDS = 10.0
+#: the scalar diagnostics of a :class:`Sample`, stored as time series of the same names
+SCALAR_SAMPLE_FIELDS = tuple(
+    f.name for f in dataclasses.fields(Sample) if f.name not in ("time", "semi_axes")
+)
 
 
 class RunInterrupted(Exception):
@@ -177,10 +182,7 @@ class Simulation:
         times = dataset["time"].values
         axes = dataset["semi_axes"].values
         for index, t in enumerate(times):
-            values = {name: float(dataset[name].values[index]) for name in (
-                "volume", "area", "reduced_volume_measured", "diffuse_volume", "diffuse_area",
-                "bending_energy", "inclination_angle", "max_local_stretch", "tension_mean",
-                "velocity_max")}
+            values = {name: float(dataset[name].values[index]) for name in SCALAR_SAMPLE_FIELDS}
             self.samples.append(Sample(time=float(t), semi_axes=tuple(axes[index]), **values))
         self.unwrapped = [float(v) for v in dataset["inclination_angle_unwrapped"].values]
         self.snapshot_times = [float(v) for v in dataset["snapshot_time"].values]
@@ -361,10 +363,7 @@ class Simulation:
         return values
 
     def _write(self, path, status, reason, wall):
-        series = {name: [getattr(s, name) for s in self.samples] for name in (
-            "volume", "area", "reduced_volume_measured", "diffuse_volume", "diffuse_area",
-            "bending_energy", "inclination_angle", "max_local_stretch", "tension_mean",
-            "velocity_max")}
+        series = {name: [getattr(s, name) for s in self.samples] for name in SCALAR_SAMPLE_FIELDS}
         series["inclination_angle_unwrapped"] = self.unwrapped
         attributes = {
             "status": status,
