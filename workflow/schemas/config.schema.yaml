@@ -299,6 +299,9 @@ $defs:
           Path of a run file (outside this workflow) to start from; within the workflow use a
           sweep's seed_from instead, which also makes the seed a dependency.
         type: [string, "null"]
+      conserve_volume:
+        description: Add the volume Lagrange multiplier to the phase-field equation.
+        type: boolean
       stokes_solver:
         description: Stokes solver; direct needs viscosity_ratio = 1.
         enum: [auto, direct, relaxation]
