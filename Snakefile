@@ -32,3 +32,5 @@ rule all:
     default_target: True
 
 include: "workflow/rules/validate.smk"
+
+include: "workflow/rules/bench.smk"
