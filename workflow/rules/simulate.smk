@@ -14,6 +14,9 @@ rule warm_cache:
     output:
         touch(WARM_CACHE_FLAG),
     threads: 1
+    resources:
+        mem_mb=2000,  # compiling ~40 kernels, measured ~350 MB
+        runtime=15,
     log:
         "logs/warm_cache.log",
     benchmark:
