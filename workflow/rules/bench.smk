@@ -13,7 +13,10 @@ rule bench:
     resources:
         mem_mb=3000,
         runtime=60,
+    params:
+        # the interpreter running Snakemake has the project installed (no PATH assumption)
+        python=sys.executable,
     conda:
         "../envs/vesicle.yaml"
     shell:
-        "vesicle bench --json --threads {threads} > {output} 2> {log}"
+        "{params.python} -m vesiclecore.cli bench --json --threads {threads} > {output} 2> {log}"
