@@ -217,6 +217,11 @@ class Simulation:
         try:
             while True:
                 step = self.step_index
+                if self._interrupt and step < self.total_steps:
+                    # before this step's sample: the saved velocity is then the warm start the
+                    # uninterrupted run uses next, so a resumed run repeats it bit for bit
+                    self._write_checkpoint()
+                    raise RunInterrupted(f"interrupted at t = {self.time:.6g} (step {step})")
                 on_sample = step % self.steps_per_output == 0 or step == self.total_steps
                 already_recorded = bool(self.samples) and math.isclose(
                     self.samples[-1].time, self.time, abs_tol=1e-12)
@@ -230,9 +235,6 @@ class Simulation:
                         break
                 if step >= self.total_steps:
                     break
-                if self._interrupt:
-                    self._write_checkpoint()
-                    raise RunInterrupted(f"interrupted at t = {self.time:.6g} (step {step})")
                 self.stepper.step(self.phi, self.sigma, self.time_step)
                 self.step_index += 1
                 if not (math.isfinite(float(self.phi.sum())) and math.isfinite(float(self.sigma.sum()))):

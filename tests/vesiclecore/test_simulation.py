@@ -83,13 +83,15 @@ def _interrupt_after(simulation, steps):
     simulation.stepper.step = step
 
 
-@pytest.mark.parametrize(("integrator", "stop_after"), [("rk4", 7), ("rk4", 16), ("rkc2", 3)])
-def test_sigterm_checkpoint_and_restart_equal_an_uninterrupted_run(tmp_path, integrator,
+@pytest.mark.parametrize(("integrator", "ratio", "stop_after"),
+                         [("rk4", 1.0, 7), ("rk4", 1.0, 16), ("rkc2", 1.0, 3), ("rkc2", 2.0, 4)])
+def test_sigterm_checkpoint_and_restart_equal_an_uninterrupted_run(tmp_path, integrator, ratio,
                                                                   stop_after):
     """SIGTERM mid-run writes a checkpoint; rerunning resumes from it; the result is
-    bit-identical to the uninterrupted run (λ = 1: direct Stokes solve, same thread count)."""
+    bit-identical to the uninterrupted run (same thread count; for λ ≠ 1 the checkpoint holds
+    the GMRES warm start, so the iterative Stokes solve repeats exactly too)."""
     changes = dict(reduced_volume=0.95, capillary_number=0.5, end_time=0.04,
-                   time_integrator=integrator)
+                   time_integrator=integrator, viscosity_ratio=ratio)
     _result, reference = _run(tmp_path, "reference.nc", **changes)
     params = SimulationParameters(**{**TINY, **changes})
     target = tmp_path / "interrupted.nc"
