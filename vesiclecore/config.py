@@ -118,7 +118,9 @@ class SimulationParameters:
     """All inputs of one simulation (names as in DATA_MODEL.md and docs/interfaces.md).
 
     Sweep axes: ``reduced_volume`` τ ∈ (0, 1], ``capillary_number`` C_κ ≥ 0 (shear rate γ = C_κ),
-    ``viscosity_ratio`` λ = η_in/η_out > 0, ``interface_width`` ε > 0 (R).
+    ``viscosity_ratio`` λ = η_in/η_out > 0, ``interface_width`` ε > 0 (R). ``suratman_number`` is
+    the paper's inertia of its velocity relaxation; it is recorded in the run file only, since the
+    flow is solved in the quasi-static limit Su → 0 (docs/physics.md).
     """
 
     reduced_volume: float = 0.9
