@@ -358,26 +358,41 @@ def tank_treading_results(plan: Mapping, runs_dir) -> dict:
     summary = []
     for tau, items in sorted(groups.items(), reverse=True):
         items.sort(key=lambda r: -r["interface_width"])
-        # The settled mean where the classifier found one, else the mean of the last half.
-        values = [r["theta"] if math.isfinite(r["theta"]) else r["theta_last"] for r in items]
-        limit = _extrapolate([r["interface_width"] for r in items], values)
-        value = limit["value"] if math.isfinite(limit["value"]) else values[-1]
+        # The settled mean where the classifier found one, else the mean of the last half;
+        # failed runs (drift or blow-up) stay in the table but not in the ε → 0 fit.
+        values = [_theta(r) for r in items]
+        usable = [(r["interface_width"], v) for r, v in zip(items, values, strict=True)
+                  if r["status"] == "completed" and math.isfinite(v)]
+        limit = _extrapolate([e for e, _ in usable], [v for _, v in usable])
+        finest = usable[-1][1] if usable else (values[-1] if values else math.nan)
+        finest_width = usable[-1][0] if usable else math.nan
+        extrapolated = math.isfinite(limit["value"])
+        value = limit["value"] if extrapolated else finest
         ks = theory.keller_skalak_prolate_angle(tau, 1.0)
         sd = (theory.small_deformation_angle(tau, 1.0) if theory.small_deformation_valid(tau)
               else math.nan)
         summary.append({"reduced_volume": tau, "theta": value, "theta_error": limit["error"],
+                        "theta_finest": finest,
+                        "basis": ("ε → 0" if extrapolated else
+                                  f"ε = {finest_width:g} only" if usable else
+                                  "failed runs only"),
                         "settled": all(r["regime"] == "tank_treading" for r in items),
                         "regimes": [r["regime"] or r["status"] for r in items],
                         "keller_skalak": ks,
                         "small_deformation": sd, "relative_error_ks": _relative(value, ks),
-                        "relative_error_sd": _relative(value, sd), "items": items})
-    thetas = [s["theta"] for s in summary]
-    # None: not decidable (a value is missing).
-    monotone = (all(a > b for a, b in zip(thetas, thetas[1:], strict=False))
-                if all(math.isfinite(t) for t in thetas) and len(thetas) >= 2 else None)
-    inside = all(0.0 < t < math.pi / 4 for t in thetas if math.isfinite(t))
+                        "relative_error_sd": _relative(value, sd),
+                        "finest_relative_error_ks": _relative(finest, ks), "items": items})
+    def checks(thetas):
+        # monotone None: not decidable (a value is missing).
+        monotone = (all(a > b for a, b in zip(thetas, thetas[1:], strict=False))
+                    if all(math.isfinite(t) for t in thetas) and len(thetas) >= 2 else None)
+        return monotone, all(0.0 < t < math.pi / 4 for t in thetas if math.isfinite(t))
+
+    monotone, inside = checks([s["theta"] for s in summary])
+    monotone_finest, inside_finest = checks([s["theta_finest"] for s in summary])
     return {"rows": rows, "scans": scans, "summary": summary, "monotone": monotone,
-            "inside": inside}
+            "inside": inside, "monotone_finest": monotone_finest,
+            "inside_finest": inside_finest}
 
 
 def tumbling_results(bisections) -> list[dict]:
@@ -765,7 +780,8 @@ def build_report(vconfig: Mapping, plan: Mapping, runs_dir, bisections, report_p
                  "tank-treading, otherwise the mean of the last half of the run (unsettled: the "
                  "regime column says so). Relative error against Keller–Skalak.", "",
                  _table(["τ", "C_κ", "ε", "grid", "box L", "strain γt", "θ per ε", "θ (ε → 0)",
-                         "Keller–Skalak", "small def.", "rel. error (KS)", "regime", "wall time"],
+                         "basis", "Keller–Skalak", "small def.", "rel. error (KS)",
+                         "rel. error (KS), finest ε", "regime", "wall time"],
                         [[_f(s["reduced_volume"]), _list([r["capillary_number"] for r in
                                                           s["items"]]),
                           _list([r["interface_width"] for r in s["items"]]),
@@ -774,13 +790,18 @@ def build_report(vconfig: Mapping, plan: Mapping, runs_dir, bisections, report_p
                           _list([r["strain"] for r in s["items"]], lambda v: _f(v, 3)),
                           _list([r["theta"] if math.isfinite(r["theta"]) else r["theta_last"]
                                  for r in s["items"]], _deg),
-                          _deg(s["theta"]), _deg(s["keller_skalak"]),
+                          _deg(s["theta"]), s["basis"], _deg(s["keller_skalak"]),
                           _deg(s["small_deformation"]), _pct(s["relative_error_ks"]),
+                          _pct(s["finest_relative_error_ks"]),
                           ", ".join(s["regimes"]),
                           _wall(_total(r["wall_time_seconds"] for r in s["items"]))]
                          for s in tank["summary"]]),
-                 "", f"θ falls as τ falls: **{_yes(tank['monotone'])}**; θ inside "
-                 f"(0, 45°): **{'yes' if tank['inside'] else 'no'}**."]
+                 "", f"θ falls as τ falls: **{_yes(tank['monotone'])}** (ε → 0), "
+                 f"**{_yes(tank['monotone_finest'])}** (finest width; failed runs count where "
+                 "none completed); θ inside "
+                 f"(0, 45°): **{'yes' if tank['inside'] else 'no'}** (ε → 0), "
+                 f"**{'yes' if tank['inside_finest'] else 'no'}** (finest). Failed runs are "
+                 "listed but left out of the ε → 0 fit."]
         if tank["scans"]:
             base = {(r["reduced_volume"], r["interface_width"]): r for r in tank["rows"]}
             body += ["", "Dependence on the box size and on C_κ (at the widest width; the first "
@@ -801,17 +822,24 @@ def build_report(vconfig: Mapping, plan: Mapping, runs_dir, bisections, report_p
         figure(plot_tank_treading(tank, runs_dir, figures_dir),
                "tank-treading angle against τ and θ(t) of every run")
         for s in tank["summary"]:
-            summary_rows.append(["3 tank-treading", f"θ at τ = {s['reduced_volume']:g}, C_κ = "
-                                 f"{s['items'][0]['capillary_number']:g}", _deg(s["theta"]),
-                                 f"{_deg(s['keller_skalak'])} (KS), {_deg(s['small_deformation'])}"
-                                 " (SD)", "Keller–Skalak / small deformation",
-                                 _pct(s["relative_error_ks"])])
+            reference = (f"{_deg(s['keller_skalak'])} (KS), {_deg(s['small_deformation'])} (SD)")
+            label = f"θ at τ = {s['reduced_volume']:g}, C_κ = {s['items'][0]['capillary_number']:g}"
+            summary_rows.append(["3 tank-treading", f"{label}, {s['basis']}", _deg(s["theta"]),
+                                 reference, "Keller–Skalak / small deformation",
+                                 _pct(s["relative_error_ks"]) + " (KS)"])
+            summary_rows.append(["3 tank-treading", f"{label}, finest ε",
+                                 _deg(s["theta_finest"]), reference,
+                                 "Keller–Skalak / small deformation",
+                                 _pct(s["finest_relative_error_ks"]) + " (KS)"])
         unsettled = [s for s in tank["summary"] if not s["settled"]]
         findings.append(
-            f"Tank-treading: θ {_verb(tank['monotone'], 'falls', 'does not fall monotonically')} "
-            f"as τ falls and {'lies' if tank['inside'] else 'does not lie'} inside (0, 45°)"
-            + (f"; {len(unsettled)} of {len(tank['summary'])} τ values had not settled by the end "
-               "of the run, so their θ is provisional" if unsettled else "") + ".")
+            f"Tank-treading: after ε → 0, θ "
+            f"{_verb(tank['monotone'], 'falls', 'does not fall monotonically')} as τ falls and "
+            f"{'lies' if tank['inside'] else 'does not lie'} inside (0, 45°); on the finest "
+            f"width it {_verb(tank['monotone_finest'], 'falls', 'does not fall')} and "
+            f"{'lies' if tank['inside_finest'] else 'does not lie'} inside"
+            + (f"; {len(unsettled)} of {len(tank['summary'])} τ values had not settled at every "
+               "width by the end of the run, so their θ is provisional" if unsettled else "") + ".")
 
     # 4. Tumbling threshold
     if tumbling:
@@ -855,8 +883,7 @@ def build_report(vconfig: Mapping, plan: Mapping, runs_dir, bisections, report_p
                 f"Tumbling threshold at τ = {p['reduced_volume']:g}: λ_c ∈ "
                 f"[{_f(item['final_bracket'][0])}, {_f(item['final_bracket'][1])}]"
                 f"{' (provisional verdicts)' if item['provisional'] else ''}; the bracket "
-                f"{'contains' if between else 'contains neither'} "
-                f"{'a' if between else ''} theoretical value{'' if between else 's'} "
+                f"{'contains a' if between else 'contains neither'} theoretical value "
                 f"(KS {_f(item['keller_skalak'])}, SD {_f(item['small_deformation'])}).")
         figure(plot_tumbling(tumbling, figures_dir), "θ(t) of the bisection steps")
 

@@ -143,11 +143,12 @@ def _plan_and_runs(tmp_path):
         add(f"tt-{tau}", "tank_treading", {"interface_width": 0.2, "reduced_volume": tau,
                                           "capillary_number": 0.5},
             reduced_volume=tau, capillary_number=0.5, interface_width=0.2, time=t,
-            theta=tank_treading_series(t, theta_inf=ks + math.radians(1.0), theta0=0.4))
+            theta=tank_treading_series(t, theta_inf=ks + math.radians(1.0), theta0=0.4,
+                                       noise=1e-3, seed=int(100 * tau)))
     add("tt-box", "tank_treading", {"interface_width": 0.2, "reduced_volume": 0.9,
                                     "capillary_number": 0.5}, role="box_scan",
         reduced_volume=0.9, capillary_number=0.5, interface_width=0.2, time=t, box_length=6.0,
-        theta=tank_treading_series(t, theta_inf=math.radians(27.0), theta0=0.4))
+        theta=tank_treading_series(t, theta_inf=math.radians(27.0), theta0=0.4, noise=1e-3))
     # Inextensibility: the area drift shrinks with ε.
     for eps in WIDTHS:
         ds = make_run_dataset(capillary_number=0.5, interface_width=eps,
@@ -218,7 +219,9 @@ def test_build_report(tmp_path):
     assert "1 of 2 prolate points" in text                  # τ = 0.85 passes, τ = 0.95 fails
     assert "-10.0 %" in text                                # the τ = 0.95 error
     assert "missing" in text                                # the run without a file
-    assert "θ falls as τ falls: **yes**" in text
+    assert "θ falls as τ falls: **yes** (ε → 0), **yes** (finest width;" in text
+    assert "had not settled" not in text                    # settled: classified tank-treading
+    assert "| 0.9 | 0.5 | 0.2 | 16 | 4 | 9.98 | 28.0° | 28.0° | ε = 0.2 only | 27.0° |" in text
     assert "λ_c ∈ [5, 6.5], estimate **5.75 ± 0.75** (provisional)" in text
     assert "Max local stretch falls as ε falls: **yes**" in text
     assert "area drift per τ_κ falls as ε falls: **yes**" in text

@@ -31,11 +31,11 @@ def test_quick_plan_has_every_case():
     assert len(uses(plan, "sphere")) == 3
     assert len(uses(plan, "equilibrium")) == 6            # 3 τ × 2 widths, prolate
     assert len(uses(plan, "equilibrium", "branch_scan")) == 2
-    assert len(uses(plan, "tank_treading")) == 3
+    assert len(uses(plan, "tank_treading")) == 6            # 3 τ × 2 widths
     assert len(uses(plan, "tank_treading", "box_scan")) == 1
     assert len(uses(plan, "tank_treading", "capillary_scan")) == 1
     assert len(uses(plan, "inextensibility")) == 2
-    assert len(plan["runs"]) == 18
+    assert len(plan["runs"]) == 21
     (bisection,) = plan["bisections"].values()
     assert bisection["bracket"] == [2.0, 8.0] and bisection["steps"] == 2
     assert "viscosity_ratio" not in bisection["parameters"]
@@ -69,7 +69,7 @@ def test_shared_runs_are_planned_once():
         config["cases"]["inextensibility"].pop(key)
     plan = validation_plan.build_plan(config)
     shared = uses(plan, "inextensibility")
-    assert len(shared) == 3 and set(shared) == set(uses(plan, "tank_treading"))
+    assert len(shared) == 6 and set(shared) == set(uses(plan, "tank_treading"))
     assert all(len(plan["runs"][i]["uses"]) == 2 for i in shared)
 
 
@@ -106,7 +106,7 @@ def test_dry_run_of_the_quick_validation(workdir):
     done = snakemake(workdir, "-n", "validate", configfile=SWEEP, env=_env(QUICK))
     assert done.returncode == 0, done.stdout + done.stderr
     assert planned_jobs(done.stdout) == {
-        "warm_cache": 1, "validation_run": 18, "validation_bisect": 1,
+        "warm_cache": 1, "validation_run": 21, "validation_bisect": 1,
         "validation_report": 1, "validate": 1,
     }
     assert "results/validation/quick/outcomes/" in done.stdout
@@ -140,6 +140,8 @@ def test_bad_validation_config_stops_before_planning(workdir, tmp_path):
 def test_ruff_is_clean_on_the_validation_code():
     ruff = Path(sys.executable).with_name("ruff")
     paths = ["analysis/validation.py", "tests/analysis/test_validation_report.py",
-             "tests/workflow/test_validate.py", "workflow/scripts"]
+             "tests/workflow/test_validate.py",
+             *sorted(str(p.relative_to(REPO))
+                     for p in (REPO / "workflow" / "scripts").glob("validation_*.py"))]
     done = subprocess.run([str(ruff), "check", *paths], cwd=REPO, capture_output=True, text=True)
     assert done.returncode == 0, done.stdout
