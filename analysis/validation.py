@@ -542,8 +542,14 @@ def plot_tank_treading(tank: dict, runs_dir, figures_dir: Path) -> str | None:
     vs = v[v > 0.802]
     ax.plot(vs, [math.degrees(theory.small_deformation_angle(x, 1.0)) for x in vs], "--",
             label="small deformation")
+    for s in tank["summary"]:
+        for r in s["items"]:
+            ax.plot(s["reduced_volume"], math.degrees(_theta(r)),
+                    "x" if r["status"] == "failed" else "+", color="0.4", ms=6)
     ax.plot([s["reduced_volume"] for s in tank["summary"]],
-            [math.degrees(s["theta"]) for s in tank["summary"]], "ko", label="this solver")
+            [math.degrees(s["theta"]) for s in tank["summary"]], "ko", mfc="none",
+            label="this solver (ε → 0 where possible)")
+    ax.plot([], [], "+", color="0.4", label="per width (× failed run)")
     ax.set_xlabel("reduced volume τ")
     ax.set_ylabel("θ (deg)")
     ax.legend(fontsize=8)
