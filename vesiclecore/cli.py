@@ -118,17 +118,24 @@ def _run(args) -> int:
 def _warmup() -> int:
     import time
 
+    import numba
+
     from vesiclecore.config import SimulationParameters
     from vesiclecore.simulation import Simulation
 
     start = time.perf_counter()
-    for ratio, bending in ((1.0, "helfrich"), (2.0, "variational")):
-        parameters = SimulationParameters(
-            reduced_volume=0.95, capillary_number=0.5, viscosity_ratio=ratio, interface_width=0.25,
-            grid_points=24, width_to_spacing=1.0, end_time=0.002, output_interval=0.001,
-            bending_force=bending, fftw_planning="estimate",
-        )
-        Simulation(parameters).run()
+    # serial kernels always; the threaded variants too where more than one thread is possible
+    thread_counts = sorted({1, min(2, numba.config.NUMBA_NUM_THREADS)})
+    cases = [(1.0, "helfrich", "rkc2"), (2.0, "variational", "rk4")]
+    for threads in thread_counts:
+        for ratio, bending, integrator in cases:
+            parameters = SimulationParameters(
+                reduced_volume=0.95, capillary_number=0.5, viscosity_ratio=ratio,
+                interface_width=0.25, grid_points=24, width_to_spacing=1.0, end_time=0.002,
+                output_interval=0.001, bending_force=bending, fftw_planning="estimate",
+                time_integrator=integrator, conserve_volume=True, threads=threads,
+            )
+            Simulation(parameters).run()
     print(f"kernels compiled and cached in {time.perf_counter() - start:.1f} s", file=sys.stderr)
     return 0
 
