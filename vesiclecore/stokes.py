@@ -164,8 +164,11 @@ class StokesSolver:
 
     # ----------------------------------------------------------------------------- transforms
     def _apply_inverse_operator(self, source: np.ndarray, viscosity: float, shift=0.0) -> None:
-        """velocity ← FFT⁻¹[(1 − k̂k̂)·source_k/(shift + η k²)]; source is overwritten by FFTW plans
-        only when it is :attr:`force`."""
+        """velocity ← FFT⁻¹[(1 − k̂k̂)·source_k/(shift + η k²)].
+
+        The forward plans read :attr:`force`: another ``source`` is first copied into that buffer
+        (overwriting it), which is why the iterative solves keep their own copy of the force.
+        """
         if source is not self.force:
             self.force[...] = source
         for plan in self._forward:
@@ -217,7 +220,7 @@ class StokesSolver:
         """
         shape = self.velocity.shape
         size = self.velocity.size
-        force = self.force.copy()  # the forward plans overwrite nothing, but matvecs reuse .force
+        force = self.force.copy()  # every matvec uses .force as the transforms' input buffer
         work = self._explicit
 
         rhs_source = self.explicit_part(np.zeros(shape), phi, grad_phi, force, True, work)
