@@ -24,9 +24,14 @@ import numpy as np
 from vesiclecore._runtime import jit_parallel
 from vesiclecore.config import SimulationParameters
 from vesiclecore.forces import membrane_force, variational_bending_force
-from vesiclecore.geometry import curvatures, laplace_beltrami, normal_field
+from vesiclecore.geometry import (
+    curvatures,
+    laplace_beltrami,
+    normal_field,
+    projected_divergence_at,
+)
 from vesiclecore.grid import Grid
-from vesiclecore.operators import grad_at, lap_at, neighbour_tables
+from vesiclecore.operators import lap_at, neighbour_tables
 from vesiclecore.stokes import StokesSolver
 
 __all__ = ["VesicleModel"]
@@ -66,18 +71,10 @@ def _rates_kernel(
             applied = shear_rate * y[j]
             for k in range(n):
                 km, kp = minus[k], plus[k]
-                nx, ny, nz = normal[0, i, j, k], normal[1, i, j, k], normal[2, i, j, k]
                 # ∇_s·v = (1 − n̂n̂):∇u + the applied part −γ n_x n_y (∂_y v_x = γ)
-                ax = grad_at(u[0], i, im, ip, j, jm, jp, k, km, kp, inv12h)
-                ay = grad_at(u[1], i, im, ip, j, jm, jp, k, km, kp, inv12h)
-                az = grad_at(u[2], i, im, ip, j, jm, jp, k, km, kp, inv12h)
-                div = ax[0] + ay[1] + az[2]
-                nn = (
-                    nx * (nx * ax[0] + ny * ax[1] + nz * ax[2])
-                    + ny * (nx * ay[0] + ny * ay[1] + nz * ay[2])
-                    + nz * (nx * az[0] + ny * az[1] + nz * az[2])
-                )
-                sdiv = div - nn - shear_rate * nx * ny
+                sdiv = projected_divergence_at(
+                    u, normal, i, im, ip, j, jm, jp, k, km, kp, inv12h
+                ) - shear_rate * normal[0, i, j, k] * normal[1, i, j, k]
                 surface_divergence[i, j, k] = sdiv
                 vx = u[0, i, j, k] + applied
                 vy = u[1, i, j, k]

@@ -127,15 +127,11 @@ def _divergence_kernel(w, h, plus, minus, out):
                 out[i, j, k] = dxx + dyy + dzz
 
 
-def _tables(n):
-    return neighbour_tables(n)
-
-
 def gradient(g: np.ndarray, h: float, out: np.ndarray | None = None) -> np.ndarray:
     """Return the isotropic gradient of the scalar field g (shape (3, N, N, N), (x, y, z) order)."""
     if out is None:
         out = np.empty((3,) + g.shape)
-    plus, minus = _tables(g.shape[0])
+    plus, minus = neighbour_tables(g.shape[0])
     _gradient_kernel(g, h, plus, minus, out)
     return out
 
@@ -144,7 +140,7 @@ def laplacian(g: np.ndarray, h: float, out: np.ndarray | None = None) -> np.ndar
     """Return the isotropic 19-point Laplacian of g."""
     if out is None:
         out = np.empty_like(g)
-    plus, minus = _tables(g.shape[0])
+    plus, minus = neighbour_tables(g.shape[0])
     _laplacian_kernel(g, h, plus, minus, out)
     return out
 
@@ -153,7 +149,7 @@ def divergence(w: np.ndarray, h: float, out: np.ndarray | None = None) -> np.nda
     """Return ∇·w of the vector field w (3, N, N, N) with the isotropic gradient."""
     if out is None:
         out = np.empty(w.shape[1:])
-    plus, minus = _tables(w.shape[1])
+    plus, minus = neighbour_tables(w.shape[1])
     _divergence_kernel(w, h, plus, minus, out)
     return out
 
