@@ -22,7 +22,7 @@ for _variable in ("OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
 
 import numba  # noqa: E402
 
-__all__ = ["jit", "jit_inline", "jit_parallel", "set_threads", "get_threads"]
+__all__ = ["jit", "jit_inline", "jit_point", "jit_parallel", "set_threads", "get_threads"]
 
 #: Compile policy shared by all kernels: cached on disk so that every job of a sweep reuses the
 #: machine code; fastmath restricted to flags that keep NaN/Inf semantics (blow-up detection relies
@@ -42,6 +42,22 @@ def jit_inline(func):
     grid point that the separately compiled helper costs inside the stencil loops.
     """
     return numba.njit(inline="always", fastmath=_FASTMATH, nogil=True)(func)
+
+
+def jit_point(func):
+    """Compile the per-point body of a periodic stencil kernel for the row loop of the kernels.
+
+    Returns ``(inlined, called)``. The kernels run each x row as its interior ``k = 1 … N−2``
+    with the neighbours ``k ± 1`` written as affine indices, which LLVM vectorises, through the
+    inlined body, and the two periodic ends ``k = 0`` and ``k = N−1`` (neighbours wrapped through
+    the index tables) through the separately compiled one, so the body's machine code appears
+    twice instead of three times. With the wrapped neighbour tables inside the row loop the
+    compiler emits gathers and the kernels ran 2.5–3× slower (measured on the Laplacian and the
+    curvature kernel at 64³).
+    """
+    inlined = numba.njit(inline="always", fastmath=_FASTMATH, nogil=True)(func)
+    called = numba.njit(cache=True, fastmath=_FASTMATH, nogil=True)(func)
+    return inlined, called
 
 
 def jit_parallel(func):

@@ -69,6 +69,15 @@ def build_parser() -> argparse.ArgumentParser:
                        default=None, help="grid sizes, e.g. 32,48,64,96,128")
     bench.add_argument("--repeats", type=int, default=5)
     bench.add_argument("--threads", type=int, default=None)
+    bench.add_argument("--time-to-solution", action="store_true",
+                       help="instead: wall time to a converged tank-treading angle, RK4 against "
+                            "RKC2 with stop_when_settled (48³, τ = 0.9, C_κ = 0.5; ~1 h)")
+    bench.add_argument("--points", type=int, default=48,
+                       help="grid size of --time-to-solution (box 4.8 R, ε = 0.1 at 48)")
+    bench.add_argument("--settle-tolerance", type=float, default=5e-4,
+                       help="--time-to-solution: RKC2's settle tolerance on θ (rad)")
+    bench.add_argument("--accuracy", type=float, default=0.2,
+                       help="--time-to-solution: the accuracy band around θ_ref (degrees)")
     return parser
 
 
@@ -141,6 +150,16 @@ def _warmup() -> int:
 
 
 def _bench(args) -> int:
+    if args.time_to_solution:
+        from vesiclecore.time_to_solution import measure_time_to_solution
+
+        report = measure_time_to_solution(
+            points=args.points, interface_width=0.1 * 48 / args.points,
+            box_length=4.8, threads=args.threads or 1, progress=not args.json,
+            settle_tolerance=args.settle_tolerance, accuracy_degrees=args.accuracy)
+        if args.json:
+            print(json.dumps(report, indent=2))
+        return 0
     from vesiclecore.benchmark import run_benchmark
 
     report = run_benchmark(sizes=args.sizes, repeats=args.repeats, threads=args.threads,

@@ -16,7 +16,7 @@ from __future__ import annotations
 import numba
 import numpy as np
 
-from vesiclecore._runtime import jit_parallel
+from vesiclecore._runtime import jit_parallel, jit_point
 from vesiclecore.geometry import (
     normal_cutoff,
     projected_gradient,
@@ -45,24 +45,33 @@ def helfrich_bending_factor(mean, gauss, lb_mean, spontaneous_curvature):
     return 0.5 * (mean - c0) * (mean * (mean + c0) - 4.0 * gauss) + lb_mean
 
 
+def _membrane_force_point(sigma, grad_phi, normal, gate, delta, mean, gauss, lb_mean,
+                          bending_modulus, c0, inv12h, force, i, im, ip, j, jm, jp, k, km, kp):
+    # ∇σ is recomputed where σ is advected (model._rates_kernel): storing it here cost more
+    sx, sy, sz = grad_at(sigma, i, im, ip, j, jm, jp, k, km, kp, inv12h)
+    # branch-free, so that the row loop vectorises; outside the gated shell δ_shape = f|∇φ|/2 = 0
+    # and F_c ∝ f, so both forces vanish there exactly. (Completing Δ_s ĉ here instead of in
+    # its own pass was measured 2× slower: the larger body no longer vectorises.)
+    f = gate[i, j, k]
+    d = delta[i, j, k]
+    nx, ny, nz = normal[0, i, j, k], normal[1, i, j, k], normal[2, i, j, k]
+    c = mean[i, j, k]
+    s0 = sigma[i, j, k]
+    dot = nx * sx + ny * sy + nz * sz
+    bracket = 0.5 * (c - c0) * (c * (c + c0) - 4.0 * gauss[i, j, k]) + lb_mean[i, j, k]
+    b = -bending_modulus * bracket * 0.5 * f
+    force[0, i, j, k] = (s0 * c * nx + sx - dot * nx) * d + b * grad_phi[0, i, j, k]
+    force[1, i, j, k] = (s0 * c * ny + sy - dot * ny) * d + b * grad_phi[1, i, j, k]
+    force[2, i, j, k] = (s0 * c * nz + sz - dot * nz) * d + b * grad_phi[2, i, j, k]
+
+
+_membrane_force_at, _membrane_force_at_row_end = jit_point(_membrane_force_point)
+
+
 @jit_parallel
 def _membrane_force_kernel(
-    sigma,
-    grad_phi,
-    normal,
-    gate,
-    delta,
-    mean,
-    gauss,
-    lb_mean,
-    bending_modulus,
-    c0,
-    include_bending,
-    h,
-    plus,
-    minus,
-    grad_sigma,
-    force,
+    sigma, grad_phi, normal, gate, delta, mean, gauss, lb_mean, bending_modulus, c0, h, plus,
+    minus, force,
 ):
     n = sigma.shape[0]
     inv12h = 1.0 / (12.0 * h)
@@ -70,29 +79,16 @@ def _membrane_force_kernel(
         ip, im = plus[i], minus[i]
         for j in range(n):
             jp, jm = plus[j], minus[j]
-            for k in range(n):
-                sx, sy, sz = grad_at(sigma, i, im, ip, j, jm, jp, k, minus[k], plus[k], inv12h)
-                grad_sigma[0, i, j, k] = sx
-                grad_sigma[1, i, j, k] = sy
-                grad_sigma[2, i, j, k] = sz
-                d = delta[i, j, k]
-                nx, ny, nz = normal[0, i, j, k], normal[1, i, j, k], normal[2, i, j, k]
-                c = mean[i, j, k]
-                dot = nx * sx + ny * sy + nz * sz
-                tx = (sigma[i, j, k] * c * nx + sx - dot * nx) * d
-                ty = (sigma[i, j, k] * c * ny + sy - dot * ny) * d
-                tz = (sigma[i, j, k] * c * nz + sz - dot * nz) * d
-                if include_bending:
-                    bracket = 0.5 * (c - c0) * (c * (c + c0) - 4.0 * gauss[i, j, k]) + lb_mean[
-                        i, j, k
-                    ]
-                    b = -bending_modulus * bracket * 0.5 * gate[i, j, k]
-                    tx += b * grad_phi[0, i, j, k]
-                    ty += b * grad_phi[1, i, j, k]
-                    tz += b * grad_phi[2, i, j, k]
-                force[0, i, j, k] = tx
-                force[1, i, j, k] = ty
-                force[2, i, j, k] = tz
+            _membrane_force_at_row_end(sigma, grad_phi, normal, gate, delta, mean, gauss, lb_mean,
+                                       bending_modulus, c0, inv12h, force,
+                                       i, im, ip, j, jm, jp, 0, n - 1, 1)
+            for k in range(1, n - 1):
+                _membrane_force_at(sigma, grad_phi, normal, gate, delta, mean, gauss, lb_mean,
+                                   bending_modulus, c0, inv12h, force,
+                                   i, im, ip, j, jm, jp, k, k - 1, k + 1)
+            _membrane_force_at_row_end(sigma, grad_phi, normal, gate, delta, mean, gauss, lb_mean,
+                                       bending_modulus, c0, inv12h, force,
+                                       i, im, ip, j, jm, jp, n - 1, n - 2, 0)
 
 
 def membrane_force(
@@ -105,15 +101,14 @@ def membrane_force(
     gauss,
     lb_mean,
     h,
-    grad_sigma,
     force,
     bending_modulus=1.0,
     spontaneous_curvature=0.0,
     include_bending=True,
 ):
-    """Fill ∇σ and the total force F_σ (+ the Helfrich F_c of Eq. 8 when ``include_bending``).
+    """Fill ``force`` with F_σ (+ the Helfrich F_c of Eq. 8 when ``include_bending``), one pass.
 
-    One pass over the grid: the tension gradient is needed both here and for the advection of σ.
+    ``lb_mean`` (Δ_s ĉ) is only read when ``include_bending``.
     """
     plus, minus = neighbour_tables(sigma.shape[0])
     _membrane_force_kernel(
@@ -125,13 +120,11 @@ def membrane_force(
         mean,
         gauss,
         lb_mean,
-        float(bending_modulus),
+        float(bending_modulus) if include_bending else 0.0,
         float(spontaneous_curvature),
-        bool(include_bending),
         h,
         plus,
         minus,
-        grad_sigma,
         force,
     )
 

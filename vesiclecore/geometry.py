@@ -25,7 +25,7 @@ import math
 import numba
 import numpy as np
 
-from vesiclecore._runtime import jit_inline, jit_parallel
+from vesiclecore._runtime import jit_inline, jit_parallel, jit_point
 from vesiclecore.operators import (
     grad_at,
     gradient_reference,
@@ -82,6 +82,35 @@ def gate_function(phi_value):
     return 0.5 * (1.0 - math.tanh(10.0 * (r_star - GATE_RADIUS)))
 
 
+def _normal_field_point(phi, eps_n, inv12h, grad, absgrad, normal, i, im, ip, j, jm, jp, k, km, kp):
+    gx, gy, gz = grad_at(phi, i, im, ip, j, jm, jp, k, km, kp, inv12h)
+    a = math.sqrt(gx * gx + gy * gy + gz * gz)
+    inv = 1.0 / max(a, eps_n)
+    grad[0, i, j, k] = gx
+    grad[1, i, j, k] = gy
+    grad[2, i, j, k] = gz
+    absgrad[i, j, k] = a
+    normal[0, i, j, k] = gx * inv
+    normal[1, i, j, k] = gy * inv
+    normal[2, i, j, k] = gz * inv
+
+
+_normal_field_at, _normal_field_at_row_end = jit_point(_normal_field_point)
+
+
+@jit_parallel
+def _gate_kernel(phi, absgrad, gate, delta):
+    """Point-wise: the gate f (C16) and δ_shape = f|∇φ|/2 (kept out of the stencil pass, whose
+    row loop only vectorises without the gate's branches)."""
+    n = phi.shape[0]
+    for i in numba.prange(n):
+        for j in range(n):
+            for k in range(n):
+                f = gate_function(phi[i, j, k])
+                gate[i, j, k] = f
+                delta[i, j, k] = 0.5 * absgrad[i, j, k] * f
+
+
 @jit_parallel
 def _normal_field_kernel(phi, h, eps_n, plus, minus, grad, absgrad, normal, gate, delta):
     n = phi.shape[0]
@@ -90,28 +119,25 @@ def _normal_field_kernel(phi, h, eps_n, plus, minus, grad, absgrad, normal, gate
         ip, im = plus[i], minus[i]
         for j in range(n):
             jp, jm = plus[j], minus[j]
-            for k in range(n):
-                gx, gy, gz = grad_at(phi, i, im, ip, j, jm, jp, k, minus[k], plus[k], inv12h)
-                a = math.sqrt(gx * gx + gy * gy + gz * gz)
-                inv = 1.0 / max(a, eps_n)
-                grad[0, i, j, k] = gx
-                grad[1, i, j, k] = gy
-                grad[2, i, j, k] = gz
-                absgrad[i, j, k] = a
-                normal[0, i, j, k] = gx * inv
-                normal[1, i, j, k] = gy * inv
-                normal[2, i, j, k] = gz * inv
-                f = gate_function(phi[i, j, k])
-                gate[i, j, k] = f
-                delta[i, j, k] = 0.5 * a * f
+            _normal_field_at_row_end(phi, eps_n, inv12h, grad, absgrad, normal,
+                                     i, im, ip, j, jm, jp, 0, n - 1, 1)
+            for k in range(1, n - 1):
+                _normal_field_at(phi, eps_n, inv12h, grad, absgrad, normal,
+                                 i, im, ip, j, jm, jp, k, k - 1, k + 1)
+            _normal_field_at_row_end(phi, eps_n, inv12h, grad, absgrad, normal,
+                                     i, im, ip, j, jm, jp, n - 1, n - 2, 0)
 
 
 def normal_field(phi, h, interface_width, grad, absgrad, normal, gate, delta):
-    """Fill ∇φ, |∇φ|, n̂ (C14), the gate f (C16) and δ_shape = f|∇φ|/2 in one pass over φ."""
+    """Fill ∇φ, |∇φ|, n̂ (C14), the gate f (C16) and δ_shape = f|∇φ|/2.
+
+    One stencil pass over φ and a point-wise pass for the gate.
+    """
     plus, minus = neighbour_tables(phi.shape[0])
     _normal_field_kernel(
         phi, h, normal_cutoff(interface_width), plus, minus, grad, absgrad, normal, gate, delta
     )
+    _gate_kernel(phi, absgrad, gate, delta)
 
 
 @jit_inline
@@ -244,6 +270,15 @@ def gaussian_curvature_invariant(j, nx, ny, nz):
     return (a00 * a11 - a01 * a10) + (a00 * a22 - a02 * a20) + (a11 * a22 - a12 * a21)
 
 
+def _curvatures_point(nx, ny, nz, inv12h, mean_out, gauss_out, i, im, ip, j, jm, jp, k, km, kp):
+    jac = regularised_jacobian_at(nx, ny, nz, i, im, ip, j, jm, jp, k, km, kp, inv12h)
+    mean_out[i, j, k] = -(jac[0] + jac[4] + jac[8])
+    gauss_out[i, j, k] = gaussian_curvature_invariant(jac, nx[i, j, k], ny[i, j, k], nz[i, j, k])
+
+
+_curvatures_at, _curvatures_at_row_end = jit_point(_curvatures_point)
+
+
 @jit_parallel
 def _curvatures_kernel(normal, h, plus, minus, mean_out, gauss_out):
     n = normal.shape[1]
@@ -253,16 +288,31 @@ def _curvatures_kernel(normal, h, plus, minus, mean_out, gauss_out):
         ip, im = plus[i], minus[i]
         for j in range(n):
             jp, jm = plus[j], minus[j]
-            for k in range(n):
-                jac = regularised_jacobian_at(nx, ny, nz, i, im, ip, j, jm, jp, k, minus[k], plus[k], inv12h)
-                mean_out[i, j, k] = -(jac[0] + jac[4] + jac[8])
-                gauss_out[i, j, k] = gaussian_curvature_invariant(jac, nx[i, j, k], ny[i, j, k], nz[i, j, k])
+            _curvatures_at_row_end(nx, ny, nz, inv12h, mean_out, gauss_out,
+                                   i, im, ip, j, jm, jp, 0, n - 1, 1)
+            for k in range(1, n - 1):
+                _curvatures_at(nx, ny, nz, inv12h, mean_out, gauss_out,
+                               i, im, ip, j, jm, jp, k, k - 1, k + 1)
+            _curvatures_at_row_end(nx, ny, nz, inv12h, mean_out, gauss_out,
+                                   i, im, ip, j, jm, jp, n - 1, n - 2, 0)
 
 
 def curvatures(normal, h, mean_out, gauss_out):
     """Fill the mean curvature ĉ = −∇·n̂ (Eq. 2) and the Gaussian curvature Ĝ (Eq. 9)."""
     plus, minus = neighbour_tables(normal.shape[1])
     _curvatures_kernel(normal, h, plus, minus, mean_out, gauss_out)
+
+
+def _projected_gradient_point(f, normal, inv12h, out, i, im, ip, j, jm, jp, k, km, kp):
+    gx, gy, gz = grad_at(f, i, im, ip, j, jm, jp, k, km, kp, inv12h)
+    nx, ny, nz = normal[0, i, j, k], normal[1, i, j, k], normal[2, i, j, k]
+    dot = nx * gx + ny * gy + nz * gz
+    out[0, i, j, k] = gx - dot * nx
+    out[1, i, j, k] = gy - dot * ny
+    out[2, i, j, k] = gz - dot * nz
+
+
+_projected_gradient_at, _projected_gradient_at_row_end = jit_point(_projected_gradient_point)
 
 
 @jit_parallel
@@ -273,13 +323,11 @@ def _projected_gradient_kernel(f, normal, h, plus, minus, out):
         ip, im = plus[i], minus[i]
         for j in range(n):
             jp, jm = plus[j], minus[j]
-            for k in range(n):
-                gx, gy, gz = grad_at(f, i, im, ip, j, jm, jp, k, minus[k], plus[k], inv12h)
-                nx, ny, nz = normal[0, i, j, k], normal[1, i, j, k], normal[2, i, j, k]
-                dot = nx * gx + ny * gy + nz * gz
-                out[0, i, j, k] = gx - dot * nx
-                out[1, i, j, k] = gy - dot * ny
-                out[2, i, j, k] = gz - dot * nz
+            _projected_gradient_at_row_end(f, normal, inv12h, out, i, im, ip, j, jm, jp, 0, n - 1, 1)
+            for k in range(1, n - 1):
+                _projected_gradient_at(f, normal, inv12h, out, i, im, ip, j, jm, jp, k, k - 1, k + 1)
+            _projected_gradient_at_row_end(f, normal, inv12h, out, i, im, ip, j, jm, jp,
+                                           n - 1, n - 2, 0)
 
 
 def projected_gradient(f, normal, h, out):
@@ -289,11 +337,15 @@ def projected_gradient(f, normal, h, out):
 
 
 @jit_inline
-def projected_divergence_at(w, normal, i, im, ip, j, jm, jp, k, km, kp, inv12h):
-    """Return Σ_ab (δ_ab − n_a n_b) ∂_b w_a at one point."""
-    ax = grad_at(w[0], i, im, ip, j, jm, jp, k, km, kp, inv12h)
-    ay = grad_at(w[1], i, im, ip, j, jm, jp, k, km, kp, inv12h)
-    az = grad_at(w[2], i, im, ip, j, jm, jp, k, km, kp, inv12h)
+def projected_divergence_at(wx, wy, wz, normal, i, im, ip, j, jm, jp, k, km, kp, inv12h):
+    """Return Σ_ab (δ_ab − n_a n_b) ∂_b w_a at one point (components w_x, w_y, w_z).
+
+    The components are passed as separate 3D arrays, split once per kernel call: a view
+    ``w[0]`` taken per grid point costs a reference-count update each time.
+    """
+    ax = grad_at(wx, i, im, ip, j, jm, jp, k, km, kp, inv12h)
+    ay = grad_at(wy, i, im, ip, j, jm, jp, k, km, kp, inv12h)
+    az = grad_at(wz, i, im, ip, j, jm, jp, k, km, kp, inv12h)
     nx, ny, nz = normal[0, i, j, k], normal[1, i, j, k], normal[2, i, j, k]
     div = ax[0] + ay[1] + az[2]
     # n·(∇w)·n = Σ_ab n_a n_b ∂_b w_a
@@ -305,18 +357,31 @@ def projected_divergence_at(w, normal, i, im, ip, j, jm, jp, k, km, kp, inv12h):
     return div - nn
 
 
+def _projected_divergence_point(wx, wy, wz, normal, inv12h, out,
+                                i, im, ip, j, jm, jp, k, km, kp):
+    out[i, j, k] = projected_divergence_at(wx, wy, wz, normal, i, im, ip, j, jm, jp, k, km, kp,
+                                           inv12h)
+
+
+_projected_divergence_at, _projected_divergence_at_row_end = jit_point(_projected_divergence_point)
+
+
 @jit_parallel
 def _projected_divergence_kernel(w, normal, h, plus, minus, out):
     n = w.shape[1]
     inv12h = 1.0 / (12.0 * h)
+    wx, wy, wz = w[0], w[1], w[2]
     for i in numba.prange(n):
         ip, im = plus[i], minus[i]
         for j in range(n):
             jp, jm = plus[j], minus[j]
-            for k in range(n):
-                out[i, j, k] = projected_divergence_at(
-                    w, normal, i, im, ip, j, jm, jp, k, minus[k], plus[k], inv12h
-                )
+            _projected_divergence_at_row_end(wx, wy, wz, normal, inv12h, out, i, im, ip, j, jm, jp,
+                                             0, n - 1, 1)
+            for k in range(1, n - 1):
+                _projected_divergence_at(wx, wy, wz, normal, inv12h, out, i, im, ip, j, jm, jp,
+                                         k, k - 1, k + 1)
+            _projected_divergence_at_row_end(wx, wy, wz, normal, inv12h, out, i, im, ip, j, jm, jp,
+                                             n - 1, n - 2, 0)
 
 
 def projected_divergence(w, normal, h, out):

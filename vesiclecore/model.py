@@ -5,9 +5,13 @@ Given the phase field φ and the tension σ = T ξ, :meth:`VesicleModel.rates` e
 1. ∇φ, |∇φ|, n̂, gate f, δ_shape (C14, C16)                       — one stencil pass over φ
 2. ĉ = −∇·n̂ (regularised) and Ĝ (Eqs. 2, 9)                      — one stencil pass over n̂
 3. Δ_s ĉ (Eq. 10)                                                  — two stencil passes
-4. F = F_c + F_σ (Eqs. 8 or A13, 7) and ∇σ                        — one stencil pass over σ
+4. F = F_c + F_σ (Eqs. 8 or A13, 7)                               — one stencil pass over σ
 5. u from the Stokes solver (C8–C9), v = γ y x̂ + u                 — FFTs
-6. ∇_s·v, then ∂φ/∂t (C11) and ∂σ/∂t (Eq. 12 with C13)            — one fused stencil pass
+6. ∇_s·v                                                           — one stencil pass over u
+7. ∂φ/∂t (C11) and ∂σ/∂t (Eq. 12 with C13), ∇σ recomputed          — one stencil pass
+
+The passes are split where fusing them was measured slower: a kernel body too large for the
+loop vectoriser (e.g. ∇_s·v inside step 7, Δ_s ĉ inside step 4) runs 2–4× slower per point.
 
 ∂φ/∂t = −v·∇φ + ε_φ [φ(1 − φ²) + ε² (∇²φ + ĉ |∇φ|)]                                 (C11)
 ∂σ/∂t = −v·∇σ + T f ∇_s·v + D_σ ∇²σ,   ∇_s·v = (1 − n̂n̂):∇v                      (12, C13)
@@ -21,20 +25,51 @@ from __future__ import annotations
 import numba
 import numpy as np
 
-from vesiclecore._runtime import jit_parallel
+from vesiclecore._runtime import jit_parallel, jit_point
 from vesiclecore.config import SimulationParameters
 from vesiclecore.forces import membrane_force, variational_bending_force
 from vesiclecore.geometry import (
     curvatures,
     laplace_beltrami,
     normal_field,
-    projected_divergence_at,
+    projected_divergence,
 )
 from vesiclecore.grid import Grid
-from vesiclecore.operators import lap_at, neighbour_tables
+from vesiclecore.operators import grad_at, lap_at, neighbour_tables
 from vesiclecore.stokes import StokesSolver
 
 __all__ = ["VesicleModel"]
+
+
+def _rates_point(phi, sigma, grad_phi, normal, absgrad, gate, mean, ux, uy, uz,
+                 applied, coefficients, surface_divergence, dphi, dsigma,
+                 i, im, ip, j, jm, jp, k, km, kp):
+    # the scalars travel as one tuple: CPython passes calls of more than 30 arguments through
+    # *args, which Numba cannot inline
+    (shear_rate, relaxation_rate, width_squared, tension_stiffness, tension_diffusivity,
+     inv12h, inv6h2) = coefficients
+    # ∇_s·v = (1 − n̂n̂):∇u (its own pass, in surface_divergence) + the applied part −γ n_x n_y
+    # (∂_y v_x = γ)
+    sdiv = surface_divergence[i, j, k] - shear_rate * normal[0, i, j, k] * normal[1, i, j, k]
+    surface_divergence[i, j, k] = sdiv
+    vx = ux[i, j, k] + applied
+    vy = uy[i, j, k]
+    vz = uz[i, j, k]
+    p = phi[i, j, k]
+    adv_phi = vx * grad_phi[0, i, j, k] + vy * grad_phi[1, i, j, k] + vz * grad_phi[2, i, j, k]
+    lap_phi = lap_at(phi, i, im, ip, j, jm, jp, k, km, kp, inv6h2)
+    dphi[i, j, k] = -adv_phi + relaxation_rate * (
+        p * (1.0 - p * p) + width_squared * (lap_phi + mean[i, j, k] * absgrad[i, j, k])
+    )
+    sx, sy, sz = grad_at(sigma, i, im, ip, j, jm, jp, k, km, kp, inv12h)
+    adv_sigma = vx * sx + vy * sy + vz * sz
+    lap_sigma = lap_at(sigma, i, im, ip, j, jm, jp, k, km, kp, inv6h2)
+    dsigma[i, j, k] = (
+        -adv_sigma + tension_stiffness * gate[i, j, k] * sdiv + tension_diffusivity * lap_sigma
+    )
+
+
+_rates_at, _rates_at_row_end = jit_point(_rates_point)
 
 
 @jit_parallel
@@ -42,7 +77,6 @@ def _rates_kernel(
     phi,
     sigma,
     grad_phi,
-    grad_sigma,
     normal,
     absgrad,
     gate,
@@ -61,43 +95,28 @@ def _rates_kernel(
     dphi,
     dsigma,
 ):
+    """∂φ/∂t (C11) and ∂σ/∂t (Eq. 12, C13) in one pass; also stores ∇_s·v."""
     n = phi.shape[0]
     inv12h = 1.0 / (12.0 * h)
     inv6h2 = 1.0 / (6.0 * h * h)
+    ux, uy, uz = u[0], u[1], u[2]
+    coefficients = (shear_rate, relaxation_rate, width_squared, tension_stiffness,
+                    tension_diffusivity, inv12h, inv6h2)
     for i in numba.prange(n):
         ip, im = plus[i], minus[i]
         for j in range(n):
             jp, jm = plus[j], minus[j]
             applied = shear_rate * y[j]
-            for k in range(n):
-                km, kp = minus[k], plus[k]
-                # ∇_s·v = (1 − n̂n̂):∇u + the applied part −γ n_x n_y (∂_y v_x = γ)
-                sdiv = projected_divergence_at(
-                    u, normal, i, im, ip, j, jm, jp, k, km, kp, inv12h
-                ) - shear_rate * normal[0, i, j, k] * normal[1, i, j, k]
-                surface_divergence[i, j, k] = sdiv
-                vx = u[0, i, j, k] + applied
-                vy = u[1, i, j, k]
-                vz = u[2, i, j, k]
-                p = phi[i, j, k]
-                adv_phi = vx * grad_phi[0, i, j, k] + vy * grad_phi[1, i, j, k] + vz * grad_phi[
-                    2, i, j, k
-                ]
-                lap_phi = lap_at(phi, i, im, ip, j, jm, jp, k, km, kp, inv6h2)
-                dphi[i, j, k] = -adv_phi + relaxation_rate * (
-                    p * (1.0 - p * p) + width_squared * (lap_phi + mean[i, j, k] * absgrad[i, j, k])
-                )
-                adv_sigma = (
-                    vx * grad_sigma[0, i, j, k]
-                    + vy * grad_sigma[1, i, j, k]
-                    + vz * grad_sigma[2, i, j, k]
-                )
-                lap_sigma = lap_at(sigma, i, im, ip, j, jm, jp, k, km, kp, inv6h2)
-                dsigma[i, j, k] = (
-                    -adv_sigma
-                    + tension_stiffness * gate[i, j, k] * sdiv
-                    + tension_diffusivity * lap_sigma
-                )
+            _rates_at_row_end(phi, sigma, grad_phi, normal, absgrad, gate, mean,
+                              ux, uy, uz, applied, coefficients, surface_divergence, dphi, dsigma,
+                              i, im, ip, j, jm, jp, 0, n - 1, 1)
+            for k in range(1, n - 1):
+                _rates_at(phi, sigma, grad_phi, normal, absgrad, gate, mean,
+                          ux, uy, uz, applied, coefficients, surface_divergence, dphi, dsigma,
+                          i, im, ip, j, jm, jp, k, k - 1, k + 1)
+            _rates_at_row_end(phi, sigma, grad_phi, normal, absgrad, gate, mean,
+                              ux, uy, uz, applied, coefficients, surface_divergence, dphi, dsigma,
+                              i, im, ip, j, jm, jp, n - 1, n - 2, 0)
 
 
 class VesicleModel:
@@ -115,7 +134,6 @@ class VesicleModel:
         self.mean_curvature = np.zeros(shape)
         self.gaussian_curvature = np.zeros(shape)
         self.laplace_beltrami_mean = np.zeros(shape)
-        self.grad_sigma = np.zeros((3,) + shape)
         self.surface_divergence = np.zeros(shape)
         self._work = np.zeros((3,) + shape)
         self._plus, self._minus = neighbour_tables(grid.points)
@@ -173,7 +191,6 @@ class VesicleModel:
             self.gaussian_curvature,
             self.laplace_beltrami_mean,
             h,
-            self.grad_sigma,
             force,
             spontaneous_curvature=p.spontaneous_curvature,
             include_bending=helfrich,
@@ -205,11 +222,11 @@ class VesicleModel:
         self.geometry(phi)
         self.forces(sigma)
         u = self.solve_flow(phi)
+        projected_divergence(u, self.normal, self.grid.spacing, self.surface_divergence)
         _rates_kernel(
             phi,
             sigma,
             self.grad_phi,
-            self.grad_sigma,
             self.normal,
             self.absgrad,
             self.gate,

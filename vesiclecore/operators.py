@@ -7,8 +7,10 @@
 
 Each compiled kernel writes into ``out`` and has a NumPy reference twin (``*_reference``, built on
 ``np.roll``) used by the tests. Arrays are (z, y, x); vector fields are (3, z, y, x) with components
-in (x, y, z) order. Periodic neighbours are taken from precomputed index tables per axis instead of
-a modulo in the inner loop (3× faster, PERFORMANCE_NOTES.md).
+in (x, y, z) order. Periodic neighbours in z and y are taken from precomputed index tables per axis instead
+of a modulo (3× faster, PERFORMANCE_NOTES.md); along each x row the interior uses k ± 1 directly
+and only the two periodic ends go through the tables, so the row loop vectorises
+(``_runtime.jit_point``). Every stencil kernel of the package follows this loop nest.
 """
 
 from __future__ import annotations
@@ -16,7 +18,7 @@ from __future__ import annotations
 import numba
 import numpy as np
 
-from vesiclecore._runtime import jit_inline, jit_parallel
+from vesiclecore._runtime import jit_inline, jit_parallel, jit_point
 
 __all__ = [
     "neighbour_tables",
@@ -83,6 +85,16 @@ def lap_at(g, i, im, ip, j, jm, jp, k, km, kp, inv6h2):
     return (edges + 2.0 * faces - 24.0 * g[i, j, k]) * inv6h2
 
 
+def _gradient_point(g, inv12h, out, i, im, ip, j, jm, jp, k, km, kp):
+    gx, gy, gz = grad_at(g, i, im, ip, j, jm, jp, k, km, kp, inv12h)
+    out[0, i, j, k] = gx
+    out[1, i, j, k] = gy
+    out[2, i, j, k] = gz
+
+
+_gradient_at, _gradient_at_row_end = jit_point(_gradient_point)
+
+
 @jit_parallel
 def _gradient_kernel(g, h, plus, minus, out):
     n = g.shape[0]
@@ -91,11 +103,17 @@ def _gradient_kernel(g, h, plus, minus, out):
         ip, im = plus[i], minus[i]
         for j in range(n):
             jp, jm = plus[j], minus[j]
-            for k in range(n):
-                gx, gy, gz = grad_at(g, i, im, ip, j, jm, jp, k, minus[k], plus[k], inv12h)
-                out[0, i, j, k] = gx
-                out[1, i, j, k] = gy
-                out[2, i, j, k] = gz
+            _gradient_at_row_end(g, inv12h, out, i, im, ip, j, jm, jp, 0, n - 1, 1)
+            for k in range(1, n - 1):
+                _gradient_at(g, inv12h, out, i, im, ip, j, jm, jp, k, k - 1, k + 1)
+            _gradient_at_row_end(g, inv12h, out, i, im, ip, j, jm, jp, n - 1, n - 2, 0)
+
+
+def _laplacian_point(g, inv6h2, out, i, im, ip, j, jm, jp, k, km, kp):
+    out[i, j, k] = lap_at(g, i, im, ip, j, jm, jp, k, km, kp, inv6h2)
+
+
+_laplacian_at, _laplacian_at_row_end = jit_point(_laplacian_point)
 
 
 @jit_parallel
@@ -106,8 +124,20 @@ def _laplacian_kernel(g, h, plus, minus, out):
         ip, im = plus[i], minus[i]
         for j in range(n):
             jp, jm = plus[j], minus[j]
-            for k in range(n):
-                out[i, j, k] = lap_at(g, i, im, ip, j, jm, jp, k, minus[k], plus[k], inv6h2)
+            _laplacian_at_row_end(g, inv6h2, out, i, im, ip, j, jm, jp, 0, n - 1, 1)
+            for k in range(1, n - 1):
+                _laplacian_at(g, inv6h2, out, i, im, ip, j, jm, jp, k, k - 1, k + 1)
+            _laplacian_at_row_end(g, inv6h2, out, i, im, ip, j, jm, jp, n - 1, n - 2, 0)
+
+
+def _divergence_point(wx, wy, wz, inv12h, out, i, im, ip, j, jm, jp, k, km, kp):
+    dxx = grad_at(wx, i, im, ip, j, jm, jp, k, km, kp, inv12h)[0]
+    dyy = grad_at(wy, i, im, ip, j, jm, jp, k, km, kp, inv12h)[1]
+    dzz = grad_at(wz, i, im, ip, j, jm, jp, k, km, kp, inv12h)[2]
+    out[i, j, k] = dxx + dyy + dzz
+
+
+_divergence_at, _divergence_at_row_end = jit_point(_divergence_point)
 
 
 @jit_parallel
@@ -119,12 +149,10 @@ def _divergence_kernel(w, h, plus, minus, out):
         ip, im = plus[i], minus[i]
         for j in range(n):
             jp, jm = plus[j], minus[j]
-            for k in range(n):
-                km, kp = minus[k], plus[k]
-                dxx = grad_at(wx, i, im, ip, j, jm, jp, k, km, kp, inv12h)[0]
-                dyy = grad_at(wy, i, im, ip, j, jm, jp, k, km, kp, inv12h)[1]
-                dzz = grad_at(wz, i, im, ip, j, jm, jp, k, km, kp, inv12h)[2]
-                out[i, j, k] = dxx + dyy + dzz
+            _divergence_at_row_end(wx, wy, wz, inv12h, out, i, im, ip, j, jm, jp, 0, n - 1, 1)
+            for k in range(1, n - 1):
+                _divergence_at(wx, wy, wz, inv12h, out, i, im, ip, j, jm, jp, k, k - 1, k + 1)
+            _divergence_at_row_end(wx, wy, wz, inv12h, out, i, im, ip, j, jm, jp, n - 1, n - 2, 0)
 
 
 def gradient(g: np.ndarray, h: float, out: np.ndarray | None = None) -> np.ndarray:

@@ -31,7 +31,7 @@ import numpy as np
 import pyfftw
 from scipy.sparse.linalg import LinearOperator, gmres
 
-from vesiclecore._runtime import jit_parallel
+from vesiclecore._runtime import jit_parallel, jit_point
 from vesiclecore.fftw import make_plans
 from vesiclecore.grid import Grid
 from vesiclecore.operators import grad_at, lap_at, neighbour_tables
@@ -72,6 +72,36 @@ def _project_and_divide(spec, kz, ky, kx, viscosity, shift, scale):
                 spec[2, i, j, k] = (gz - kz[i] * kdotg) * factor
 
 
+def _viscous_explicit_point(ux, uy, uz, phi, grad_phi, force, eta_in, eta_out, eta_ref, eta_prime,
+                            shear_rate, include_rhs, inv12h, inv6h2, out,
+                            i, im, ip, j, jm, jp, k, km, kp):
+    p = phi[i, j, k]
+    excess = eta_out * 0.5 * (1.0 + p) + eta_in * 0.5 * (1.0 - p) - eta_ref
+    gpx, gpy, gpz = grad_phi[0, i, j, k], grad_phi[1, i, j, k], grad_phi[2, i, j, k]
+    # J[a][b] = ∂_b u_a
+    jx = grad_at(ux, i, im, ip, j, jm, jp, k, km, kp, inv12h)
+    jy = grad_at(uy, i, im, ip, j, jm, jp, k, km, kp, inv12h)
+    jz = grad_at(uz, i, im, ip, j, jm, jp, k, km, kp, inv12h)
+    # [∇φ·(∇u + ∇uᵀ)]_a = Σ_b ∂_bφ (∂_b u_a + ∂_a u_b)
+    sx = gpx * (2.0 * jx[0]) + gpy * (jx[1] + jy[0]) + gpz * (jx[2] + jz[0])
+    sy = gpx * (jy[0] + jx[1]) + gpy * (2.0 * jy[1]) + gpz * (jy[2] + jz[1])
+    sz = gpx * (jz[0] + jx[2]) + gpy * (jz[1] + jy[2]) + gpz * (2.0 * jz[2])
+    ox = excess * lap_at(ux, i, im, ip, j, jm, jp, k, km, kp, inv6h2) + eta_prime * sx
+    oy = excess * lap_at(uy, i, im, ip, j, jm, jp, k, km, kp, inv6h2) + eta_prime * sy
+    oz = excess * lap_at(uz, i, im, ip, j, jm, jp, k, km, kp, inv6h2) + eta_prime * sz
+    if include_rhs:
+        # applied shear: ∂_y v_x = γ, so ∇φ·(∇v_a + ∇v_aᵀ) = γ (∂_yφ, ∂_xφ, 0)
+        ox += force[0, i, j, k] + eta_prime * shear_rate * gpy
+        oy += force[1, i, j, k] + eta_prime * shear_rate * gpx
+        oz += force[2, i, j, k]
+    out[0, i, j, k] = ox
+    out[1, i, j, k] = oy
+    out[2, i, j, k] = oz
+
+
+_viscous_explicit_at, _viscous_explicit_at_row_end = jit_point(_viscous_explicit_point)
+
+
 @jit_parallel
 def _viscous_explicit_kernel(
     u, phi, grad_phi, force, eta_in, eta_out, eta_ref, shear_rate, include_rhs, h, plus, minus, out
@@ -81,34 +111,21 @@ def _viscous_explicit_kernel(
     inv12h = 1.0 / (12.0 * h)
     inv6h2 = 1.0 / (6.0 * h * h)
     eta_prime = 0.5 * (eta_out - eta_in)
+    ux, uy, uz = u[0], u[1], u[2]
     for i in numba.prange(n):
         ip, im = plus[i], minus[i]
         for j in range(n):
             jp, jm = plus[j], minus[j]
-            for k in range(n):
-                km, kp = minus[k], plus[k]
-                p = phi[i, j, k]
-                excess = eta_out * 0.5 * (1.0 + p) + eta_in * 0.5 * (1.0 - p) - eta_ref
-                gpx, gpy, gpz = grad_phi[0, i, j, k], grad_phi[1, i, j, k], grad_phi[2, i, j, k]
-                # J[a][b] = ∂_b u_a
-                jx = grad_at(u[0], i, im, ip, j, jm, jp, k, km, kp, inv12h)
-                jy = grad_at(u[1], i, im, ip, j, jm, jp, k, km, kp, inv12h)
-                jz = grad_at(u[2], i, im, ip, j, jm, jp, k, km, kp, inv12h)
-                # [∇φ·(∇u + ∇uᵀ)]_a = Σ_b ∂_bφ (∂_b u_a + ∂_a u_b)
-                sx = gpx * (2.0 * jx[0]) + gpy * (jx[1] + jy[0]) + gpz * (jx[2] + jz[0])
-                sy = gpx * (jy[0] + jx[1]) + gpy * (2.0 * jy[1]) + gpz * (jy[2] + jz[1])
-                sz = gpx * (jz[0] + jx[2]) + gpy * (jz[1] + jy[2]) + gpz * (2.0 * jz[2])
-                ox = excess * lap_at(u[0], i, im, ip, j, jm, jp, k, km, kp, inv6h2) + eta_prime * sx
-                oy = excess * lap_at(u[1], i, im, ip, j, jm, jp, k, km, kp, inv6h2) + eta_prime * sy
-                oz = excess * lap_at(u[2], i, im, ip, j, jm, jp, k, km, kp, inv6h2) + eta_prime * sz
-                if include_rhs:
-                    # applied shear: ∂_y v_x = γ, so ∇φ·(∇v_a + ∇v_aᵀ) = γ (∂_yφ, ∂_xφ, 0)
-                    ox += force[0, i, j, k] + eta_prime * shear_rate * gpy
-                    oy += force[1, i, j, k] + eta_prime * shear_rate * gpx
-                    oz += force[2, i, j, k]
-                out[0, i, j, k] = ox
-                out[1, i, j, k] = oy
-                out[2, i, j, k] = oz
+            _viscous_explicit_at_row_end(ux, uy, uz, phi, grad_phi, force, eta_in, eta_out, eta_ref,
+                                         eta_prime, shear_rate, include_rhs, inv12h, inv6h2, out,
+                                         i, im, ip, j, jm, jp, 0, n - 1, 1)
+            for k in range(1, n - 1):
+                _viscous_explicit_at(ux, uy, uz, phi, grad_phi, force, eta_in, eta_out, eta_ref,
+                                     eta_prime, shear_rate, include_rhs, inv12h, inv6h2, out,
+                                     i, im, ip, j, jm, jp, k, k - 1, k + 1)
+            _viscous_explicit_at_row_end(ux, uy, uz, phi, grad_phi, force, eta_in, eta_out, eta_ref,
+                                         eta_prime, shear_rate, include_rhs, inv12h, inv6h2, out,
+                                         i, im, ip, j, jm, jp, n - 1, n - 2, 0)
 
 
 class StokesSolver:

@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 from vesiclecore import forces as fo
+from vesiclecore import geometry as ge
 from vesiclecore.config import SimulationParameters
 from vesiclecore.model import VesicleModel
 from vesiclecore.shapes import ellipsoid_phase_field
@@ -24,10 +25,15 @@ def test_kernel_equals_numpy_twin(rng):
     sigma = rng.standard_normal(grid.shape)
     model.geometry(phi)
     force = model.forces(sigma).copy()
+    # the force pass completes Δ_s ĉ: compare with the twins' Laplace–Beltrami operator
+    lb = ge.projected_divergence_reference(
+        ge.projected_gradient_reference(model.mean_curvature, model.normal, grid.spacing),
+        model.normal, grid.spacing)
+    np.testing.assert_allclose(model.laplace_beltrami_mean, lb, atol=1e-9 * np.abs(lb).max())
     grad_sigma, ref = fo.membrane_force_reference(
         sigma, model.grad_phi, model.normal, model.gate, model.surface_delta,
-        model.mean_curvature, model.gaussian_curvature, model.laplace_beltrami_mean, grid.spacing)
-    np.testing.assert_allclose(model.grad_sigma, grad_sigma, atol=1e-10)
+        model.mean_curvature, model.gaussian_curvature, lb, grid.spacing)
+    assert np.abs(grad_sigma).max() > 1.0  # the tension gradient enters the compared force
     np.testing.assert_allclose(force, ref, atol=1e-9 * np.abs(ref).max())
     out = np.zeros_like(force)
     fo.variational_bending_force(model.mean_curvature, model.absgrad, model.grad_phi, model.normal,

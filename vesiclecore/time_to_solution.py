@@ -1,0 +1,148 @@
+"""Wall time to a converged tank-treading angle: the paper's fixed-step RK4 run against RKC2.
+
+The paper integrates with classical RK4 at a fixed time step for a fixed simulated time. The
+default here is RKC2 (a stabilised second-order Runge–Kutta–Chebyshev method whose stage count
+absorbs the stiff tension/bending eigenvalues, ``vesiclecore.integrator``) with
+``stop_when_settled``. This module measures what the combination buys for the quantity a
+tank-treading study wants, the steady inclination angle θ:
+
+1. the **reference**: RK4 at its stable time step for ``reference_end_time`` τ_κ; θ_ref is the
+   mean of its unwrapped angle over the last ``settle_window``;
+2. the RK4 **time to accuracy**: the first simulated time after which the RK4 angle stays within
+   ``accuracy`` of θ_ref, converted to wall time at the run's own (constant) cost per simulated
+   time — the fixed-step run a user would need had they known when to stop;
+3. the RKC2 run with ``stop_when_settled`` (window ``settle_window``, tolerance
+   ``settle_tolerance``): its wall time, where it stopped, and its final angle's error against
+   θ_ref, which must be within ``accuracy`` for the comparison to count.
+
+Both runs use the same grid, physics, initial state and thread count, in one process, one after
+the other. The ratios (``speedup_*``) are the figures to quote; absolute seconds depend on the
+machine's load.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+
+import numpy as np
+
+from vesiclecore.config import SimulationParameters
+from vesiclecore.simulation import Simulation
+
+__all__ = ["measure_time_to_solution", "time_to_accuracy"]
+
+
+def time_to_accuracy(times, angles, reference: float, accuracy: float) -> float:
+    """First time after which ``|angles - reference| <= accuracy`` holds to the end (τ_κ).
+
+    ``nan`` when the series never settles inside the band (its last value is outside).
+    """
+    times = np.asarray(times, dtype=float)
+    outside = np.abs(np.asarray(angles, dtype=float) - reference) > accuracy
+    if outside[-1]:
+        return math.nan
+    if not outside.any():
+        return float(times[0])
+    return float(times[np.flatnonzero(outside)[-1] + 1])
+
+
+def _run(parameters: SimulationParameters, progress: bool) -> dict:
+    simulation = Simulation(parameters)
+    start = time.perf_counter()
+    result = simulation.run()
+    wall = time.perf_counter() - start
+    if result.status != "completed":
+        raise RuntimeError(f"{parameters.time_integrator} run failed: {result.failure_reason}")
+    times = np.array([s.time for s in simulation.samples])
+    angles = np.array(simulation.unwrapped)
+    if progress:
+        print(f"  {parameters.time_integrator}: t = {result.time:.4g} τ_κ, {result.steps_taken} "
+              f"steps of dt = {simulation.time_step:.3g}, {wall:.1f} s wall, "
+              f"θ = {math.degrees(angles[-1]):.3f}°", flush=True)
+    return {
+        "time_step": simulation.time_step,
+        "steps": result.steps_taken,
+        "simulated_time": result.time,
+        "wall_seconds": wall,
+        "wall_seconds_per_unit_time": wall / result.time,
+        "settled_time": simulation.settled_at,
+        "times": times,
+        "angles": angles,
+        "area_drift": float(simulation.samples[-1].area / simulation.samples[0].area - 1.0),
+        "volume_drift": float(simulation.samples[-1].volume / simulation.samples[0].volume - 1.0),
+    }
+
+
+def measure_time_to_solution(
+    points: int = 48,
+    interface_width: float = 0.1,
+    box_length: float = 4.8,
+    reduced_volume: float = 0.9,
+    capillary_number: float = 0.5,
+    initial_inclination: float = 0.4,
+    reference_end_time: float = 3.0,
+    accuracy_degrees: float = 0.2,
+    settle_window: float = 0.5,
+    settle_tolerance: float = 5.0e-4,
+    threads: int = 1,
+    progress: bool = True,
+) -> dict:
+    """Run the RK4 reference and the settled RKC2 run; return the comparison as a dict.
+
+    Parameters are those of the tank-treading case of issue 6 (τ = 0.9, λ = 1, C_κ = 0.5);
+    ``accuracy_degrees`` is the band around θ_ref both integrators must reach; ``settle_window``
+    (τ_κ) and ``settle_tolerance`` (rad) configure RKC2's stopping rule.
+    """
+    common = dict(
+        reduced_volume=reduced_volume, capillary_number=capillary_number, viscosity_ratio=1.0,
+        interface_width=interface_width, grid_points=points, box_length=box_length,
+        initial_inclination=initial_inclination, threads=threads, snapshot_interval=1.0e9,
+    )
+    accuracy = math.radians(accuracy_degrees)
+    if progress:
+        print(f"time to solution at {points}³ (ε = {interface_width:g}, L = {box_length:.4g}):",
+              flush=True)
+    reference = _run(SimulationParameters(time_integrator="rk4", end_time=reference_end_time,
+                                          **common), progress)
+    in_window = reference["times"] >= reference["times"][-1] - settle_window
+    theta_ref = float(reference["angles"][in_window].mean())
+    rk4_converged_at = time_to_accuracy(reference["times"], reference["angles"], theta_ref,
+                                        accuracy)
+    rk4_wall_to_accuracy = rk4_converged_at * reference["wall_seconds_per_unit_time"]
+
+    settled = _run(SimulationParameters(
+        time_integrator="rkc2", end_time=reference_end_time, stop_when_settled=True,
+        settle_window=settle_window, settle_tolerance=settle_tolerance, **common), progress)
+    rkc2_error = float(settled["angles"][-1] - theta_ref)
+    rkc2_converged_at = time_to_accuracy(settled["times"], settled["angles"], theta_ref, accuracy)
+
+    def summary(run):
+        return {k: v for k, v in run.items() if k not in ("times", "angles")}
+
+    report = {
+        "case": {**common, "time_integrators": ["rk4", "rkc2"]},
+        "accuracy_degrees": accuracy_degrees,
+        "settle_window": settle_window,
+        "settle_tolerance": settle_tolerance,
+        "reference_angle_degrees": math.degrees(theta_ref),
+        "rk4": {**summary(reference), "converged_time": rk4_converged_at,
+                "wall_seconds_to_accuracy": rk4_wall_to_accuracy},
+        "rkc2_settled": {**summary(settled), "converged_time": rkc2_converged_at,
+                         "final_angle_error_degrees": math.degrees(rkc2_error),
+                         "within_accuracy": abs(rkc2_error) <= accuracy},
+        # the paper's protocol: a fixed-length RK4 run; and the RK4 run stopped at the best
+        # possible moment (known only afterwards)
+        "speedup_vs_fixed_rk4": reference["wall_seconds"] / settled["wall_seconds"],
+        "speedup_vs_rk4_to_accuracy": rk4_wall_to_accuracy / settled["wall_seconds"],
+        "speedup_per_unit_time": (reference["wall_seconds_per_unit_time"]
+                                  / settled["wall_seconds_per_unit_time"]),
+    }
+    if progress:
+        print(f"  θ_ref = {report['reference_angle_degrees']:.3f}°; RK4 within "
+              f"{accuracy_degrees}° from t = {rk4_converged_at:.3g} "
+              f"({rk4_wall_to_accuracy:.0f} s); RKC2 settled at t = {settled['simulated_time']:.3g}"
+              f" with error {report['rkc2_settled']['final_angle_error_degrees']:+.3f}° "
+              f"({settled['wall_seconds']:.0f} s); speed-up {report['speedup_vs_rk4_to_accuracy']:.1f}× "
+              f"(to accuracy), {report['speedup_vs_fixed_rk4']:.1f}× (fixed RK4 run)", flush=True)
+    return report
