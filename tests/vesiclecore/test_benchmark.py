@@ -4,6 +4,7 @@ import json
 import subprocess
 import sys
 
+import numpy as np
 import pytest
 
 from vesiclecore.benchmark import run_benchmark
@@ -32,3 +33,20 @@ def test_bench_command_prints_one_json_object():
     for key in ("numpy_reference_speedup", "threads", "compile_seconds_cold",
                 "compile_seconds_cached"):
         assert key in report
+
+
+def test_time_to_accuracy_is_the_entry_into_the_final_band():
+    """θ(t) = θ∞ + A e^(−t/τ): the band |θ − θ∞| ≤ δ is entered for good at t = τ ln(A/δ)."""
+    from vesiclecore.time_to_solution import time_to_accuracy
+
+    times = np.linspace(0.0, 5.0, 501)
+    angles = 0.4 + 0.1 * np.exp(-times / 0.5)
+    entered = time_to_accuracy(times, angles, 0.4, 1e-3)
+    assert entered == pytest.approx(0.5 * np.log(0.1 / 1e-3), abs=0.011)
+    # an excursion out of the band after a first entry delays the answer to the last entry
+    angles[300] = 0.5
+    assert time_to_accuracy(times, angles, 0.4, 1e-3) == pytest.approx(times[301])
+    # a series that ends outside the band never converged
+    assert np.isnan(time_to_accuracy(times, angles + 0.01, 0.4, 1e-3))
+    # inside the band from the start
+    assert time_to_accuracy(times, np.full_like(times, 0.4), 0.4, 1e-3) == 0.0
