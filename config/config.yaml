@@ -68,8 +68,9 @@ simulate:
   command: null              # null: the `vesicle` entry point of the running Python environment
   timeout_minutes: null      # null: no limit (set below a cluster's time limit, see the schema)
 
-# Numba's compiled-kernel cache shared by all jobs; null keeps Numba's default location
-# (next to the solver's sources). NUMBA_CACHE_DIR in the environment takes precedence.
+# Numba's compiled-kernel cache shared by all jobs; null keeps the solver's default
+# (~/.cache/vesicle-sweeps/numba). NUMBA_CACHE_DIR in the environment takes precedence. Either
+# way the kernels land in a subdirectory keyed on the solver's sources (docs/performance.md).
 numba_cache_dir: null
 
 # Constants of the scheduler's resource estimate per simulation (mem_mb, runtime); measured on

@@ -67,8 +67,9 @@ properties:
   numba_cache_dir:
     description: >
       Directory of Numba's compiled-kernel cache shared by all jobs (NUMBA_CACHE_DIR). null keeps
-      Numba's default (next to the solver's sources, shared by every working directory). An
-      environment variable NUMBA_CACHE_DIR set by the user takes precedence.
+      the solver's default ($VESICLE_CACHE_DIR/numba, i.e. ~/.cache/vesicle-sweeps/numba, shared
+      by every working directory). An environment variable NUMBA_CACHE_DIR set by the user takes
+      precedence. The kernels go to a subdirectory keyed on a digest of the solver's sources.
     type: [string, "null"]
     default: null
 
