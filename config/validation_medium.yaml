@@ -129,8 +129,15 @@ notes: |
     failed at t = 1.45 (φ left [−1.5, 1.5]): from t ≈ 0.8 the max local stretch grew from 0.8 to
     110 and the area by 20 %, a tension instability of this coarse, strongly sheared,
     high-viscosity-contrast case (T = C_κ/C_T = 2000). The bracket [2, 9] therefore stays as
-    assumed; λ_c is not measured. It needs either a finer width (ε ≤ 0.15, which costs ≈ 10× per
-    step at λ ≠ 1) or a smaller C_κ.
+    assumed; λ_c is not measured. Diagnostic runs at the same τ, C_κ, ε (30³, to t = 1): the
+    instability is not the viscosity contrast and not the time integrator — at λ = 1 it appears
+    earlier (failure at t = 0.58, stretch 1.2 → 60, area +17 %), and RK4 with a 9× smaller step
+    fails the same way at the same time. It is a grid-scale mode of the tension field that the
+    weak tension diffusion of C13 (τ_σ = 400 τ_κ) does not damp at this C_κ: with τ_σ = 10 the
+    same run stays stable (stretch ≤ 1.2, falling to 0.25) but loses 3 % of its area per τ_κ;
+    with T = 500 instead of C_κ/C_T = 2000 it survives to t = 1 with the stretch rising again.
+    Measuring λ_c needs this fixed in the solver (a tension regularisation that scales with C_κ
+    and h, or a finer width) before the bisection is worth its cost.
   - *Inextensibility does not improve with ε over this range.* The area drift is −0.2 to
     −0.3 % per τ_κ at all three widths and the max local stretch 0.10–0.17 (its maximum is
     set by the first samples, while the tension builds up; the time mean falls, 0.020 → 0.016).
