@@ -2,7 +2,7 @@
 
 Given the phase field φ and the tension σ = T ξ, :meth:`VesicleModel.rates` evaluates, in order:
 
-1. ∇φ, |∇φ|, n̂, gate f, δ_shape (C14, C16)                       — one stencil pass over φ
+1. ∇φ, |∇φ|, n̂, gate f, δ_shape (C14, C16)                       — a stencil and a point-wise pass
 2. ĉ = −∇·n̂ (regularised) and Ĝ (Eqs. 2, 9)                      — one stencil pass over n̂
 3. Δ_s ĉ (Eq. 10)                                                  — two stencil passes
 4. F = F_c + F_σ (Eqs. 8 or A13, 7)                               — one stencil pass over σ
