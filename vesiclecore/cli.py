@@ -153,10 +153,17 @@ def _bench(args) -> int:
     if args.time_to_solution:
         from vesiclecore.time_to_solution import measure_time_to_solution
 
-        report = measure_time_to_solution(
-            points=args.points, interface_width=0.1 * 48 / args.points,
-            box_length=4.8, threads=args.threads or 1, progress=not args.json,
-            settle_tolerance=args.settle_tolerance, accuracy_degrees=args.accuracy)
+        try:
+            report = measure_time_to_solution(
+                points=args.points, interface_width=0.1 * 48 / args.points,
+                box_length=4.8, threads=args.threads or 1, progress=not args.json,
+                settle_tolerance=args.settle_tolerance, accuracy_degrees=args.accuracy)
+        except ValueError as error:
+            print(f"vesicle: error: {error}", file=sys.stderr)
+            return EXIT_BAD_INPUT
+        except RuntimeError as error:
+            print(f"vesicle: error: {error}", file=sys.stderr)
+            return EXIT_FAILED
         if args.json:
             print(json.dumps(report, indent=2))
         return 0

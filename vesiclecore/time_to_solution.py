@@ -90,30 +90,43 @@ def measure_time_to_solution(
 ) -> dict:
     """Run the RK4 reference and the settled RKC2 run; return the comparison as a dict.
 
-    Parameters are those of the tank-treading case of issue 6 (τ = 0.9, λ = 1, C_κ = 0.5);
+    Defaults are the tank-treading case of docs/performance.md (τ = 0.9, λ = 1, C_κ = 0.5);
     ``accuracy_degrees`` is the band around θ_ref both integrators must reach; ``settle_window``
     (τ_κ) and ``settle_tolerance`` (rad) configure RKC2's stopping rule.
     """
+    for name, value in (("accuracy_degrees", accuracy_degrees),
+                        ("reference_end_time", reference_end_time)):
+        if not (isinstance(value, int | float) and math.isfinite(value) and value > 0):
+            raise ValueError(f"{name} = {value!r}: must be a finite number > 0")
+    if reference_end_time < 2.0 * settle_window:
+        raise ValueError(
+            f"reference_end_time = {reference_end_time!r}: must be at least twice "
+            f"settle_window = {settle_window!r} (the settle rule needs two windows)")
     common = dict(
         reduced_volume=reduced_volume, capillary_number=capillary_number, viscosity_ratio=1.0,
         interface_width=interface_width, grid_points=points, box_length=box_length,
         initial_inclination=initial_inclination, threads=threads, snapshot_interval=1.0e9,
     )
+    if not capillary_number > 0:
+        raise ValueError(f"capillary_number = {capillary_number!r}: the comparison needs shear (> 0)")
+    # both parameter sets are checked before the hour-long reference run starts
+    rk4_parameters = SimulationParameters(time_integrator="rk4", end_time=reference_end_time,
+                                          **common)
+    rkc2_parameters = SimulationParameters(
+        time_integrator="rkc2", end_time=reference_end_time, stop_when_settled=True,
+        settle_window=settle_window, settle_tolerance=settle_tolerance, **common)
     accuracy = math.radians(accuracy_degrees)
     if progress:
         print(f"time to solution at {points}³ (ε = {interface_width:g}, L = {box_length:.4g}):",
               flush=True)
-    reference = _run(SimulationParameters(time_integrator="rk4", end_time=reference_end_time,
-                                          **common), progress)
+    reference = _run(rk4_parameters, progress)
     in_window = reference["times"] >= reference["times"][-1] - settle_window
     theta_ref = float(reference["angles"][in_window].mean())
     rk4_converged_at = time_to_accuracy(reference["times"], reference["angles"], theta_ref,
                                         accuracy)
     rk4_wall_to_accuracy = rk4_converged_at * reference["wall_seconds_per_unit_time"]
 
-    settled = _run(SimulationParameters(
-        time_integrator="rkc2", end_time=reference_end_time, stop_when_settled=True,
-        settle_window=settle_window, settle_tolerance=settle_tolerance, **common), progress)
+    settled = _run(rkc2_parameters, progress)
     rkc2_error = float(settled["angles"][-1] - theta_ref)
     rkc2_converged_at = time_to_accuracy(settled["times"], settled["angles"], theta_ref, accuracy)
 

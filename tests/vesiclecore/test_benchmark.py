@@ -50,3 +50,20 @@ def test_time_to_accuracy_is_the_entry_into_the_final_band():
     assert np.isnan(time_to_accuracy(times, angles + 0.01, 0.4, 1e-3))
     # inside the band from the start
     assert time_to_accuracy(times, np.full_like(times, 0.4), 0.4, 1e-3) == 0.0
+
+
+@pytest.mark.parametrize("bad, name", [
+    ({"accuracy_degrees": -0.2}, "accuracy_degrees"),
+    ({"settle_tolerance": -1e-3}, "settle_tolerance"),
+    ({"reference_end_time": 0.5}, "reference_end_time"),
+    ({"capillary_number": 0.0}, "capillary_number"),
+])
+def test_time_to_solution_refuses_bad_input_before_any_run(monkeypatch, bad, name):
+    from vesiclecore import time_to_solution
+
+    def no_run(*_args):
+        raise AssertionError("a run started before the input was checked")
+
+    monkeypatch.setattr(time_to_solution, "_run", no_run)
+    with pytest.raises(ValueError, match=name):
+        time_to_solution.measure_time_to_solution(progress=False, **bad)
