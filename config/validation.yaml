@@ -76,6 +76,10 @@ cases:
       end_time: 5.0                 # strain 10
       initial_inclination: 0.4
       stokes_tolerance: 1.0e-5
+      # At C_κ = 2 the paper's weak tension diffusion (τ_σ = 400) lets a grid-scale tension
+      # mode grow from the outer gate layers (docs/physics.md, "Tension regularisation at
+      # high C_κ"); τ_σ = 1 (D_σ = 1 R²/τ_κ) keeps it damped.
+      tension_diffusion_time: 1.0
       stop_when_settled: true
       settle_window: 1.0
       settle_tolerance: 2.0e-3

@@ -44,14 +44,14 @@ cases:
     reduced_volume: [0.95, 0.9, 0.85, 0.8]
     capillary_number: 0.5
     parameters:
-      end_time: 6.0                 # strain 3
+      end_time: 4.0                 # strain 2
       initial_inclination: 0.4
       stop_when_settled: true
-      settle_window: 0.5
+      settle_window: 1.0            # 0.5 τ_κ stopped the runs on the plateau near t ≈ 1.8
       settle_tolerance: 1.0e-3
     box_scan: {reduced_volume: 0.9, interface_width: 0.15, box_length: [6.0, 7.5]}
     capillary_scan: {reduced_volume: 0.9, interface_width: 0.15, capillary_number: [0.25, 1.0],
-                     end_time: 6.0}
+                     end_time: 4.0}
 
   tumbling:
     interface_width: 0.2
@@ -66,6 +66,10 @@ cases:
       output_interval: 0.01
       initial_inclination: 0.4
       stokes_tolerance: 1.0e-5
+      # At C_κ = 2 the paper's weak tension diffusion (τ_σ = 400) lets a grid-scale tension
+      # mode grow from the outer gate layers (docs/physics.md, "Tension regularisation at
+      # high C_κ"); τ_σ = 1 (D_σ = 1 R²/τ_κ) keeps it damped.
+      tension_diffusion_time: 1.0
       stop_when_settled: true
       settle_window: 0.5
       settle_tolerance: 1.0e-3
