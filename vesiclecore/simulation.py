@@ -253,6 +253,8 @@ class Simulation:
             status, reason = "failed", str(error)
             if isinstance(error, StokesConvergenceError):
                 reason = f"{error} at t = {self.time:.6g} (step {self.step_index})"
+            reason += tension_instability_hint(
+                [sample.max_local_stretch for sample in self.samples], p.tension_diffusion_time)
             log.error("run failed: %s", reason)
             self._restore_state(good)
         finally:
@@ -410,6 +412,30 @@ class Simulation:
         path = checkpoint_path(self.output_path)
         self._write(path, "running", None, float("nan"))
         log.info("checkpoint written at t = %.6g (step %d): %s", self.time, self.step_index, path)
+
+
+STRETCH_GROWTH_FOR_HINT = 10.0
+
+
+def tension_instability_hint(stretch_history, tension_diffusion_time: float) -> str:
+    """A sentence to append to a failure reason when the local stretch ran away before it.
+
+    The grid-scale tension mode of strong shear (docs/physics.md, "Tension regularisation at high
+    C_κ") shows as a max local stretch |∇_s·v| that grows by an order of magnitude over the last
+    samples; the remedy is a stronger tension diffusion. Returns "" when the history shows no
+    such growth (fewer than four samples, or growth below ``STRETCH_GROWTH_FOR_HINT``).
+    """
+    history = [float(value) for value in stretch_history if math.isfinite(value)]
+    if len(history) < 4:
+        return ""
+    early = float(np.median(history[: len(history) // 2]))
+    latest = max(history[-3:])
+    if early <= 0.0 or latest < STRETCH_GROWTH_FOR_HINT * early:
+        return ""
+    return (f"; the max local stretch grew from {early:.3g} to {latest:.3g} before the failure, the "
+            f"signature of the grid-scale tension mode of strong shear: lower "
+            f"tension_diffusion_time (now {tension_diffusion_time:g}; about 1 is stable at "
+            f"C_kappa = 2, see docs/physics.md)")
 
 
 def _same_attribute(stored, value) -> bool:

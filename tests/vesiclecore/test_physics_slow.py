@@ -43,3 +43,23 @@ def test_shear_flow_gives_tank_treading_with_a_steady_angle(tmp_path):
     assert 0.0 < late.mean() < np.pi / 4
     assert late.max() - late.min() < 0.05  # settled: no rotation, no swinging
     assert ds["max_local_stretch"][len(theta) // 2:].max() < 0.5
+
+
+def test_strong_shear_needs_the_stronger_tension_diffusion(tmp_path):
+    """τ = 0.9, λ = 1, C_κ = 2, ε = h = 0.2 (30³): with the paper's τ_σ = 400 the grid-scale
+    tension mode runs away within 0.7 τ_κ and the failure reason names the remedy; with τ_σ = 1 the
+    run is stable, the local stretch stays below γ/2 and the area within 2 % (docs/physics.md,
+    "Tension regularisation at high C_κ")."""
+    common = dict(reduced_volume=0.9, capillary_number=2.0, interface_width=0.2,
+                  width_to_spacing=1.0, initial_inclination=0.4, end_time=0.7,
+                  output_interval=0.01, snapshot_interval=1.0, max_area_drift=0.25,
+                  max_volume_drift=0.25)
+    weak = Simulation(SimulationParameters(**common), tmp_path / "weak.nc").run()
+    assert weak.status == "failed"
+    assert "tension_diffusion_time" in weak.failure_reason
+    strong = Simulation(SimulationParameters(**common, tension_diffusion_time=1.0),
+                        tmp_path / "strong.nc").run()
+    assert strong.status == "completed", strong.failure_reason
+    ds = open_run_file(tmp_path / "strong.nc")
+    assert float(ds["max_local_stretch"][5:].max()) < 1.0
+    assert np.abs(ds["area"] / ds["area"][0] - 1).max() < 0.02

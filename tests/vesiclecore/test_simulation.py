@@ -8,7 +8,12 @@ import pytest
 
 from vesiclecore.config import SimulationParameters
 from vesiclecore.io import open_run_file
-from vesiclecore.simulation import RunInterrupted, Simulation, checkpoint_path
+from vesiclecore.simulation import (
+    RunInterrupted,
+    Simulation,
+    checkpoint_path,
+    tension_instability_hint,
+)
 
 TINY = dict(interface_width=0.25, grid_points=24, width_to_spacing=1.0, fftw_planning="estimate",
             output_interval=0.01, snapshot_interval=0.02)
@@ -175,3 +180,16 @@ def test_volume_correction_conserves_the_diffuse_volume(tmp_path):
         drifts[flag] = abs(volume[-1] / volume[0] - 1)
     assert drifts[False] > 1e-3
     assert drifts[True] < 1e-9
+
+
+def test_failure_hint_names_the_tension_diffusion_only_after_a_stretch_runaway():
+    # the history of the C_κ = 2, τ_σ = 400 failure (docs/physics.md): 0.3–1.3, then 6–69
+    runaway = [1.17, 0.30, 0.53, 0.85, 1.33, 3.19, 6.2, 34.1, 10.0, 33.4, 68.9]
+    hint = tension_instability_hint(runaway, 400.0)
+    assert "tension_diffusion_time (now 400" in hint
+    assert "from 0.85" in hint and "to 68.9" in hint
+    # a stable run (the τ_σ = 1 history) and a short history give no hint
+    assert tension_instability_hint([1.17, 0.64, 0.78, 0.83, 0.87, 0.90], 1.0) == ""
+    assert tension_instability_hint([0.1, 50.0], 400.0) == ""
+    # growth just below the threshold is not enough
+    assert tension_instability_hint([1.0, 1.0, 1.0, 1.0, 9.0, 9.5], 400.0) == ""
