@@ -44,6 +44,7 @@ __all__ = [
     "tank_treading_results",
     "tumbling_results",
     "inextensibility_results",
+    "steady_inextensibility",
     "build_report",
 ]
 
@@ -417,20 +418,65 @@ def tumbling_results(bisections) -> list[dict]:
     return out
 
 
+def steady_inextensibility(time, area, stretch, split: float = 0.5) -> dict:
+    """Split a shear run's area and local stretch into its start-up and its steady part.
+
+    A run starts with σ = 0, so the tension first has to build up: the membrane stretches or
+    shrinks by ≈ Δσ/T while it does (docs/physics.md, "Area conservation"), a property of the
+    initial condition. What measures the inextensibility of the scheme is the later, steady part:
+    the time after ``split`` × the run's duration.
+
+    Returns ``startup_area_change`` (relative area change up to the split),
+    ``steady_area_drift_rate`` (least-squares slope of A(t)/A(0) after the split, 1/τ_κ) and
+    ``steady_max_stretch`` (largest |∇_s·v| after the split, 1/τ_κ); NaN where fewer than three
+    samples lie after the split.
+    """
+    time, area, stretch = (np.asarray(x, dtype=float) for x in (time, area, stretch))
+    out = {"startup_area_change": math.nan, "steady_area_drift_rate": math.nan,
+           "steady_max_stretch": math.nan}
+    good = np.isfinite(time) & np.isfinite(area)
+    if good.sum() < 4:
+        return out
+    time, area, stretch = time[good], area[good], stretch[good]
+    t_split = time[0] + split * (time[-1] - time[0])
+    late = time >= t_split
+    if late.sum() < 3:
+        return out
+    relative = area / area[0]
+    out["startup_area_change"] = float(relative[~late][-1] - 1.0) if (~late).any() else 0.0
+    out["steady_area_drift_rate"] = float(np.polyfit(time[late], relative[late], 1)[0])
+    late_stretch = stretch[late][np.isfinite(stretch[late])]
+    if late_stretch.size:
+        out["steady_max_stretch"] = float(late_stretch.max())
+    return out
+
+
 def inextensibility_results(plan: Mapping, runs_dir) -> dict:
-    """Case 5: max local stretch and area drift per width, under shear and at rest."""
+    """Case 5: local stretch and area drift per width under shear, whole run and steady part.
+
+    The verdicts ("falls as ε falls") are taken on the steady part (:func:`steady_inextensibility`);
+    the whole-run values, which include the tension's start-up, are reported beside them.
+    """
     rows = []
     for run_id, params in _runs_of(plan, "inextensibility"):
-        record = run_record(_path(runs_dir, run_id), params)
+        path = _path(runs_dir, run_id)
+        record = run_record(path, params)
         record["capillary_number"] = float(params["capillary_number"])
         duration = record["final_time"]
         record["area_drift_rate"] = (record["area_drift"] / duration
                                      if duration and math.isfinite(duration) else math.nan)
+        record.update(steady_inextensibility([], [], []))
+        if record["status"] == "completed":
+            with open_run(path) as run:
+                record.update(steady_inextensibility(
+                    run["time"].values, run["area"].values, run["max_local_stretch"].values))
         rows.append(record)
     rows.sort(key=lambda r: -r["interface_width"])
-    stretch = [r["max_local_stretch"] for r in rows]
-    drift = [abs(r["area_drift_rate"]) for r in rows]
-    return {"rows": rows, "stretch_falls": _falls(stretch), "drift_falls": _falls(drift)}
+    stretch = [r["steady_max_stretch"] for r in rows]
+    drift = [abs(r["steady_area_drift_rate"]) for r in rows]
+    return {"rows": rows, "stretch_falls": _falls(stretch), "drift_falls": _falls(drift),
+            "whole_run_stretch_falls": _falls([r["max_local_stretch"] for r in rows]),
+            "whole_run_drift_falls": _falls([abs(r["area_drift_rate"]) for r in rows])}
 
 
 def _falls(values) -> bool | None:
@@ -456,6 +502,11 @@ def _f(value, digits: int = 4) -> str:
 
 def _pct(value) -> str:
     return "—" if value is None or not math.isfinite(value) else f"{100 * value:+.1f} %"
+
+
+def _pct2(value) -> str:
+    """A percentage with two decimals, for drifts of a few tenths of a per cent."""
+    return "—" if value is None or not math.isfinite(value) else f"{100 * value:+.2f} %"
 
 
 def _deg(value) -> str:
@@ -605,10 +656,14 @@ def plot_inextensibility(inext: dict, rest: list[dict], figures_dir: Path) -> st
     fig, (ax, bx) = new_figure(1, 2)
     if rows:
         eps = [r["interface_width"] for r in rows]
-        ax.plot(eps, [r["max_local_stretch"] for r in rows], "o-", label="max")
-        ax.plot(eps, [r["mean_local_stretch"] for r in rows], "s--", label="time mean of max")
-        bx.plot(eps, [100 * abs(r["area_drift_rate"]) for r in rows], "o-",
-                label=f"shear, C_κ = {rows[0]['capillary_number']:g}")
+        ax.plot(eps, [r["steady_max_stretch"] for r in rows], "o-", label="steady max")
+        ax.plot(eps, [r["max_local_stretch"] for r in rows], "s--", label="whole-run max")
+        ax.plot(eps, [r["mean_local_stretch"] for r in rows], "^:", label="whole-run mean")
+        ax.set_yscale("log")
+        bx.plot(eps, [100 * abs(r["steady_area_drift_rate"]) for r in rows], "o-",
+                label=f"shear, C_κ = {rows[0]['capillary_number']:g}, steady")
+        bx.plot(eps, [100 * abs(r["area_drift_rate"]) for r in rows], "s--",
+                label="shear, whole run")
     ax.set_xlabel("interface width ε (R)")
     ax.set_ylabel("max local stretch |∇_s·v| (1/τ_κ)")
     ax.legend(fontsize=8)
@@ -901,35 +956,49 @@ def build_report(vconfig: Mapping, plan: Mapping, runs_dir, bisections, report_p
         rows = inext["rows"]
         body += ["", "## 5. Local inextensibility", "",
                  "Max local stretch: the largest |surface divergence of the velocity| on the "
-                 "membrane (1/τ_κ; zero for an inextensible membrane), maximum and time mean over "
-                 "the run after the first sample. Area drift: relative change of the φ = 0 area "
-                 "over the run (reference 0). Both should fall as ε → 0.", "",
-                 _table(["ε", "h", "grid", "box L", "C_κ", "t_end (τ_κ)", "max stretch",
-                         "mean stretch", "area drift", "per τ_κ", "volume drift", "wall time"],
+                 "membrane (1/τ_κ; zero for an inextensible membrane). Area drift: relative "
+                 "change of the φ = 0 area (reference 0). Each run starts with σ = 0, and the "
+                 "membrane stretches or shrinks by ≈ Δσ/T while the tension builds up; the "
+                 "*start-up* columns cover the first half of the run, the *steady* columns the "
+                 "second half (max stretch, and the least-squares slope of A(t)/A(0)), and the "
+                 "*whole run* columns both (max and time mean after the first sample; total "
+                 "change divided by the duration). Both should fall as ε → 0; the verdict is "
+                 "taken on the steady part.", "",
+                 _table(["ε", "h", "grid", "box L", "C_κ", "t_end (τ_κ)",
+                         "steady max stretch", "steady area drift per τ_κ",
+                         "start-up area change", "whole-run max stretch", "whole-run mean stretch",
+                         "whole-run area drift per τ_κ", "volume drift", "wall time"],
                         [[_f(r["interface_width"]), _f(r["grid_spacing"]), _f(r["grid_points"]),
                           _f(r["box_length"]), _f(r["capillary_number"]), _f(r["final_time"]),
+                          _f(r["steady_max_stretch"], 3), _pct2(r["steady_area_drift_rate"]),
+                          _pct2(r["startup_area_change"]),
                           _f(r["max_local_stretch"], 3), _f(r["mean_local_stretch"], 3),
-                          _pct(r["area_drift"]), _pct(r["area_drift_rate"]),
-                          _pct(r["volume_drift"]), _wall(r["wall_time_seconds"])] for r in rows]),
-                 "", "Max local stretch falls as ε falls: "
+                          _pct2(r["area_drift_rate"]),
+                          _pct2(r["volume_drift"]), _wall(r["wall_time_seconds"])] for r in rows]),
+                 "", "Steady max local stretch falls as ε falls: "
                  f"**{_yes(inext['stretch_falls'])}**; "
-                 f"area drift per τ_κ falls as ε falls: **{_yes(inext['drift_falls'])}**."]
+                 f"steady area drift per τ_κ falls as ε falls: **{_yes(inext['drift_falls'])}** "
+                 f"(whole run: {_yes(inext['whole_run_stretch_falls'])} and "
+                 f"{_yes(inext['whole_run_drift_falls'])})."]
         figure(plot_inextensibility(inext, rest, figures_dir),
                "local stretch and area drift against ε")
         for r in rows:
-            summary_rows.append(["5 inextensibility", f"area drift per τ_κ, ε = "
-                                 f"{r['interface_width']:g}", _pct(r["area_drift_rate"]), "0",
-                                 "exact", "—"])
-            summary_rows.append(["5 inextensibility", f"max local stretch, ε = "
-                                 f"{r['interface_width']:g}", _f(r["max_local_stretch"], 3),
+            summary_rows.append(["5 inextensibility", f"steady area drift per τ_κ, ε = "
+                                 f"{r['interface_width']:g}", _pct2(r["steady_area_drift_rate"]),
+                                 "0", "exact", "—"])
+            summary_rows.append(["5 inextensibility", f"steady max local stretch, ε = "
+                                 f"{r['interface_width']:g}", _f(r["steady_max_stretch"], 3),
                                  "0", "exact", "—"])
         stretch_verb = _verb(inext["stretch_falls"], "falls", "does not fall")
         drift_verb = _verb(inext["drift_falls"], "falls", "does not fall")
         findings.append(
-            f"Inextensibility: the max local stretch {stretch_verb} "
+            f"Inextensibility: in the steady part of the runs the max local stretch {stretch_verb} "
             f"and the area drift rate {drift_verb} as ε falls"
-            + (f" (area drift per τ_κ {_list([r['area_drift_rate'] for r in rows], _pct)} at ε = "
-               f"{_list([r['interface_width'] for r in rows])})" if rows else "") + ".")
+            + (f" (steady max stretch {_list([r['steady_max_stretch'] for r in rows], _f)}, "
+               f"area drift per τ_κ {_list([r['steady_area_drift_rate'] for r in rows], _pct2)} "
+               f"at ε = {_list([r['interface_width'] for r in rows])}; the start-up changes the "
+               f"area by {_list([r['startup_area_change'] for r in rows], _pct2)})"
+               if rows else "") + ".")
 
     lines += ["## Summary", "", _table(["case", "quantity", "ours", "reference", "source",
                                         "rel. error"], summary_rows), "",

@@ -20,6 +20,7 @@ from analysis.validation import (
     fit_keller_skalak_b,
     mean_curvature,
     sphere_results,
+    steady_inextensibility,
     tumbling_verdict,
 )
 
@@ -149,11 +150,14 @@ def _plan_and_runs(tmp_path):
                                     "capillary_number": 0.5}, role="box_scan",
         reduced_volume=0.9, capillary_number=0.5, interface_width=0.2, time=t, box_length=6.0,
         theta=tank_treading_series(t, theta_inf=math.radians(27.0), theta0=0.4, noise=1e-3))
-    # Inextensibility: the area drift shrinks with ε.
+    # Inextensibility: the steady area drift shrinks with ε; the start-up loss (while the
+    # tension builds up) grows as ε falls, so the whole-run drift does not fall.
     for eps in WIDTHS:
         ds = make_run_dataset(capillary_number=0.5, interface_width=eps,
                               time=np.arange(0.0, 1.0, 0.02))
-        ds["area"].values[:] = ds["area"].values[0] * (1 - 0.1 * eps * ds["time"].values)
+        t_run = ds["time"].values
+        startup = 0.01 / eps * (1.0 - np.exp(-t_run / 0.05))
+        ds["area"].values[:] = ds["area"].values[0] * (1 - startup - 0.1 * eps * t_run)
         ds["max_local_stretch"].values[:] = eps
         ds.to_netcdf(runs / f"inext-{eps}.nc")
         plan["runs"][f"inext-{eps}"] = {"parameters": {"interface_width": eps,
@@ -223,5 +227,23 @@ def test_build_report(tmp_path):
     assert "had not settled" not in text                    # settled: classified tank-treading
     assert "| 0.9 | 0.5 | 0.2 | 16 | 4 | 9.98 | 28.0° | 28.0° | ε = 0.2 only | 27.0° |" in text
     assert "λ_c ∈ [5, 6.5], estimate **5.75 ± 0.75** (provisional)" in text
-    assert "Max local stretch falls as ε falls: **yes**" in text
-    assert "area drift per τ_κ falls as ε falls: **yes**" in text
+    assert "Steady max local stretch falls as ε falls: **yes**" in text
+    assert "steady area drift per τ_κ falls as ε falls: **yes** (whole run: yes and no)" in text
+
+
+def test_steady_inextensibility_separates_the_tension_start_up_from_the_steady_drift():
+    # A(t)/A(0) = 1 − 0.004 (1 − e^{−t/0.1}) − 0.001 t: a start-up loss of 0.4 % and a steady
+    # drift of −0.1 %/τ_κ; stretch 1/(1 + 10 t), largest after the split at t = 0.75
+    time = np.linspace(0.0, 1.5, 76)
+    area = 13.0 * (1.0 - 0.004 * (1.0 - np.exp(-time / 0.1)) - 0.001 * time)
+    stretch = 1.0 / (1.0 + 10.0 * time)
+    out = steady_inextensibility(time, area, stretch)
+    assert out["steady_area_drift_rate"] == pytest.approx(-0.001, rel=0.03)
+    late = time >= 0.75
+    assert out["steady_max_stretch"] == pytest.approx(stretch[late].max())
+    first_late = np.argmax(late)
+    assert out["startup_area_change"] == pytest.approx(area[first_late - 1] / 13.0 - 1.0)
+    assert out["startup_area_change"] == pytest.approx(-0.0047, abs=2e-4)
+    # too short a series gives NaN, not a fit through two points
+    short = steady_inextensibility(time[:3], area[:3], stretch[:3])
+    assert all(np.isnan(v) for v in short.values())
