@@ -70,6 +70,8 @@ cases:
     capillary_number: 2.0
     bracket: [1.5, 9.0]             # [λ tank-treading, λ beyond]; check_bracket runs the ends
     check_bracket: true
+    max_expansions: 2               # a bracket that misses λ_c is widened (× expansion_factor)
+    expansion_factor: 2.0
     steps: 5
     decision_fraction: 0.5          # the last half of θ(t) decides an unsettled run
     parameters:

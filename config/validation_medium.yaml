@@ -2,14 +2,14 @@
 # project's 2-core machine:
 #   VESICLE_VALIDATION_CONFIG=config/validation_medium.yaml snakemake validate --cores 2
 # Three interface widths ε = 0.15, 0.125, 0.1 at ε/h = 1.0 (grids 32³–64³), relaxation to 2 τ_κ,
-# shear with the settle stop (strain ≤ 3), all six reduced volumes on both branches, and a
-# 4-step bisection of the tumbling threshold at ε = 0.2.
+# shear with the settle stop (strain ≤ 2), all six reduced volumes on both branches, and a
+# 3-step bisection of the tumbling threshold at ε = 0.2 inside a simulated bracket.
 
 name: medium
 title: Medium validation
 description: >-
   Three interface widths (ε = 0.15, 0.125, 0.1 at ε/h = 1.0); relaxation to 2 τ_κ; shear with the
-  settle stop up to a strain of 3; a 4-step bisection of the tumbling threshold at ε = 0.2.
+  settle stop up to a strain of 2; a 3-step bisection of the tumbling threshold at ε = 0.2 inside a simulated bracket.
 report: docs/validation.md
 figures: docs/validation
 
@@ -57,9 +57,13 @@ cases:
     interface_width: 0.2
     reduced_volume: 0.9
     capillary_number: 2.0
-    bracket: [2.0, 9.0]
-    check_bracket: false            # the ends are taken from theory (below 2.14 / above 5.27)
-    steps: 4
+    # λ = 5.5 tank-treads here with a fitted Keller–Skalak B = 1.31 (well above 1): at ε = 0.2
+    # the diffuse interface weakens the contrast, and the KS form through that point puts λ_c
+    # near 14. The ends are simulated; a high end that still tank-treads doubles once.
+    bracket: [5.5, 20.0]
+    check_bracket: true
+    max_expansions: 1
+    steps: 3
     decision_fraction: 0.5
     parameters:
       end_time: 2.5                 # strain 5

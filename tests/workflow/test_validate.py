@@ -145,3 +145,59 @@ def test_ruff_is_clean_on_the_validation_code():
                      for p in (REPO / "workflow" / "scripts").glob("validation_*.py"))]
     done = subprocess.run([str(ruff), "check", *paths], cwd=REPO, capture_output=True, text=True)
     assert done.returncode == 0, done.stdout
+
+
+def threshold_decider(threshold: float, failing=()):
+    """A stand-in for a run: tank-treading below ``threshold``, beyond it above; λ in
+    ``failing`` gives a failed run."""
+    calls = []
+
+    def decide(value):
+        calls.append(value)
+        if any(abs(value - f) < 1e-12 for f in failing):
+            return {"viscosity_ratio": value, "side": "failed"}
+        side = "tank_treading" if value < threshold else "beyond"
+        return {"viscosity_ratio": value, "side": side}
+
+    return decide, calls
+
+
+def test_search_widens_a_bracket_that_misses_the_threshold_then_bisects():
+    from validation_bisect import search_threshold
+
+    decide, calls = threshold_decider(13.8)
+    steps, bracket, bracketed = search_threshold(5.5, 9.0, 3, decide, check_bracket=True,
+                                                 max_expansions=2)
+    assert bracketed
+    assert calls == [5.5, 9.0, 18.0, 13.5, 15.75, 14.625]
+    assert [s["role"] for s in steps] == ["bracket", "bracket", "expansion"] + ["bisection"] * 3
+    assert bracket == [13.5, 14.625] and bracket[0] < 13.8 < bracket[1]
+    # without expansions the search refuses to bisect a bracket that misses the threshold
+    decide, calls = threshold_decider(13.8)
+    steps, bracket, bracketed = search_threshold(5.5, 9.0, 3, decide, check_bracket=True)
+    assert not bracketed and calls == [5.5, 9.0] and bracket == [5.5, 9.0]
+    # a low end beyond the threshold moves the bracket down
+    decide, calls = threshold_decider(1.2)
+    _, bracket, bracketed = search_threshold(2.0, 9.0, 1, decide, check_bracket=True,
+                                             max_expansions=1)
+    assert bracketed and calls == [2.0, 9.0, 1.0, 1.5] and bracket == [1.0, 1.5]
+
+
+def test_search_stops_at_an_undecided_step():
+    from validation_bisect import search_threshold
+
+    decide, calls = threshold_decider(4.0, failing=(5.5,))
+    steps, bracket, bracketed = search_threshold(2.0, 9.0, 4, decide)
+    assert calls == [5.5] and bracket == [2.0, 9.0] and steps[-1]["side"] == "failed"
+
+
+@pytest.mark.parametrize("change, key", [
+    ({"max_expansions": 2, "check_bracket": False}, "cases.tumbling.max_expansions"),
+    ({"max_expansions": -1, "check_bracket": True}, "cases.tumbling.max_expansions"),
+    ({"expansion_factor": 1.0, "check_bracket": True}, "cases.tumbling.expansion_factor"),
+])
+def test_bracket_widening_settings_are_checked(change, key):
+    config = load(QUICK)
+    config["cases"]["tumbling"].update(change)
+    with pytest.raises(validation_plan.ValidationConfigError, match=key):
+        validation_plan.build_plan(config)

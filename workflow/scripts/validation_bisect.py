@@ -2,7 +2,9 @@
 
 Each step is one solver run at the midpoint of the current bracket [λ tank-treading, λ beyond];
 ``analysis.validation.tumbling_verdict`` decides on which side it lies, and the bracket halves
-towards the boundary. Runs already finished (same run id, run file completed) are reused, so an
+towards the boundary (:func:`search_threshold`; with ``check_bracket`` the ends are simulated first
+and a bracket that misses the threshold is widened up to ``max_expansions`` times). Runs already
+finished (same run id, run file completed) are reused, so an
 interrupted bisection resumes where it stopped. The record lists every step.
 """
 
@@ -40,34 +42,74 @@ def run_step(base: dict, viscosity_ratio: float, runs_dir: Path, threads: int, l
             "wall_time_seconds": outcome.get("wall_time_seconds"), **verdict}
 
 
+def search_threshold(low: float, high: float, steps: int, decide, check_bracket: bool = False,
+                     max_expansions: int = 0, expansion_factor: float = 2.0, log=None):
+    """Bracket and bisect the threshold of ``decide`` (λ → step record with a ``side``).
+
+    With ``check_bracket`` the two ends are decided first; an end on the wrong side moves the
+    bracket outwards (the high end × ``expansion_factor``, or the low end ÷ it, the old end
+    becoming the other one) up to ``max_expansions`` times. Then ``steps`` bisection steps halve
+    [low, high] towards the boundary; an undecided step (failed run, no verdict) stops the search.
+    Returns (steps taken, final bracket, whether the bracket is known to hold the threshold).
+    """
+    records = []
+
+    def step(value, role, expected=None):
+        record = {**decide(value), "role": role}
+        if expected is not None:
+            record["expected"] = expected
+        records.append(record)
+        return record["side"]
+
+    bracketed = not check_bracket
+    if check_bracket:
+        low_side = step(low, "bracket", "tank_treading")
+        high_side = step(high, "bracket", "beyond")
+        expansions = 0
+        while expansions < max_expansions and (high_side == "tank_treading"
+                                                or low_side == "beyond"):
+            expansions += 1
+            if high_side == "tank_treading":
+                low, high = high, high * expansion_factor
+                low_side, high_side = "tank_treading", step(high, "expansion", "beyond")
+            else:
+                low, high = low / expansion_factor, low
+                high_side, low_side = "beyond", step(low, "expansion", "tank_treading")
+        bracketed = low_side == "tank_treading" and high_side == "beyond"
+        if not bracketed:
+            if log is not None:
+                log.warning("bracket [%g, %g] does not hold the threshold: no bisection", low, high)
+            return records, [low, high], False
+    for _ in range(steps):
+        middle = 0.5 * (low + high)
+        side = step(middle, "bisection")
+        if side == "beyond":
+            high = middle
+        elif side == "tank_treading":
+            low = middle
+        else:
+            if log is not None:
+                log.warning("lambda = %g undecided: bisection stops", middle)
+            break
+    return records, [low, high], bracketed
+
+
 def main(smk) -> None:
     log = setup_logging(smk.log[0])
     spec = dict(smk.params.bisection)
     runs_dir = Path(smk.params.runs_dir)
     low, high = spec["bracket"]
-    steps = []
-    if spec["check_bracket"]:
-        for value, expected in ((low, "tank_treading"), (high, "beyond")):
-            step = run_step(spec["parameters"], value, runs_dir, smk.threads, log,
-                            spec["decision_fraction"])
-            step["role"] = "bracket"
-            step["expected"] = expected
-            steps.append(step)
-    for _ in range(spec["steps"]):
-        middle = 0.5 * (low + high)
-        step = run_step(spec["parameters"], middle, runs_dir, smk.threads, log,
+
+    def decide(value):
+        return run_step(spec["parameters"], value, runs_dir, smk.threads, log,
                         spec["decision_fraction"])
-        step["role"] = "bisection"
-        steps.append(step)
-        if step["side"] == "beyond":
-            high = middle
-        elif step["side"] == "tank_treading":
-            low = middle
-        else:
-            log.warning("lambda = %g undecided: bisection stops", middle)
-            break
+
+    steps, final_bracket, bracketed = search_threshold(
+        low, high, spec["steps"], decide, check_bracket=spec["check_bracket"],
+        max_expansions=spec.get("max_expansions", 0),
+        expansion_factor=spec.get("expansion_factor", 2.0), log=log)
     write_json(smk.output[0], {**spec, "name": smk.wildcards.name, "steps": steps,
-                               "final_bracket": [low, high]})
+                               "final_bracket": final_bracket, "bracketed": bracketed})
 
 
 if __name__ == "__main__":

@@ -26,7 +26,8 @@ TOP_KEYS = {"name", "title", "description", "scope", "notes", "report", "figures
             "cases"}
 #: Keys a case section may have besides its axes.
 CASE_KEYS = {"description", "parameters", "tolerance", "box_scan", "capillary_scan", "branch_scan",
-             "bracket", "steps", "check_bracket", "decision_fraction"}
+             "bracket", "steps", "check_bracket", "decision_fraction", "max_expansions",
+             "expansion_factor"}
 
 
 #: Extra runs of a case: overrides of its axes and parameters (interface width: the first one).
@@ -105,6 +106,18 @@ def check_config(vconfig: Mapping) -> None:
         steps = tumbling.get("steps")
         if not isinstance(steps, int) or not 1 <= steps <= 20:
             raise ValidationConfigError(f"cases.tumbling.steps: {steps!r} must be an int in [1, 20]")
+        expansions = tumbling.get("max_expansions", 0)
+        if not isinstance(expansions, int) or isinstance(expansions, bool) or not 0 <= expansions <= 5:
+            raise ValidationConfigError(
+                f"cases.tumbling.max_expansions: {expansions!r} must be an int in [0, 5]")
+        if expansions and not tumbling.get("check_bracket", False):
+            raise ValidationConfigError(
+                "cases.tumbling.max_expansions: widening the bracket needs check_bracket: true")
+        factor = tumbling.get("expansion_factor", 2.0)
+        if (not isinstance(factor, (int, float)) or isinstance(factor, bool)
+                or not 1.0 < float(factor) <= 10.0):
+            raise ValidationConfigError(
+                f"cases.tumbling.expansion_factor: {factor!r} must be a number in (1, 10]")
 
 
 def build_plan(vconfig: Mapping) -> dict:
@@ -142,6 +155,8 @@ def build_plan(vconfig: Mapping) -> dict:
                     "steps": int(section["steps"]),
                     "check_bracket": bool(section.get("check_bracket", False)),
                     "decision_fraction": float(section.get("decision_fraction", 0.5)),
+                    "max_expansions": int(section.get("max_expansions", 0)),
+                    "expansion_factor": float(section.get("expansion_factor", 2.0)),
                 }
             continue
         add(_runs_of(case, section, shared, "main"))
