@@ -36,6 +36,7 @@ from analysis.runfile import RunFileError, open_run
 
 __all__ = [
     "fit_keller_skalak_b",
+    "fit_keller_skalak_threshold",
     "tumbling_verdict",
     "mean_curvature",
     "run_record",
@@ -124,6 +125,35 @@ def tumbling_verdict(run, decision_fraction: float = 0.5) -> dict:
     return {**out, "side": side, "provisional": True,
             "reason": f"not settled; Keller–Skalak B fitted to the last {decision_fraction:.0%} "
                       f"of θ(t) is {b:.3f} ({'≥' if b >= 1 else '<'} 1)"}
+
+
+def fit_keller_skalak_threshold(viscosity_ratios, fitted_b) -> dict:
+    """Fit the Keller–Skalak dependence B(λ) = r + (1 − r²)/(r[1 + f2(λ − 1)]) to measured B.
+
+    ``fitted_b`` are the B of :func:`fit_keller_skalak_b` for runs at ``viscosity_ratios``; the
+    two shape constants r ∈ (0, 1) and f2 > 0 (literature notes §3.2) are fitted by least squares,
+    and the threshold is where B = 1: λ_c = 1 + 1/(r f2). A secondary estimate beside the
+    bisection bracket: it assumes the vesicle's shape does not change with λ. Returns
+    ``estimate``, ``r``, ``f2`` and ``points`` (NaN where fewer than two finite B).
+    """
+    from scipy.optimize import least_squares
+
+    lam = np.asarray(viscosity_ratios, dtype=float)
+    b = np.asarray(fitted_b, dtype=float)
+    good = np.isfinite(lam) & np.isfinite(b)
+    out = {"estimate": math.nan, "r": math.nan, "f2": math.nan, "points": int(good.sum())}
+    if good.sum() < 2:
+        return out
+    lam, b = lam[good], b[good]
+
+    def residual(x):
+        r, f2 = x
+        return r + (1.0 - r * r) / (r * (1.0 + f2 * (lam - 1.0))) - b
+
+    fit = least_squares(residual, x0=[0.5, 0.4], bounds=([1e-3, 1e-6], [0.999, 100.0]))
+    r, f2 = (float(v) for v in fit.x)
+    out.update(r=r, f2=f2, estimate=1.0 + 1.0 / (r * f2))
+    return out
 
 
 def _parameter(run, name: str):
@@ -413,6 +443,10 @@ def tumbling_results(bisections) -> list[dict]:
             "keller_skalak": theory.keller_skalak_prolate_critical_viscosity_ratio(tau),
             "small_deformation": theory.small_deformation_critical_viscosity_ratio(tau),
             "provisional": any(s.get("provisional", True) for s in spec["steps"]),
+            "bracketed": bool(spec.get("bracketed", True)),
+            "keller_skalak_fit": fit_keller_skalak_threshold(
+                [s["viscosity_ratio"] for s in steps],
+                [s.get("fitted_b", math.nan) for s in steps]),
             "bracket_checked": bool(spec.get("check_bracket")), "steps": steps,
         })
     return out
@@ -930,6 +964,16 @@ def build_report(vconfig: Mapping, plan: Mapping, runs_dir, bisections, report_p
                      f"{' (provisional)' if item['provisional'] else ''}; Keller–Skalak "
                      f"{_f(item['keller_skalak'])}, small-deformation "
                      f"{_f(item['small_deformation'])}.", ""]
+            if not item["bracketed"]:
+                body += ["**The simulated bracket ends do not hold the threshold** (both on one "
+                         "side even after widening): the bracket above is not a result.", ""]
+            ks_fit = item["keller_skalak_fit"]
+            if math.isfinite(ks_fit["estimate"]):
+                body += [f"Keller–Skalak form B(λ) = r + (1 − r²)/(r[1 + f2(λ − 1)]) fitted to "
+                         f"the {ks_fit['points']} steps with a fitted B: r = {_f(ks_fit['r'], 3)}, "
+                         f"f2 = {_f(ks_fit['f2'], 3)}, B = 1 at λ_c ≈ "
+                         f"**{_f(ks_fit['estimate'], 3)}** (a fixed-shape estimate; a prolate "
+                         f"spheroid of this τ has f2 ≈ 0.4).", ""]
             summary_rows.append(["4 tumbling", f"λ_c at τ = {p['reduced_volume']:g}",
                                  f"{_f(item['estimate'])} ± {_f(item['half_width'])}",
                                  f"{_f(item['keller_skalak'])} (KS), "

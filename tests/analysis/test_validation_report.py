@@ -247,3 +247,16 @@ def test_steady_inextensibility_separates_the_tension_start_up_from_the_steady_d
     # too short a series gives NaN, not a fit through two points
     short = steady_inextensibility(time[:3], area[:3], stretch[:3])
     assert all(np.isnan(v) for v in short.values())
+
+
+def test_keller_skalak_threshold_fit_recovers_the_constants_of_synthetic_b():
+    from analysis.validation import fit_keller_skalak_threshold
+
+    r, f2 = 0.56, 0.14
+    lam = np.array([5.5, 12.75, 20.0])
+    b = r + (1 - r * r) / (r * (1 + f2 * (lam - 1)))
+    fit = fit_keller_skalak_threshold(lam, b)
+    assert fit["r"] == pytest.approx(r, rel=1e-4) and fit["f2"] == pytest.approx(f2, rel=1e-4)
+    assert fit["estimate"] == pytest.approx(1 + 1 / (r * f2), rel=1e-4)
+    # one finite B is not enough for two constants
+    assert math.isnan(fit_keller_skalak_threshold([5.5, 9.0], [1.3, math.nan])["estimate"])
