@@ -27,7 +27,7 @@ BRANCHES = ("prolate", "oblate")
 @lru_cache(maxsize=1)
 def equilibrium_reference() -> pd.DataFrame:
     """Return the reference table (one row per reduced volume, ascending)."""
-    with resources.files("analysis").joinpath("data", REFERENCE_FILE).open("r") as handle:
+    with resources.files("analysis").joinpath("data").joinpath(REFERENCE_FILE).open("r") as handle:
         frame = pd.read_csv(handle, comment="#")
     return frame.sort_values("reduced_volume").reset_index(drop=True)
 

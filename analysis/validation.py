@@ -361,6 +361,18 @@ def _expected_shape(branch: str, tau: float) -> str:
     return "oblate (discocyte)" if tau < 0.88 else "oblate"
 
 
+def _late_slope(time, values) -> float:
+    """Least-squares slope of ``values`` over the last half of ``time`` (units per τ_κ); NaN
+    with fewer than three finite samples there."""
+    time, values = np.asarray(time, dtype=float), np.asarray(values, dtype=float)
+    late = slice(len(time) // 2, None)
+    t, v = time[late], values[late]
+    good = np.isfinite(t) & np.isfinite(v)
+    if good.sum() < 3:
+        return math.nan
+    return float(np.polyfit(t[good], v[good], 1)[0])
+
+
 def tank_treading_results(plan: Mapping, runs_dir) -> dict:
     """Case 3: θ per (τ, width) and its ε → 0 limit; box and C_κ scans; theory at λ = 1."""
     def measure(run_id, params, role):
@@ -368,15 +380,17 @@ def tank_treading_results(plan: Mapping, runs_dir) -> dict:
         record = run_record(path, params)
         record.update(role=role, reduced_volume=float(params["reduced_volume"]),
                       capillary_number=float(params["capillary_number"]),
-                      theta=math.nan, theta_last=math.nan, regime="", regime_reason="",
-                      strain=math.nan)
+                      theta=math.nan, theta_last=math.nan, theta_drift=math.nan, regime="",
+                      regime_reason="", strain=math.nan)
         if record["status"] in {"completed", "failed"} and path.exists():
             with open_run(path) as run:
                 result = classify(run)
-                theta = inclination_series(run).values
+                series = inclination_series(run)
+                theta = series.values
                 record.update(regime=result.regime, regime_reason=result.reason,
                               theta=result.inclination_angle,
                               theta_last=float(np.nanmean(theta[len(theta) // 2:])),
+                              theta_drift=_late_slope(series["time"].values, theta),
                               strain=record["final_time"] * record["capillary_number"])
         return record
 
@@ -541,6 +555,13 @@ def _pct(value) -> str:
 def _pct2(value) -> str:
     """A percentage with two decimals, for drifts of a few tenths of a per cent."""
     return "—" if value is None or not math.isfinite(value) else f"{100 * value:+.2f} %"
+
+
+def _rate(value) -> str:
+    """A signed rate with two decimals (0.00 for |value| < 0.005, never "-0.00")."""
+    if value is None or not math.isfinite(value):
+        return "—"
+    return "0.00" if abs(value) < 0.005 else f"{value:+.2f}"
 
 
 def _deg(value) -> str:
@@ -873,8 +894,11 @@ def build_report(vconfig: Mapping, plan: Mapping, runs_dir, bisections, report_p
                  f"References: {REFERENCE_SOURCE_KS}; {REFERENCE_SOURCE_SD} (only for τ > 0.80). θ "
                  "is the settled mean of the last half when `analysis.regimes.classify` finds "
                  "tank-treading, otherwise the mean of the last half of the run (unsettled: the "
-                 "regime column says so). Relative error against Keller–Skalak.", "",
-                 _table(["τ", "C_κ", "ε", "grid", "box L", "strain γt", "θ per ε", "θ (ε → 0)",
+                 "regime column says so); dθ/dt is its least-squares slope over that half, the "
+                 "measure of how far from settled a run is. Relative error against "
+                 "Keller–Skalak.", "",
+                 _table(["τ", "C_κ", "ε", "grid", "box L", "strain γt", "θ per ε",
+                         "dθ/dt per ε (°/τ_κ)", "θ (ε → 0)",
                          "basis", "Keller–Skalak", "small def.", "rel. error (KS)",
                          "rel. error (KS), finest ε", "regime", "wall time"],
                         [[_f(s["reduced_volume"]), _list([r["capillary_number"] for r in
@@ -885,6 +909,7 @@ def build_report(vconfig: Mapping, plan: Mapping, runs_dir, bisections, report_p
                           _list([r["strain"] for r in s["items"]], lambda v: _f(v, 3)),
                           _list([r["theta"] if math.isfinite(r["theta"]) else r["theta_last"]
                                  for r in s["items"]], _deg),
+                          _list([math.degrees(r["theta_drift"]) for r in s["items"]], _rate),
                           _deg(s["theta"]), s["basis"], _deg(s["keller_skalak"]),
                           _deg(s["small_deformation"]), _pct(s["relative_error_ks"]),
                           _pct(s["finest_relative_error_ks"]),

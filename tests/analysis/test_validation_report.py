@@ -225,7 +225,7 @@ def test_build_report(tmp_path):
     assert "missing" in text                                # the run without a file
     assert "θ falls as τ falls: **yes** (ε → 0), **yes** (finest width;" in text
     assert "had not settled" not in text                    # settled: classified tank-treading
-    assert "| 0.9 | 0.5 | 0.2 | 16 | 4 | 9.98 | 28.0° | 28.0° | ε = 0.2 only | 27.0° |" in text
+    assert "| 0.9 | 0.5 | 0.2 | 16 | 4 | 9.98 | 28.0° | 0.00 | 28.0° | ε = 0.2 only | 27.0° |" in text
     assert "λ_c ∈ [5, 6.5], estimate **5.75 ± 0.75** (provisional)" in text
     assert "Steady max local stretch falls as ε falls: **yes**" in text
     assert "steady area drift per τ_κ falls as ε falls: **yes** (whole run: yes and no)" in text
