@@ -306,6 +306,13 @@ def equilibrium_results(plan: Mapping, runs_dir, tolerance: float = 0.03) -> dic
                 shape_variant=str(row.get("shape_variant", "")),
                 regime=str(row.get("regime", "")),
             )
+            # the coarse widths lose area, so their shapes end at another τ than the nominal one:
+            # the reference at the shape's own τ separates that from the energy error
+            at_measured = (float(reference_reduced_energy(record["measured_reduced_volume"],
+                                                          record["branch"]))
+                           if math.isfinite(record["measured_reduced_volume"]) else math.nan)
+            record["reference_at_measured"] = at_measured
+            record["error_at_measured"] = _relative(record["energy"], at_measured)
             rows.append(record)
     groups = {}
     for r in rows:
@@ -316,6 +323,7 @@ def equilibrium_results(plan: Mapping, runs_dir, tolerance: float = 0.03) -> dic
         eps = [r["interface_width"] for r in items]
         energy = _extrapolate(eps, [r["energy"] for r in items])
         tau_limit = _extrapolate(eps, [r["measured_reduced_volume"] for r in items])
+        measured_error = _extrapolate(eps, [r["error_at_measured"] for r in items])
         reference = float(reference_reduced_energy(tau, branch))
         done = [r for r in items if math.isfinite(r["energy"])]
         finest = done[-1] if done else items[-1]
@@ -332,6 +340,8 @@ def equilibrium_results(plan: Mapping, runs_dir, tolerance: float = 0.03) -> dic
                 finest["measured_reduced_volume"], branch)) if math.isfinite(
                     finest["measured_reduced_volume"]) else math.nan,
             "relative_error": _relative(value, reference),
+            "errors_at_measured": [r["error_at_measured"] for r in items],
+            "error_at_measured_limit": measured_error["value"],
             "finest_relative_error": _relative(finest["energy"], reference),
             "shape_class": finest["shape_class"], "shape_variant": finest["shape_variant"],
             "expected_shape": expected,
@@ -841,9 +851,13 @@ def build_report(vconfig: Mapping, plan: Mapping, runs_dir, bisections, report_p
                  f"branch, τ from 0.95 to 0.7, within {tol:.0%} after ε → 0. Shape class "
                  "(`analysis.shapes`) on the finest grid; expected: prolate on the prolate branch, "
                  "oblate (discocyte below τ ≈ 0.88) on the oblate branch. τ_meas is the reduced "
-                 "volume of the φ = 0 surface at the end of the run.", "",
+                 "volume of the φ = 0 surface at the end of the run; the error at τ_meas compares "
+                 "each run with the reference at its own τ_meas (the coarse widths lose area, so "
+                 "their shapes end at a larger τ than the nominal one), and its ε → 0 value is "
+                 "the linear fit of those errors.", "",
                  _table(["branch", "τ", "ε", "grid", "box L", "E_b/(8πκ) per ε", "τ_meas per ε",
                          "ε → 0", "reference", "rel. error", "basis", "rel. error, finest ε",
+                         "error at τ_meas per ε", "error at τ_meas, ε → 0",
                          "within tol.", "shape (expected)",
                          "regime", "wall time"],
                         [[s["branch"], _f(s["reduced_volume"]), _list(s["widths"]),
@@ -854,6 +868,8 @@ def build_report(vconfig: Mapping, plan: Mapping, runs_dir, bisections, report_p
                                                    else ""),
                           _f(s["reference"]), _pct(s["relative_error"]), s["basis"],
                           _pct(s["finest_relative_error"]),
+                          _list(s["errors_at_measured"], _pct),
+                          _pct(s["error_at_measured_limit"]),
                           ("yes" if s["within_tolerance"] else "**no**")
                           if s["in_tolerance_range"] else "n/a",
                           f"{s['shape_class'] or '—'} {s['shape_variant']} ({s['expected_shape']})"

@@ -203,6 +203,14 @@ def test_sphere_and_equilibrium_measures(tmp_path):
     assert by_tau[TAU_EQ]["within_tolerance"] and by_tau[TAU_EQ]["shape_ok"]
     assert by_tau[0.95]["relative_error"] == pytest.approx(-0.1, abs=1e-6)
     assert not by_tau[0.95]["within_tolerance"]
+    # the error at the shape's own reduced volume uses the reference at τ_meas, not at nominal τ
+    for row in (r for r in eq["rows"] if r["status"] == "completed"):
+        tau_meas = row["measured_reduced_volume"]
+        expected = row["energy"] / float(reference_reduced_energy(tau_meas, row["branch"])) - 1
+        assert row["error_at_measured"] == pytest.approx(expected, rel=1e-9)
+    errors = by_tau[TAU_EQ]["errors_at_measured"]
+    slope, intercept = np.polyfit(WIDTHS, errors, 1)
+    assert by_tau[TAU_EQ]["error_at_measured_limit"] == pytest.approx(intercept, abs=1e-9)
 
 
 def test_build_report(tmp_path):
