@@ -283,7 +283,7 @@ $defs:
         type: number
         exclusiveMinimum: 0
       tension_diffusion_time:
-        description: R²/D_σ in τ_κ.
+        description: R²/D_σ in τ_κ (the paper's 400; about 1 is needed for C_κ ≳ 2, docs/physics.md).
         type: number
         exclusiveMinimum: 0
       initial_shape:
