@@ -564,7 +564,9 @@ def _pct(value) -> str:
 
 def _pct2(value) -> str:
     """A percentage with two decimals, for drifts of a few tenths of a per cent."""
-    return "—" if value is None or not math.isfinite(value) else f"{100 * value:+.2f} %"
+    if value is None or not math.isfinite(value):
+        return "—"
+    return "0.00 %" if abs(value) < 5e-5 else f"{100 * value:+.2f} %"
 
 
 def _rate(value) -> str:

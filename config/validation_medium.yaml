@@ -49,7 +49,7 @@ cases:
       stop_when_settled: true
       settle_window: 1.0            # 0.5 τ_κ stopped the runs on the plateau near t ≈ 1.8
       settle_tolerance: 1.0e-3
-    box_scan: {reduced_volume: 0.9, interface_width: 0.15, box_length: [6.0, 7.5]}
+    box_scan: {reduced_volume: 0.9, interface_width: [0.15, 0.1], box_length: [6.0, 7.5]}
     capillary_scan: {reduced_volume: 0.9, interface_width: 0.15, capillary_number: [0.25, 1.0],
                      end_time: 4.0}
 
