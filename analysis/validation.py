@@ -942,10 +942,10 @@ def build_report(vconfig: Mapping, plan: Mapping, runs_dir, bisections, report_p
                  "listed but left out of the ε → 0 fit."]
         if tank["scans"]:
             base = {(r["reduced_volume"], r["interface_width"]): r for r in tank["rows"]}
-            body += ["", "Dependence on the box size and on C_κ (at the widest width; the first "
-                     "row of each τ is the main run):", "",
+            body += ["", "Dependence on the box size and on C_κ (the main runs of the same τ and "
+                     "ε come first):", "",
                      _table(["scan", "τ", "ε", "C_κ", "box L", "grid", "strain γt", "θ",
-                             "Δθ vs main run", "regime", "wall time"],
+                             "Δθ vs main run", "dθ/dt (°/τ_κ)", "regime", "wall time"],
                             [[r["role"], _f(r["reduced_volume"]), _f(r["interface_width"]),
                               _f(r["capillary_number"]), _f(r["box_length"]),
                               _f(r["grid_points"]), _f(r["strain"], 3),
@@ -953,10 +953,25 @@ def build_report(vconfig: Mapping, plan: Mapping, runs_dir, bisections, report_p
                               _deg(_theta(r) - _theta(base[(r["reduced_volume"],
                                                             r["interface_width"])]))
                               if (r["reduced_volume"], r["interface_width"]) in base else "—",
+                              _rate(math.degrees(r["theta_drift"])),
                               r["regime"], _wall(r["wall_time_seconds"])]
                              for r in [base[k] for k in base if any(
                                  (s["reduced_volume"], s["interface_width"]) == k
                                  for s in tank["scans"])] + tank["scans"]])]
+            by_box = {}
+            for r in tank["scans"]:
+                if r["role"] == "box_scan" and r["status"] == "completed":
+                    by_box.setdefault((r["reduced_volume"], r["box_length"]), []).append(r)
+            for (tau, box), items in sorted(by_box.items()):
+                limit = _extrapolate([r["interface_width"] for r in items],
+                                     [_theta(r) for r in items])
+                if math.isfinite(limit["value"]):
+                    ks = theory.keller_skalak_prolate_angle(tau, 1.0)
+                    body += ["", f"Box L = {box:g} at τ = {tau:g}: θ = "
+                             f"{_list([_theta(r) for r in items], _deg)} at ε = "
+                             f"{_list([r['interface_width'] for r in items])}, ε → 0 "
+                             f"**{_deg(limit['value'])}** (Keller–Skalak {_deg(ks)}, "
+                             f"{_pct(_relative(limit['value'], ks))})."]
         figure(plot_tank_treading(tank, runs_dir, figures_dir),
                "tank-treading angle against τ and θ(t) of every run")
         for s in tank["summary"]:
