@@ -347,6 +347,10 @@ def equilibrium_results(plan: Mapping, runs_dir, tolerance: float = 0.03) -> dic
             "expected_shape": expected,
             "shape_ok": (None if not finest["shape_class"]
                          else finest["shape_class"] == expected.split(" ")[0]),
+            # the discocyte expected below τ ≈ 0.88 on the oblate branch is a variant of the
+            # oblate class: checked on its own, so a convex oblate shape shows as unrelaxed
+            "variant_ok": (None if "discocyte" not in expected or not finest["shape_class"]
+                           else finest["shape_variant"] == "discocyte"),
             "within_tolerance": (branch == "prolate" and 0.7 <= tau <= 0.95
                                  and abs(_relative(value, reference)) <= tolerance),
             "in_tolerance_range": branch == "prolate" and 0.7 - 1e-9 <= tau <= 0.95 + 1e-9,
@@ -875,7 +879,9 @@ def build_report(vconfig: Mapping, plan: Mapping, runs_dir, bisections, report_p
                           ("yes" if s["within_tolerance"] else "**no**")
                           if s["in_tolerance_range"] else "n/a",
                           f"{s['shape_class'] or '—'} {s['shape_variant']} ({s['expected_shape']})"
-                          + (" **wrong**" if s["shape_ok"] is False else ""),
+                          + (" **wrong**" if s["shape_ok"] is False else "")
+                          + (" **no discocyte**" if s["shape_ok"] and s["variant_ok"] is False
+                             else ""),
                           ", ".join(s["regimes"]), _wall(s["wall_time_seconds"])]
                          for s in equilibrium["summary"]])]
         figure(plot_equilibrium(equilibrium, figures_dir),
@@ -898,10 +904,13 @@ def build_report(vconfig: Mapping, plan: Mapping, runs_dir, bisections, report_p
                      for s in equilibrium["summary"] if s["measured_reduced_volumes"]
                      and math.isfinite(s["measured_reduced_volumes"][-1])]
         wrong_text = ", ".join(f"{s['branch']} τ = {s['reduced_volume']:g}" for s in wrong)
+        flat = [s for s in equilibrium["summary"] if s["shape_ok"] and s["variant_ok"] is False]
+        flat_text = (f"; the discocyte expected on the oblate branch is missing (still convex) "
+                     f"at τ = {_list([s['reduced_volume'] for s in flat])}" if flat else "")
         findings.append(
             f"Equilibrium energies: {len(passed)} of {len(tested)} prolate points in τ ∈ "
             f"[0.7, 0.95] within {tol:.0%} of the reference after ε → 0; shape classes "
-            f"{'all as expected' if not wrong else 'wrong for ' + wrong_text}. "
+            f"{'all as expected' if not wrong else 'wrong for ' + wrong_text}{flat_text}. "
             + (f"The measured reduced volume ends {_f(min(drift_tau), 2)} to "
                f"{_f(max(drift_tau), 2)} away from the nominal one on the finest grid (area "
                "loss of the φ = 0 surface raises τ and lowers E_b)." if drift_tau else ""))

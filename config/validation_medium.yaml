@@ -86,14 +86,16 @@ cases:
 
 # Shown at the top of the report: what this run is and what the full validation adds.
 scope: |
-  **This is the medium validation** (`config/validation_medium.yaml`: 59 runs and a bisection,
-  1 h 11 min of wall time with `--cores 2` on the project's shared 2-core machine, next to a
-  benchmark run). Interface widths ε = 0.15, 0.125, 0.1 at ε/h = 1.0 (grids 30³–80³),
-  relaxation to at most 2 τ_κ and shear to at most a strain of 3, both with the settle stop
-  (window 0.5 τ_κ, tolerance 10⁻³), all six reduced volumes on both branches, box and C_κ scans
-  at ε = 0.15, and a bisection of the tumbling threshold at ε = 0.2 whose bracket ends are taken
-  from theory. The full validation (`config/validation.yaml`, ε/h = 1.2, relaxation to 4 τ_κ,
-  strain 10, bracket ends simulated) needs of the order of a day of one core.
+  **This is the medium validation** (`config/validation_medium.yaml`, 61 runs and a bisection on
+  the project's shared 2-core machine with `--cores 2`). Interface widths ε = 0.15, 0.125, 0.1 at
+  ε/h = 1.0 (grids 30³–80³); relaxation to at most 2 τ_κ with the settle stop (window 0.5 τ_κ);
+  shear to a strain of 2 with the settle stop (window 1 τ_κ, tolerance 10⁻³ rad), which none of
+  the default-box runs reached; all six reduced volumes on both branches; box scans at ε = 0.15
+  and 0.1 and a C_κ scan at ε = 0.15; and a search of the tumbling threshold at ε = 0.2, C_κ = 2
+  (simulated bracket ends, three bisection steps, tension diffusion τ_σ = 1). The sphere,
+  relaxation and inextensibility runs took 1 h 11 min of wall time in all; the shear runs and
+  the threshold search about 1 h 25 min (three invocations, one of them stopped to widen the tumbling bracket). The full validation (`config/validation.yaml`, ε/h = 1.2,
+  relaxation to 4 τ_κ, strain 10) needs of the order of a day of one core.
 
 # Shown at the end of the report: the reading of this run's numbers (markdown).
 notes: |
@@ -101,53 +103,65 @@ notes: |
   - *Sphere.* E_b = 8πκ to 0.1 % and ĉR = −2 to 0.2 % from ε = 0.15 down; area and volume kept
     to ≤ 0.1 % over 0.3 τ_κ at rest; the energy error falls as h^3.1.
   - *Prolate branch.* After ε → 0 all five prolate points with τ from 0.95 to 0.7 are within the
-    3 % criterion (−2.4 %, −1.9 %, −1.0 %, −1.7 %, +2.4 %), and so are the finest-width values
-    (−2.2 % to +1.6 %). The energies change by less than 2 % between the three widths, so the
-    extrapolation is well conditioned here. Every shape class is as expected (prolate, with the
-    dumbbell variant from τ = 0.8 down).
-  - *Oblate branch on the finest width.* E_b is within 0.2–2.6 % of the reference for
-    τ = 0.95–0.7 on ε = 0.1.
-  - *Tank-treading.* θ lies inside (0, 45°) and falls as τ falls, on every width and after
-    ε → 0; on the finest width θ(τ = 0.85) = 22.9° and θ(τ = 0.8) = 19.9° are within 1 % of
-    Keller–Skalak, θ(0.9) = 24.4° lies between the small-deformation (23.7°) and KS (27.0°)
-    values.
+    3 % criterion (−2.4 %, −1.9 %, −1.0 %, −1.7 %, +2.4 %). The remaining error is almost all
+    the reduced volume: the φ = 0 surface loses area while the tension builds up, so the shapes
+    end at τ_meas 0.01–0.03 above the nominal τ, where the reference energy is lower. Against the
+    reference at each shape's own τ_meas the ε → 0 errors are −0.1 %, −0.3 %, −0.8 %, −0.9 %,
+    +1.7 %. Every shape class is as expected (prolate, with the dumbbell variant from τ = 0.8
+    down).
+  - *Tank-treading, trend.* θ lies inside (0, 45°) and falls as τ falls, on every width and after
+    ε → 0.
+  - *Tank-treading in a large box.* The slow fall of θ in the default boxes is the periodic images:
+    at τ = 0.9, ε = 0.15 the late slope of θ is −0.46 °/τ_κ at L = 5.4, −0.28 at L = 6 and
+    +0.18 at L = 7.5, where the run settled at θ = 28.0° (the settle stop ended it at a
+    strain of 1.6). At ε = 0.1 both larger boxes settled: θ = 26.1° at L = 6 and 27.4° at L = 7.5 (late slopes +0.14 and +0.19 °/τ_κ) against 24.1° and still falling (−0.36 °/τ_κ) in the default L = 4.8 box. Through ε = 0.15 and 0.1 at L = 7.5 the ε → 0 angle is 26.1°, −3.5 % against Keller–Skalak (at L = 6: 25.5°, −5.6 %). Keller–Skalak gives 27.0° for a prolate spheroid of this τ,
+    small-deformation theory 23.7°.
+  - *Tumbling threshold, bracketed.* At τ = 0.9, C_κ = 2, ε = 0.2 (30³, L = 6) λ = 5.5, 12.75 and
+    16.375 tank-tread (fitted Keller–Skalak B = 1.313, 1.076, 1.015) and λ = 18.19 and 20 do not
+    (B = 0.988, 0.962): λ_c ∈ [16.4, 18.2]. The Keller–Skalak form B(λ) fitted through the five
+    B gives λ_c ≈ 17.2 with r = 0.61 and f2 = 0.10; all five steps are provisional (none settled
+    or tumbled within a strain of 5; near λ_c the dynamics slow down, as they must).
+  - *Local inextensibility, steady part.* Once the tension has built up (second half of each run)
+    the max local stretch falls with ε: 0.0149, 0.0103, 0.0078 τ_κ⁻¹ (about ε^1.6), and the area
+    drift is −0.14 %/τ_κ at ε = 0.15 and below 0.03 %/τ_κ at ε = 0.125 and 0.1.
 
   **What does not, and why.**
-  - *Oblate branch after ε → 0* (+8.6 % to +63 % below τ = 0.9): the oblate energies still rise
-    by 5–15 % from ε = 0.15 to ε = 0.1 (the rims of the discocytes are under-resolved at the
-    coarse widths; τ_meas at ε = 0.15 is 0.03–0.06 above nominal because the φ = 0 surface lost
-    area), so the linear fit overshoots. At ε = 0.15 the τ = 0.6 oblate run failed (drift
-    beyond 25 %). Finer widths are needed on this branch; the criterion applies to the prolate
-    branch only. The oblate shapes stay convex after 2 τ_κ (the reference is a discocyte below
-    τ ≈ 0.88): the relaxation is too short for the biconcave dimple to form.
-  - *Tank-treading angles are not settled.* The settle stop (range of θ below 10⁻³ rad over
-    0.5 τ_κ) ended most runs at a strain of ≈ 0.9, on the plateau near the maximum that θ
-    passes after its initial rise; the analysis' stricter classifier calls them `undetermined`.
-    A separate measurement at τ = 0.9, ε = 0.1 (docs/performance.md) shows θ falling afterwards
-    by ≈ 0.2° per τ_κ (24.44° at t = 1.6, 24.20° at t = 3), so θ at each width is uncertain by a
-    few tenths of a degree and the ε → 0 values (which amplify the differences) by a few
-    degrees: 33.2° at τ = 0.95 (+2.8 % against KS) but 21.9° at τ = 0.9 (−19 %). The stop
-    criterion needs a longer window (or the strain-10 runs of the full config) before these
-    numbers validate anything beyond the trend.
-  - *Box size matters.* At τ = 0.9, ε = 0.15, θ rises from 25.6° (L = 5.4) to 26.4° (L = 6) and
-    27.9° (L = 7.5): the periodic images of the default boxes (1.5–2 vesicle lengths) lower θ by
-    ≈ 2–3°, which is as large as the differences between widths. Converged angles need
-    L ≳ 7.5 R. C_κ changes θ by +0.2° (0.25) and −1.2° (1.0), both unsettled.
-  - *Tumbling threshold: no result.* The only bisection step (λ = 5.5, C_κ = 2, ε = 0.2, 30³)
-    failed at t = 1.45 (φ left [−1.5, 1.5]): from t ≈ 0.8 the max local stretch grew from 0.8 to
-    110 and the area by 20 %, a tension instability of this coarse, strongly sheared,
-    high-viscosity-contrast case (T = C_κ/C_T = 2000). The bracket [2, 9] therefore stays as
-    assumed; λ_c is not measured. Diagnostic runs at the same τ, C_κ, ε (30³, to t = 1): the
-    instability is not the viscosity contrast and not the time integrator — at λ = 1 it appears
-    earlier (failure at t = 0.58, stretch 1.2 → 60, area +17 %), and RK4 with a 9× smaller step
-    fails the same way at the same time. It is a grid-scale mode of the tension field that the
-    weak tension diffusion of C13 (τ_σ = 400 τ_κ) does not damp at this C_κ: with τ_σ = 10 the
-    same run stays stable (stretch ≤ 1.2, falling to 0.25) but loses 3 % of its area per τ_κ;
-    with T = 500 instead of C_κ/C_T = 2000 it survives to t = 1 with the stretch rising again.
-    Measuring λ_c needs this fixed in the solver (a tension regularisation that scales with C_κ
-    and h, or a finer width) before the bisection is worth its cost.
-  - *Inextensibility does not improve with ε over this range.* The area drift is −0.2 to
-    −0.3 % per τ_κ at all three widths and the max local stretch 0.10–0.17 (its maximum is
-    set by the first samples, while the tension builds up; the time mean falls, 0.020 → 0.016).
-    At ε = 0.1 the drift of θ above is of the same origin: the area the φ = 0 surface loses
-    slowly rounds the vesicle.
+  - *Tumbling threshold against theory.* λ_c ≈ 17 is three times the Keller–Skalak value 5.27
+    (small-deformation 2.14). The fitted f2 = 0.10 (a spheroid has 0.40) says the internal
+    viscosity acts about four times more weakly than for a sharp membrane. At ε = 0.2 the interface
+    is 0.28 R wide against a vesicle half-thickness of 0.8 R, so much of the interior has a viscosity
+    between η_in and η_out. The width matters: a run at ε = 0.15 (40³, λ = 5.5, `vesicle run
+    --reduced-volume 0.9 --capillary-number 2 --viscosity-ratio 5.5 --interface-width 0.15
+    --width-to-spacing 1 --box-length 6 --end-time 1 --initial-inclination 0.4
+    --tension-diffusion-time 1`) gives B = 1.238 over t = 0.5–1 where ε = 0.2 gives 1.334 over
+    the same window. With r fixed, that moves the Keller–Skalak estimate from about 19 to about 13,
+    and a linear ε → 0 of f2 through the two widths gives λ_c ≈ 7 (a rough estimate, not a
+    validated number). A bisection at two or more widths, ε ≤ 0.15, is needed. It costs about three
+    times the ε = 0.2 search per width (about 1 h of one core at ε = 0.2). C_κ = 2 and the L = 6
+    box also shift λ_c. Neither effect is separated here.
+  - *Tension regularisation.* At C_κ = 2 the paper's tension diffusion (τ_σ = 400 τ_κ) does not
+    damp a grid-scale tension mode that grows from the outer gate layers (docs/physics.md,
+    "Tension regularisation at high C_κ"): the first medium run failed at λ = 5.5. The search
+    uses τ_σ = 1. At λ = 1 that changes θ by 0.03° against τ_σ = 4 (27.87° and 27.90° over
+    t = 0.75–1.5) but halves the area loss (−1.8 % and −3.9 % over 1.5 τ_κ). The C_κ = 2 runs
+    therefore carry an area change of about 1 % per τ_κ, which raises τ by the same order.
+  - *Tank-treading angles in the default boxes are not settled.* The boxes that hold the initial
+    shape (L = 4.5–6) give θ still falling by 0.3–0.8 °/τ_κ at a strain of 2 (table). The ε → 0
+    values built on them (30.5°, 21.8°, 19.6°, 18.0° for τ = 0.95–0.8; −5 % to −19 % against
+    Keller–Skalak) inherit both the image effect and the widths' different boxes. They validate
+    the trend only. Converged angles need L ≳ 7.5 R at every width (≈ 2–4× the cost of these
+    runs) and a strain of 5–10.
+  - *Oblate branch.* On the finest width E_b is within 0.2–2.6 % of the reference for
+    τ = 0.95–0.7. After ε → 0 the values overshoot (+8.6 % to +63 % below τ = 0.9), even against the
+    reference at τ_meas (+6 % to +51 %). The error at τ_meas *grows* as ε falls (e.g. τ = 0.7:
+    −3.6 %, +1.7 %, +5.8 %), because the shapes on the finer grids are further from equilibrium
+    after 2 τ_κ. They are still convex, where the reference is a discocyte below τ ≈ 0.88. Relaxing
+    longer helps, but slowly: at τ = 0.7, ε = 0.125, 6 τ_κ (`vesicle run --reduced-volume 0.7
+    --capillary-number 0 --interface-width 0.125 --width-to-spacing 1 --initial-shape oblate
+    --end-time 6`) E_b/8πκ falls from 1.656 at t = 2 to 1.611 at t = 6, +1.3 % above the
+    reference at its τ_meas = 0.744, and is still falling; the shape is still convex. The oblate
+    branch needs relaxations of ≳ 10 τ_κ; the criterion applies to the prolate branch only.
+  - *Inextensibility over the whole run.* The start-up, while σ grows from zero, changes the area
+    by −0.29 %, −0.30 %, −0.35 % at ε = 0.15, 0.125, 0.1, and the max local stretch is set by the
+    first samples (0.10–0.17). Neither falls with ε over this range. It is a property of starting
+    from σ = 0, not of the steady scheme.

@@ -128,6 +128,13 @@ def _plan_and_runs(tmp_path):
             reduced_volume=TAU_EQ, capillary_number=0.0, interface_width=eps,
             time=np.arange(0.0, 2.0, 0.02),
             bending_energy=np.full(100, 8 * np.pi * ref * (1.01 - 0.5 * eps)))
+    # Oblate τ = 0.8, one width: a convex oblate spheroid where a discocyte is expected.
+    add("eq-oblate-0.2", "equilibrium", {"interface_width": 0.2, "reduced_volume": 0.8,
+                                        "initial_shape": "oblate"},
+        reduced_volume=0.8, capillary_number=0.0, interface_width=0.2,
+        time=np.arange(0.0, 2.0, 0.02),
+        bending_energy=np.full(100, 8 * np.pi * float(reference_reduced_energy(0.8, "oblate"))),
+        phi_final=ellipsoid_phi(32, 4.8, (1.343, 0.5544, 1.343), 0.2))
     # Prolate τ = 0.95: 10 % too low after ε → 0 (fails the 3 %); one width has no run file.
     ref95 = float(reference_reduced_energy(0.95, "prolate"))
     for eps in WIDTHS[:2]:
@@ -208,6 +215,10 @@ def test_sphere_and_equilibrium_measures(tmp_path):
         tau_meas = row["measured_reduced_volume"]
         expected = row["energy"] / float(reference_reduced_energy(tau_meas, row["branch"])) - 1
         assert row["error_at_measured"] == pytest.approx(expected, rel=1e-9)
+    oblate = next(s for s in eq["summary"] if s["branch"] == "oblate")
+    assert oblate["shape_class"] == "oblate" and oblate["shape_ok"]
+    assert oblate["variant_ok"] is False                    # convex, a discocyte is expected
+    assert by_tau[TAU_EQ]["variant_ok"] is None             # no variant expected on the prolate branch
     errors = by_tau[TAU_EQ]["errors_at_measured"]
     slope, intercept = np.polyfit(WIDTHS, errors, 1)
     assert by_tau[TAU_EQ]["error_at_measured_limit"] == pytest.approx(intercept, abs=1e-9)
@@ -229,6 +240,7 @@ def test_build_report(tmp_path):
         assert path.exists() and path.stat().st_size > 5000, name
         assert f"](validation/{name}.png)" in text
     assert "1 of 2 prolate points" in text                  # τ = 0.85 passes, τ = 0.95 fails
+    assert "the discocyte expected on the oblate branch is missing (still convex) at τ = 0.8" in text
     assert "-10.0 %" in text                                # the τ = 0.95 error
     assert "missing" in text                                # the run without a file
     assert "θ falls as τ falls: **yes** (ε → 0), **yes** (finest width;" in text
