@@ -1,4 +1,4 @@
-# Medium validation (same structure as config/validation.yaml), sized for about an hour of the
+# Medium validation (same structure as config/validation.yaml), sized for about 2.5 hours of the
 # project's 2-core machine:
 #   VESICLE_VALIDATION_CONFIG=config/validation_medium.yaml snakemake validate --cores 2
 # Three interface widths ε = 0.15, 0.125, 0.1 at ε/h = 1.0 (grids 32³–64³), relaxation to 2 τ_κ,
