@@ -4,9 +4,9 @@
 # workflow/rules/validate.smk only, and selected with the environment variable
 # VESICLE_VALIDATION_CONFIG (default: this file).
 #
-#   snakemake validate --cores 1                                   # this config: hours of CPU
+#   snakemake validate --cores 1                                   # this config: 1–2 days of CPU
 #   VESICLE_VALIDATION_CONFIG=config/validation_quick.yaml snakemake validate --cores 1
-#   VESICLE_VALIDATION_CONFIG=config/validation_medium.yaml snakemake validate --cores 2   # ~1 h
+#   VESICLE_VALIDATION_CONFIG=config/validation_medium.yaml snakemake validate --cores 2   # ~2.5 h
 #
 # Every case runs at several interface widths ε with the grid spacing h = ε / width_to_spacing,
 # and the report extrapolates to ε → 0 (analysis.extrapolation.fit_sharp_interface_limit).
@@ -17,8 +17,9 @@
 name: full                          # results/validation/<name>/ holds the runs
 title: Full validation
 description: >-
-  Three interface widths per case (ε = 0.2, 0.15, 0.1 at ε/h = 1.2), relaxation to 4 τ_κ, shear to
-  a strain of 10, and a bisection of the tumbling threshold in 5 steps.
+  Three interface widths per case (ε = 0.2, 0.15, 0.1 at ε/h = 1.2), relaxation up to 12 τ_κ with
+  the settle stop, shear to a strain of 10 in L = 7.5 boxes, and a 5-step bisection of the
+  tumbling threshold at two widths (ε = 0.2, 0.15).
 report: docs/validation.md          # the generated report
 figures: docs/validation            # its figures (PNG), linked from the report
 
@@ -45,7 +46,10 @@ cases:
     reduced_volume: [0.95, 0.9, 0.85, 0.8, 0.7, 0.6]
     initial_shape: [prolate, oblate]
     tolerance: 0.03
-    parameters: {capillary_number: 0.0, end_time: 4.0}
+    # the oblate branch relaxes slowly (convex after 2–6 τ_κ where a discocyte is expected,
+    # docs/validation.md): up to 12 τ_κ, stopped once E_b changes by < 10⁻³ over 1 τ_κ
+    parameters: {capillary_number: 0.0, end_time: 12.0, stop_when_settled: true,
+                 settle_window: 1.0, settle_tolerance: 1.0e-3}
 
   # 3. Tank-treading at λ = 1: θ(τ) at C_κ = 0.5, in (0, 45°), falling as τ falls; plus the
   #    dependence on the box size and on C_κ at τ = 0.9 (at the widest interface width).
@@ -53,22 +57,25 @@ cases:
     interface_width: [0.2, 0.15, 0.1]
     reduced_volume: [0.95, 0.9, 0.85, 0.8]
     capillary_number: 0.5
+    box_length: 7.5                 # the default boxes (4.5–6 R) keep θ falling (images)
     parameters:
       end_time: 20.0                # strain γ t = 10
       initial_inclination: 0.4
       stop_when_settled: true
       settle_window: 1.0
       settle_tolerance: 2.0e-3
-    box_scan: {reduced_volume: 0.9, box_length: [7.5, 9.0, 11.0]}
-    capillary_scan: {reduced_volume: 0.9, capillary_number: [0.25, 1.0, 2.0], end_time: 10.0}
+    box_scan: {reduced_volume: 0.9, box_length: [6.0, 9.0, 11.0]}
+    # C_κ = 2 needs the stronger tension diffusion (docs/physics.md); the scan stays below it
+    capillary_scan: {reduced_volume: 0.9, capillary_number: [0.25, 1.0], end_time: 10.0}
 
   # 4. Tumbling threshold at τ = 0.9: bisection in λ (each step one run; the bracket halves
   #    around the boundary). Theory: small-deformation 2.14, Keller-Skalak 5.27.
   tumbling:
-    interface_width: 0.15
+    # two widths: λ_c falls from ≈ 17 (ε = 0.2) to between 9 and 14 (ε = 0.15), docs/validation.md
+    interface_width: [0.2, 0.15]
     reduced_volume: 0.9
     capillary_number: 2.0
-    bracket: [1.5, 9.0]             # [λ tank-treading, λ beyond]; check_bracket runs the ends
+    bracket: [5.0, 20.0]            # [λ tank-treading, λ beyond]; check_bracket runs the ends
     check_bracket: true
     max_expansions: 2               # a bracket that misses λ_c is widened (× expansion_factor)
     expansion_factor: 2.0

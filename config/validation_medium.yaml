@@ -95,7 +95,8 @@ scope: |
   (simulated bracket ends, three bisection steps, tension diffusion τ_σ = 1). The sphere,
   relaxation and inextensibility runs took 1 h 11 min of wall time in all; the shear runs and
   the threshold search about 1 h 25 min (three invocations, one of them stopped to widen the tumbling bracket). The full validation (`config/validation.yaml`, ε/h = 1.2,
-  relaxation to 4 τ_κ, strain 10) needs of the order of a day of one core.
+  relaxation up to 12 τ_κ, strain 10 in L = 7.5 boxes, the threshold at ε = 0.2 and 0.15) needs
+  one to two days of one core.
 
 # Shown at the end of the report: the reading of this run's numbers (markdown).
 notes: |

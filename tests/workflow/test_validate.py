@@ -57,9 +57,12 @@ def test_full_plan_covers_the_issue():
     tt = [plan["runs"][i]["parameters"] for i in uses(plan, "tank_treading")]
     assert {p["reduced_volume"] for p in tt} == {0.95, 0.9, 0.85, 0.8}
     assert {p["capillary_number"] for p in tt} == {0.5}
-    assert len(plan["runs"]) == 3 + 36 + 12 + 3 + 3 + 3
-    (bisection,) = plan["bisections"].values()
-    assert bisection["check_bracket"] and bisection["steps"] == 5
+    assert {p["box_length"] for p in tt} == {7.5}
+    assert len(plan["runs"]) == 3 + 36 + 12 + 3 + 2 + 3
+    bisections = list(plan["bisections"].values())
+    assert sorted(b["parameters"]["interface_width"] for b in bisections) == [0.15, 0.2]
+    assert all(b["check_bracket"] and b["steps"] == 5 and b["max_expansions"] == 2
+               for b in bisections)
 
 
 def test_shared_runs_are_planned_once():
@@ -117,7 +120,7 @@ def test_dry_run_of_the_full_validation(workdir):
     done = snakemake(workdir, "-n", "validate", configfile=SWEEP, env=_env(None))
     assert done.returncode == 0, done.stdout + done.stderr
     jobs = planned_jobs(done.stdout)
-    assert jobs["validation_run"] == 60 and jobs["validation_bisect"] == 1
+    assert jobs["validation_run"] == 59 and jobs["validation_bisect"] == 2
     assert "results/validation/full/outcomes/" in done.stdout
 
 
