@@ -23,6 +23,7 @@ from collections.abc import Mapping
 from pathlib import Path
 
 import numpy as np
+from scipy.optimize import least_squares
 
 from analysis import theory
 from analysis.catalog import catalog_row
@@ -136,8 +137,6 @@ def fit_keller_skalak_threshold(viscosity_ratios, fitted_b) -> dict:
     bisection bracket: it assumes the vesicle's shape does not change with λ. Returns
     ``estimate``, ``r``, ``f2`` and ``points`` (NaN where fewer than two finite B).
     """
-    from scipy.optimize import least_squares
-
     lam = np.asarray(viscosity_ratios, dtype=float)
     b = np.asarray(fitted_b, dtype=float)
     good = np.isfinite(lam) & np.isfinite(b)
