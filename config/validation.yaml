@@ -71,7 +71,7 @@ cases:
   # 4. Tumbling threshold at τ = 0.9: bisection in λ (each step one run; the bracket halves
   #    around the boundary). Theory: small-deformation 2.14, Keller-Skalak 5.27.
   tumbling:
-    # two widths: λ_c falls from ≈ 17 (ε = 0.2) to between 9 and 14 (ε = 0.15), docs/validation.md
+    # two widths: λ_c falls from ≈ 17 (ε = 0.2) to between 11.5 and 14 (ε = 0.15), docs/validation.md
     interface_width: [0.2, 0.15]
     reduced_volume: 0.9
     capillary_number: 2.0

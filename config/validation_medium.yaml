@@ -131,13 +131,13 @@ notes: |
     (small-deformation 2.14). The fitted f2 = 0.10 (a spheroid has 0.40) says the internal
     viscosity acts about four times more weakly than for a sharp membrane. At ε = 0.2 the interface
     is 0.28 R wide against a vesicle half-thickness of 0.8 R, so much of the interior has a viscosity
-    between η_in and η_out. The width matters. Two runs at ε = 0.15 (40³, L = 6, to t = 1.5:
+    between η_in and η_out. The width matters. Three runs at ε = 0.15 (40³, L = 6, to t = 1.5:
     `vesicle run --reduced-volume 0.9 --capillary-number 2 --viscosity-ratio λ --interface-width
     0.15 --width-to-spacing 1 --box-length 6 --end-time 1.5 --initial-inclination 0.4
-    --tension-diffusion-time 1 --stokes-tolerance 1e-5`, 16–21 min each) give B = 1.088 at λ = 9
-    and 0.969 at λ = 14, so λ_c ∈ [9, 14] there. With B fitted over the same window
+    --tension-diffusion-time 1 --stokes-tolerance 1e-5`, 15–21 min each) give B = 1.088 at λ = 9,
+    1.021 at λ = 11.5 and 0.969 at λ = 14, so λ_c ∈ [11.5, 14] there. With B fitted over the same window
     (t = 0.75–1.5) at both widths, the Keller–Skalak form puts λ_c at 16.5 for ε = 0.2 (f2 = 0.108)
-    and 12.4 for ε = 0.15 (f2 = 0.143). If f2 is linear in ε, its ε → 0 value is ≈ 0.25, and
+    and 12.4 for ε = 0.15 (f2 = 0.143, three points). If f2 is linear in ε, its ε → 0 value is ≈ 0.25, and
     λ_c ≈ 7.6: a rough estimate, not a validated number, though it is of the Keller–Skalak order.
     A bisection at two or more widths, ε ≤ 0.15, is needed. It costs about three times the ε = 0.2
     search per width (about 1 h of one core at ε = 0.2). C_κ = 2 and the L = 6 box also shift
