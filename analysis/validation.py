@@ -374,16 +374,18 @@ def _expected_shape(branch: str, tau: float) -> str:
     return "oblate (discocyte)" if tau < 0.88 else "oblate"
 
 
-def _late_slope(time, values) -> float:
-    """Least-squares slope of ``values`` over the last half of ``time`` (units per τ_κ); NaN
-    with fewer than three finite samples there."""
+def _late_slope(time, values, split: float = 0.5) -> float:
+    """Least-squares slope of ``values`` after ``split`` × the run's duration (units per τ_κ);
+    NaN with fewer than three finite samples there."""
     time, values = np.asarray(time, dtype=float), np.asarray(values, dtype=float)
-    late = slice(len(time) // 2, None)
-    t, v = time[late], values[late]
-    good = np.isfinite(t) & np.isfinite(v)
-    if good.sum() < 3:
+    good = np.isfinite(time) & np.isfinite(values)
+    t, v = time[good], values[good]
+    if t.size < 3:
         return math.nan
-    return float(np.polyfit(t[good], v[good], 1)[0])
+    late = t >= t[0] + split * (t[-1] - t[0])
+    if late.sum() < 3:
+        return math.nan
+    return float(np.polyfit(t[late], v[late], 1)[0])
 
 
 def tank_treading_results(plan: Mapping, runs_dir) -> dict:
@@ -479,6 +481,11 @@ def tumbling_results(bisections) -> list[dict]:
     return out
 
 
+#: What :func:`steady_inextensibility` returns for a run without a usable time series.
+NO_STEADY_INEXTENSIBILITY = {"startup_area_change": math.nan, "steady_area_drift_rate": math.nan,
+                             "steady_max_stretch": math.nan}
+
+
 def steady_inextensibility(time, area, stretch, split: float = 0.5) -> dict:
     """Split a shear run's area and local stretch into its start-up and its steady part.
 
@@ -493,19 +500,17 @@ def steady_inextensibility(time, area, stretch, split: float = 0.5) -> dict:
     samples lie after the split.
     """
     time, area, stretch = (np.asarray(x, dtype=float) for x in (time, area, stretch))
-    out = {"startup_area_change": math.nan, "steady_area_drift_rate": math.nan,
-           "steady_max_stretch": math.nan}
+    out = dict(NO_STEADY_INEXTENSIBILITY)
     good = np.isfinite(time) & np.isfinite(area)
     if good.sum() < 4:
         return out
     time, area, stretch = time[good], area[good], stretch[good]
-    t_split = time[0] + split * (time[-1] - time[0])
-    late = time >= t_split
+    late = time >= time[0] + split * (time[-1] - time[0])
     if late.sum() < 3:
         return out
     relative = area / area[0]
     out["startup_area_change"] = float(relative[~late][-1] - 1.0) if (~late).any() else 0.0
-    out["steady_area_drift_rate"] = float(np.polyfit(time[late], relative[late], 1)[0])
+    out["steady_area_drift_rate"] = _late_slope(time, relative, split)
     late_stretch = stretch[late][np.isfinite(stretch[late])]
     if late_stretch.size:
         out["steady_max_stretch"] = float(late_stretch.max())
@@ -526,7 +531,7 @@ def inextensibility_results(plan: Mapping, runs_dir) -> dict:
         duration = record["final_time"]
         record["area_drift_rate"] = (record["area_drift"] / duration
                                      if duration and math.isfinite(duration) else math.nan)
-        record.update(steady_inextensibility([], [], []))
+        record.update(NO_STEADY_INEXTENSIBILITY)
         if record["status"] == "completed":
             with open_run(path) as run:
                 record.update(steady_inextensibility(
