@@ -45,6 +45,7 @@ __all__ = [
     "equilibrium_results",
     "tank_treading_results",
     "tumbling_results",
+    "threshold_width_limit",
     "inextensibility_results",
     "steady_inextensibility",
     "build_report",
@@ -478,6 +479,48 @@ def tumbling_results(bisections) -> list[dict]:
                 [s.get("fitted_b", math.nan) for s in steps]),
             "bracket_checked": bool(spec.get("check_bracket")), "steps": steps,
         })
+    return out
+
+
+def threshold_width_limit(tumbling: list[dict]) -> list[dict]:
+    """ε → 0 of the tumbling threshold, per (τ, C_κ) searched at two or more widths.
+
+    Keller–Skalak's B(λ) = 1 gives λ_c = 1 + 1/(r f2): the threshold is set by the coupling
+    r·f2 between the internal flow and the rotation of the shape, and that coupling, not λ_c,
+    is what the diffuse interface weakens smoothly (λ_c − 1 diverges as the coupling vanishes).
+    So the coupling 1/(λ_c − 1) is extrapolated linearly in ε, for the bisection's estimate and
+    for the λ_c of the fitted Keller–Skalak form, and turned back into λ_c(ε → 0). Returns one
+    dict per group: τ, C_κ, widths, the per-width λ_c and their limits (NaN where not defined).
+    """
+    groups: dict[tuple[float, float], list[dict]] = {}
+    for item in tumbling:
+        p = item["parameters"]
+        key = (float(p["reduced_volume"]), float(p["capillary_number"]))
+        groups.setdefault(key, []).append(item)
+
+    def limit(widths, thresholds):
+        coupling = [1.0 / (t - 1.0) if math.isfinite(t) and t > 1.0 else math.nan
+                    for t in thresholds]
+        fit = _extrapolate(widths, coupling)
+        value = fit["value"]
+        return 1.0 + 1.0 / value if math.isfinite(value) and value > 0 else math.nan
+
+    out = []
+    for (tau, capillary), items in sorted(groups.items()):
+        items = sorted(items, key=lambda i: -float(i["parameters"]["interface_width"]))
+        widths = [float(i["parameters"]["interface_width"]) for i in items]
+        if len(set(widths)) < 2:
+            continue
+        bisection = [i["estimate"] if i["bracketed"] else math.nan for i in items]
+        fitted = [i["keller_skalak_fit"]["estimate"] for i in items]
+        out.append({"reduced_volume": tau, "capillary_number": capillary,
+                    "interface_width": widths, "estimate": bisection,
+                    "keller_skalak_fit": fitted,
+                    "limit": limit(widths, bisection),
+                    "keller_skalak_fit_limit": limit(widths, fitted),
+                    "keller_skalak": items[0]["keller_skalak"],
+                    "small_deformation": items[0]["small_deformation"],
+                    "provisional": any(i["provisional"] for i in items)})
     return out
 
 
@@ -1061,6 +1104,28 @@ def build_report(vconfig: Mapping, plan: Mapping, runs_dir, bisections, report_p
                 f"{' (provisional verdicts)' if item['provisional'] else ''}; the bracket "
                 f"{'contains a' if between else 'contains neither'} theoretical value "
                 f"(KS {_f(item['keller_skalak'])}, SD {_f(item['small_deformation'])}).")
+        for group in threshold_width_limit(tumbling):
+            ks = group["keller_skalak"]
+            body += [f"**ε → 0 of the threshold** at τ = {group['reduced_volume']:g}, C_κ = "
+                     f"{group['capillary_number']:g}: bisection estimates "
+                     f"{_list(group['estimate'])} and Keller–Skalak-fit λ_c "
+                     f"{_list(group['keller_skalak_fit'], lambda v: _f(v, 3))} at ε = "
+                     f"{_list(group['interface_width'])}. The coupling 1/(λ_c − 1) = r·f2, "
+                     "extrapolated linearly in ε, gives λ_c(ε → 0) = "
+                     f"**{_f(group['limit'], 3)}** (bisection) and "
+                     f"**{_f(group['keller_skalak_fit_limit'], 3)}** (fit); Keller–Skalak "
+                     f"{_f(ks)}, small-deformation {_f(group['small_deformation'])}"
+                     f"{' (provisional verdicts)' if group['provisional'] else ''}.", ""]
+            summary_rows.append(["4 tumbling", f"λ_c at τ = {group['reduced_volume']:g}, ε → 0",
+                                 _f(group["limit"], 3),
+                                 f"{_f(ks)} (KS), {_f(group['small_deformation'])} (SD)",
+                                 "Keller–Skalak / small deformation",
+                                 _pct(_relative(group["limit"], ks)) + " (KS)"])
+            findings.append(
+                f"Tumbling threshold after ε → 0 (coupling 1/(λ_c − 1) linear in ε, "
+                f"{len(group['interface_width'])} widths): λ_c ≈ {_f(group['limit'], 3)} "
+                f"(Keller–Skalak-fit route {_f(group['keller_skalak_fit_limit'], 3)}) against "
+                f"Keller–Skalak {_f(ks)}.")
         figure(plot_tumbling(tumbling, figures_dir), "θ(t) of the bisection steps")
 
     # 5. Inextensibility

@@ -40,21 +40,24 @@ cases:
       settle_tolerance: 1.0e-3
 
   tank_treading:
-    interface_width: [0.15, 0.125, 0.1]
+    # Two widths in an L = 7.5 box: the default boxes (L = 4.8-5.4) hold the shape but not its
+    # periodic images, whose pull makes θ drift by 0.3-0.8 °/τ_κ (box scan).
+    interface_width: [0.15, 0.1]
     reduced_volume: [0.95, 0.9, 0.85, 0.8]
     capillary_number: 0.5
+    box_length: 7.5
     parameters:
       end_time: 4.0                 # strain 2
       initial_inclination: 0.4
       stop_when_settled: true
       settle_window: 1.0            # 0.5 τ_κ stopped the runs on the plateau near t ≈ 1.8
       settle_tolerance: 1.0e-3
-    box_scan: {reduced_volume: 0.9, interface_width: [0.15, 0.1], box_length: [6.0, 7.5]}
+    box_scan: {reduced_volume: 0.9, interface_width: [0.15, 0.1], box_length: [4.8, 6.0]}
     capillary_scan: {reduced_volume: 0.9, interface_width: 0.15, capillary_number: [0.25, 1.0],
                      end_time: 4.0}
 
   tumbling:
-    interface_width: 0.2
+    interface_width: [0.2, 0.15]
     reduced_volume: 0.9
     capillary_number: 2.0
     # λ = 5.5 tank-treads here with a fitted Keller–Skalak B = 1.31 (well above 1): at ε = 0.2
@@ -77,6 +80,14 @@ cases:
       stop_when_settled: true
       settle_window: 0.5
       settle_tolerance: 1.0e-3
+    width_overrides:
+      # At ε = 0.15 (40³) a run costs about 3× one at ε = 0.2. Runs outside this search put the
+      # threshold in [11.5, 14] (notes below): its ends are simulated again, then bisected twice,
+      # to t = 1.5 (strain 3) in the same L = 6 box as at ε = 0.2.
+      0.15:
+        bracket: [11.5, 14.0]
+        steps: 2
+        parameters: {end_time: 1.5, box_length: 6.0}
 
   inextensibility:
     interface_width: [0.15, 0.125, 0.1]

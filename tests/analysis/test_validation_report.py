@@ -269,6 +269,30 @@ def test_steady_inextensibility_separates_the_tension_start_up_from_the_steady_d
     assert all(np.isnan(v) for v in short.values())
 
 
+def test_threshold_limit_extrapolates_the_coupling_not_the_threshold():
+    from analysis.validation import threshold_width_limit
+
+    # a coupling r·f2 = 1/(λ_c − 1) linear in ε, c(ε) = 0.2 − 0.7 ε: λ_c(0) = 6, λ_c(0.2) ≈ 17.7,
+    # λ_c(0.15) ≈ 11.5; a straight line through λ_c itself would give a negative limit
+    def item(eps, bracketed=True, tau=0.9):
+        lam_c = 1.0 + 1.0 / (0.2 - 0.7 * eps)
+        return {"parameters": {"reduced_volume": tau, "capillary_number": 2.0,
+                               "interface_width": eps},
+                "estimate": lam_c, "bracketed": bracketed, "provisional": True,
+                "keller_skalak_fit": {"estimate": lam_c + 0.5},
+                "keller_skalak": 5.27, "small_deformation": 2.14}
+
+    (group,) = threshold_width_limit([item(0.2), item(0.15), item(0.25, tau=0.8)])
+    assert group["interface_width"] == [0.2, 0.15]
+    assert group["limit"] == pytest.approx(6.0, rel=1e-9)
+    assert 6.0 < group["keller_skalak_fit_limit"] < 7.0
+    assert group["provisional"]
+    # a search whose bracket missed the threshold gives no limit; one width gives no group
+    (group,) = threshold_width_limit([item(0.2), item(0.15, bracketed=False)])
+    assert math.isnan(group["limit"]) and math.isfinite(group["keller_skalak_fit_limit"])
+    assert threshold_width_limit([item(0.2)]) == []
+
+
 def test_keller_skalak_threshold_fit_recovers_the_constants_of_synthetic_b():
     from analysis.validation import fit_keller_skalak_threshold
 

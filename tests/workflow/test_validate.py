@@ -58,11 +58,13 @@ def test_full_plan_covers_the_issue():
     assert {p["reduced_volume"] for p in tt} == {0.95, 0.9, 0.85, 0.8}
     assert {p["capillary_number"] for p in tt} == {0.5}
     assert {p["box_length"] for p in tt} == {7.5}
-    assert len(plan["runs"]) == 3 + 36 + 12 + 3 + 2 + 3
+    # sphere, equilibrium, tank-treading, box scan, C_κ scan, inextensibility, bracket ends
+    assert len(plan["runs"]) == 3 + 36 + 12 + 3 + 2 + 3 + 4
     bisections = list(plan["bisections"].values())
     assert sorted(b["parameters"]["interface_width"] for b in bisections) == [0.15, 0.2]
     assert all(b["check_bracket"] and b["steps"] == 5 and b["max_expansions"] == 2
                for b in bisections)
+    assert len(uses(plan, "tumbling", "bracket")) == 4
 
 
 def test_shared_runs_are_planned_once():
@@ -120,7 +122,7 @@ def test_dry_run_of_the_full_validation(workdir):
     done = snakemake(workdir, "-n", "validate", configfile=SWEEP, env=_env(None))
     assert done.returncode == 0, done.stdout + done.stderr
     jobs = planned_jobs(done.stdout)
-    assert jobs["validation_run"] == 59 and jobs["validation_bisect"] == 2
+    assert jobs["validation_run"] == 63 and jobs["validation_bisect"] == 2
     assert "results/validation/full/outcomes/" in done.stdout
 
 
@@ -204,3 +206,63 @@ def test_bracket_widening_settings_are_checked(change, key):
     config["cases"]["tumbling"].update(change)
     with pytest.raises(validation_plan.ValidationConfigError, match=key):
         validation_plan.build_plan(config)
+
+
+def two_width_search() -> dict:
+    """The quick config with the threshold searched at two widths, the finer one overridden."""
+    config = load(QUICK)
+    tumbling = config["cases"]["tumbling"]
+    tumbling.update(interface_width=[0.25, 0.2], check_bracket=True)
+    tumbling["width_overrides"] = {0.2: {"bracket": [3.0, 6.0], "steps": 1,
+                                         "parameters": {"end_time": 0.75, "box_length": 6.0}}}
+    return config
+
+
+def test_width_overrides_set_the_search_of_one_width():
+    from runtable import canonical_parameters, make_run_id
+
+    config = two_width_search()
+    plan = validation_plan.build_plan(config)
+    coarse = plan["bisections"]["tau0.9-Ck2-eps0.25"]
+    fine = plan["bisections"]["tau0.9-Ck2-eps0.2"]
+    assert coarse["bracket"] == [2.0, 8.0] and coarse["steps"] == 2
+    assert fine["bracket"] == [3.0, 6.0] and fine["steps"] == 1
+    assert fine["parameters"]["end_time"] == 0.75 and fine["parameters"]["box_length"] == 6.0
+    # the other parameters of the case stay, and the coarse search is untouched
+    shared = config["cases"]["tumbling"]["parameters"]
+    assert all(fine["parameters"][k] == v for k, v in shared.items() if k != "end_time")
+    assert coarse["parameters"]["end_time"] == shared["end_time"]
+    assert "box_length" not in coarse["parameters"]
+    # the simulated ends are runs of the plan, with the run ids the bisection computes for them
+    ends = uses(plan, "tumbling", "bracket")
+    assert sorted(ends) == sorted(coarse["bracket_runs"] + fine["bracket_runs"])
+    for spec in (coarse, fine):
+        for run_id, value in zip(spec["bracket_runs"], spec["bracket"], strict=True):
+            expected = canonical_parameters({**spec["parameters"], "viscosity_ratio": value})
+            assert make_run_id(expected) == run_id
+            assert plan["runs"][run_id]["parameters"] == expected
+
+
+@pytest.mark.parametrize("override, key", [
+    ({0.15: {"steps": 1}}, "cases.tumbling.width_overrides.0.15: not one of"),
+    ({0.2: {"stepz": 1}}, "cases.tumbling.width_overrides.0.2: unknown keys ['stepz']"),
+    ({0.2: {"bracket": [6.0, 3.0]}}, "cases.tumbling.width_overrides.0.2.bracket"),
+    ({0.2: {"max_expansions": 1, "check_bracket": False}},
+     "cases.tumbling.width_overrides.0.2.max_expansions"),
+    ({0.2: [3.0, 6.0]}, "cases.tumbling.width_overrides.0.2: a mapping"),
+])
+def test_width_override_errors_name_the_width_and_key(override, key):
+    config = two_width_search()
+    config["cases"]["tumbling"]["width_overrides"] = override
+    with pytest.raises(validation_plan.ValidationConfigError) as info:
+        validation_plan.build_plan(config)
+    assert key in str(info.value)
+
+
+def test_dry_run_runs_the_bracket_ends_as_their_own_jobs(workdir, tmp_path):
+    path = tmp_path / "two_widths.yaml"
+    path.write_text(yaml.safe_dump(two_width_search()))
+    done = snakemake(workdir, "-n", "validate", configfile=SWEEP, env=_env(path))
+    assert done.returncode == 0, done.stdout + done.stderr
+    jobs = planned_jobs(done.stdout)
+    assert jobs["validation_run"] == 21 + 4 and jobs["validation_bisect"] == 2

@@ -51,9 +51,16 @@ rule validation_run:
 
 
 rule validation_bisect:
-    """Bisect the viscosity ratio between tank-treading and tumbling/swinging (one run per step)."""
+    """Bisect the viscosity ratio between tank-treading and tumbling/swinging (one run per step).
+
+    Simulated bracket ends are ordinary validation runs (run side by side beforehand); the
+    bisection reuses them by run id and runs its own steps one after another.
+    """
     input:
         cache=ancient(WARM_CACHE_FLAG),
+        bracket_ends=lambda wildcards: [
+            f"{VALIDATION_DIR}/outcomes/{run_id}.json"
+            for run_id in VALIDATION_PLAN["bisections"][wildcards.name].get("bracket_runs", [])],
     output:
         f"{VALIDATION_DIR}/bisection/{{name}}.json",
     params:

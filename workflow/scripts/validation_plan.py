@@ -6,6 +6,11 @@ names of the solver parameters: a case is a set of runs (the product of its axes
 ``parameters`` on top of the shared ``parameters``), and a bisection is a base parameter set plus
 a bracket in the viscosity ratio. Run ids are those of the sweep workflow (runtable.make_run_id),
 so the same parameter set requested by two cases is one run.
+
+The tumbling case may set its search per interface width (``width_overrides``: bracket, steps,
+parameters, ...), since the threshold moves with ε. Simulated bracket ends (``check_bracket``)
+are ordinary runs of the plan (role ``bracket``), so the workflow runs them side by side before
+the bisection, which reuses them by run id.
 """
 
 from __future__ import annotations
@@ -27,7 +32,10 @@ TOP_KEYS = {"name", "title", "description", "scope", "notes", "report", "figures
 #: Keys a case section may have besides its axes.
 CASE_KEYS = {"description", "parameters", "tolerance", "box_scan", "capillary_scan", "branch_scan",
              "bracket", "steps", "check_bracket", "decision_fraction", "max_expansions",
-             "expansion_factor"}
+             "expansion_factor", "width_overrides"}
+#: Keys of the tumbling search that ``width_overrides`` may set for one interface width.
+SEARCH_KEYS = ("bracket", "steps", "check_bracket", "decision_fraction", "max_expansions",
+               "expansion_factor", "parameters")
 
 
 #: Extra runs of a case: overrides of its axes and parameters (interface width: the first one).
@@ -98,26 +106,77 @@ def check_config(vconfig: Mapping) -> None:
             raise ValidationConfigError(f"cases.{case}: unknown keys {extra}")
     tumbling = cases.get("tumbling")
     if tumbling is not None:
-        bracket = tumbling.get("bracket")
-        if (not isinstance(bracket, (list, tuple)) or len(bracket) != 2
-                or not 0 < float(bracket[0]) < float(bracket[1])):
-            raise ValidationConfigError(
-                f"cases.tumbling.bracket: {bracket!r} must be [low, high] with 0 < low < high")
-        steps = tumbling.get("steps")
-        if not isinstance(steps, int) or not 1 <= steps <= 20:
-            raise ValidationConfigError(f"cases.tumbling.steps: {steps!r} must be an int in [1, 20]")
-        expansions = tumbling.get("max_expansions", 0)
-        if not isinstance(expansions, int) or isinstance(expansions, bool) or not 0 <= expansions <= 5:
-            raise ValidationConfigError(
-                f"cases.tumbling.max_expansions: {expansions!r} must be an int in [0, 5]")
-        if expansions and not tumbling.get("check_bracket", False):
-            raise ValidationConfigError(
-                "cases.tumbling.max_expansions: widening the bracket needs check_bracket: true")
-        factor = tumbling.get("expansion_factor", 2.0)
-        if (not isinstance(factor, (int, float)) or isinstance(factor, bool)
-                or not 1.0 < float(factor) <= 10.0):
-            raise ValidationConfigError(
-                f"cases.tumbling.expansion_factor: {factor!r} must be a number in (1, 10]")
+        _check_search("cases.tumbling", tumbling)
+        overrides = tumbling.get("width_overrides") or {}
+        if not isinstance(overrides, Mapping):
+            raise ValidationConfigError("cases.tumbling.width_overrides: a mapping from an "
+                                        "interface width to search settings is required")
+        widths = _axis("tumbling", "interface_width", tumbling.get("interface_width"))
+        for width, override in overrides.items():
+            where = f"cases.tumbling.width_overrides.{width}"
+            if _matching_width(width, widths) is None:
+                raise ValidationConfigError(f"{where}: not one of the case's interface widths "
+                                            f"{widths}")
+            if not isinstance(override, Mapping):
+                raise ValidationConfigError(f"{where}: a mapping of search settings is required")
+            extra = sorted(set(override) - set(SEARCH_KEYS))
+            if extra:
+                raise ValidationConfigError(f"{where}: unknown keys {extra} (allowed: "
+                                            f"{list(SEARCH_KEYS)})")
+            _check_search(where, _merged_search(tumbling, override))
+
+
+def _matching_width(width: Any, widths: list) -> float | None:
+    """The case width equal to ``width`` (to 1e-9), or None; a non-number matches nothing."""
+    try:
+        value = float(width)
+    except (TypeError, ValueError):
+        return None
+    for candidate in widths:
+        if candidate is not None and abs(float(candidate) - value) <= 1e-9:
+            return float(candidate)
+    return None
+
+
+def _merged_search(section: Mapping, override: Mapping) -> dict:
+    """The tumbling section with one width's overrides on top (``parameters`` merged key by key)."""
+    merged = {**section, **{k: v for k, v in override.items() if k != "parameters"}}
+    merged["parameters"] = {**(section.get("parameters") or {}),
+                            **(override.get("parameters") or {})}
+    return merged
+
+
+def _check_search(where: str, tumbling: Mapping) -> None:
+    """Raise ValidationConfigError for a malformed bracket, step count or widening setting."""
+    bracket = tumbling.get("bracket")
+    if (not isinstance(bracket, (list, tuple)) or len(bracket) != 2
+            or not all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in bracket)
+            or not 0 < float(bracket[0]) < float(bracket[1])):
+        raise ValidationConfigError(
+            f"{where}.bracket: {bracket!r} must be [low, high] with 0 < low < high")
+    steps = tumbling.get("steps")
+    if not isinstance(steps, int) or isinstance(steps, bool) or not 1 <= steps <= 20:
+        raise ValidationConfigError(f"{where}.steps: {steps!r} must be an int in [1, 20]")
+    expansions = tumbling.get("max_expansions", 0)
+    if not isinstance(expansions, int) or isinstance(expansions, bool) or not 0 <= expansions <= 5:
+        raise ValidationConfigError(
+            f"{where}.max_expansions: {expansions!r} must be an int in [0, 5]")
+    if expansions and not tumbling.get("check_bracket", False):
+        raise ValidationConfigError(
+            f"{where}.max_expansions: widening the bracket needs check_bracket: true")
+    factor = tumbling.get("expansion_factor", 2.0)
+    if (not isinstance(factor, (int, float)) or isinstance(factor, bool)
+            or not 1.0 < float(factor) <= 10.0):
+        raise ValidationConfigError(
+            f"{where}.expansion_factor: {factor!r} must be a number in (1, 10]")
+    fraction = tumbling.get("decision_fraction", 0.5)
+    if (not isinstance(fraction, (int, float)) or isinstance(fraction, bool)
+            or not 0.0 < float(fraction) < 1.0):
+        raise ValidationConfigError(
+            f"{where}.decision_fraction: {fraction!r} must be a number in (0, 1)")
+    if not isinstance(tumbling.get("parameters") or {}, Mapping):
+        raise ValidationConfigError(f"{where}.parameters: a mapping of solver parameters is "
+                                    "required")
 
 
 def build_plan(vconfig: Mapping) -> dict:
@@ -142,22 +201,36 @@ def build_plan(vconfig: Mapping) -> dict:
     bisections: dict[str, dict] = {}
     for case, section in vconfig["cases"].items():
         if case == "tumbling":
-            base = _runs_of(case, section, shared, "base",
-                            override={"viscosity_ratio": None})
-            for item in base:
-                p = dict(item["parameters"])
-                p.pop("viscosity_ratio", None)
-                name = (f"tau{p['reduced_volume']:g}-Ck{p['capillary_number']:g}"
-                        f"-eps{p['interface_width']:g}")
-                bisections[name] = {
-                    "parameters": p,
-                    "bracket": [float(v) for v in section["bracket"]],
-                    "steps": int(section["steps"]),
-                    "check_bracket": bool(section.get("check_bracket", False)),
-                    "decision_fraction": float(section.get("decision_fraction", 0.5)),
-                    "max_expansions": int(section.get("max_expansions", 0)),
-                    "expansion_factor": float(section.get("expansion_factor", 2.0)),
-                }
+            overrides = section.get("width_overrides") or {}
+            widths = _axis(case, "interface_width", section.get("interface_width"))
+            for width in widths:
+                override = next((o for w, o in overrides.items()
+                                 if _matching_width(w, [width]) is not None), {})
+                search = _merged_search(section, override)
+                axes = {"viscosity_ratio": None}
+                if width is not None:
+                    axes["interface_width"] = width
+                for item in _runs_of(case, search, shared, "base", override=axes):
+                    p = dict(item["parameters"])
+                    p.pop("viscosity_ratio", None)
+                    name = (f"tau{p['reduced_volume']:g}-Ck{p['capillary_number']:g}"
+                            f"-eps{p['interface_width']:g}")
+                    bracket = [float(v) for v in search["bracket"]]
+                    check_bracket = bool(search.get("check_bracket", False))
+                    ends = ([{"case": case, "role": "bracket",
+                              "parameters": canonical_parameters({**p, "viscosity_ratio": v})}
+                             for v in bracket] if check_bracket else [])
+                    add(ends)
+                    bisections[name] = {
+                        "parameters": p,
+                        "bracket": bracket,
+                        "steps": int(search["steps"]),
+                        "check_bracket": check_bracket,
+                        "decision_fraction": float(search.get("decision_fraction", 0.5)),
+                        "max_expansions": int(search.get("max_expansions", 0)),
+                        "expansion_factor": float(search.get("expansion_factor", 2.0)),
+                        "bracket_runs": [make_run_id(e["parameters"]) for e in ends],
+                    }
             continue
         add(_runs_of(case, section, shared, "main"))
         first_width = _axis(case, "interface_width", section.get("interface_width"))[0]
