@@ -228,8 +228,16 @@ def test_build_report(tmp_path):
     plan, runs_dir, bisections = _plan_and_runs(tmp_path)
     report = tmp_path / "docs" / "validation.md"
     figures = tmp_path / "docs" / "validation"
+    # the same search at a second width, with a lower threshold: the report takes ε → 0
+    finer = {**bisections[0], "name": "tau0.9-eps0.15", "final_bracket": [4.0, 5.0],
+             "parameters": {**bisections[0]["parameters"], "interface_width": 0.15}}
+    bisections = [*bisections, finer]
     build_report(VCONFIG, plan, runs_dir, bisections, report, figures, notes="Extra notes.")
     text = report.read_text()
+    # coupling 1/(λ_c − 1): 1/4.75 at ε = 0.2, 1/3.5 at 0.15 → 0.5113 at ε = 0 → λ_c = 2.96
+    assert ("**ε → 0 of the threshold** at τ = 0.9, C_κ = 2: bisection estimates 5.75, 4.5"
+            in text)
+    assert "gives λ_c(ε → 0) = **2.96** (bisection)" in text
     for heading in ("## Summary", "## 1. Sphere at rest", "## 2. Equilibrium shapes",
                     "## 3. Tank-treading", "## 4. Tumbling threshold", "## 5. Local inextensibility",
                     "## Interpretation", "## Scope of this run"):
