@@ -745,8 +745,8 @@ def plot_tank_treading(tank: dict, runs_dir, figures_dir: Path) -> str | None:
 def plot_tumbling(tumbling: list[dict], figures_dir: Path) -> str | None:
     if not tumbling:
         return None
-    fig, axes = new_figure(1, len(tumbling))
-    for ax, item in zip(axes, tumbling, strict=True):
+    fig, axes = new_figure(1, len(tumbling) + 1)
+    for ax, item in zip(axes, tumbling, strict=False):
         for step in item["steps"]:
             path = Path(step["run_file"])
             if not path.exists():
@@ -764,6 +764,26 @@ def plot_tumbling(tumbling: list[dict], figures_dir: Path) -> str | None:
         ax.set_ylabel("θ (deg)")
         ax.set_title(f"bisection {item['name']}", fontsize=9)
         ax.legend(fontsize=7)
+    # Last panel: the Keller–Skalak B of every step against λ, with the fitted B(λ) per width
+    ax = axes[-1]
+    for item in tumbling:
+        lam = np.array([s["viscosity_ratio"] for s in item["steps"]], dtype=float)
+        b = np.array([s.get("fitted_b", math.nan) for s in item["steps"]], dtype=float)
+        label = f"ε = {float(item['parameters']['interface_width']):g}"
+        (points,) = ax.plot(lam, b, "o", label=label)
+        fit = item["keller_skalak_fit"]
+        if math.isfinite(fit["estimate"]):
+            grid = np.linspace(1.0, max(float(np.nanmax(lam)), fit["estimate"]) * 1.1, 200)
+            r, f2 = fit["r"], fit["f2"]
+            ax.plot(grid, r + (1.0 - r * r) / (r * (1.0 + f2 * (grid - 1.0))), "-",
+                    color=points.get_color(), lw=0.8)
+    ax.axhline(1.0, color="0.5", lw=0.5)
+    ax.axvline(tumbling[0]["keller_skalak"], color="0.3", ls=":", lw=0.8,
+               label="Keller–Skalak λ_c")
+    ax.set_xlabel("viscosity ratio λ")
+    ax.set_ylabel("fitted Keller–Skalak B")
+    ax.set_title("B(λ) and its Keller–Skalak fit (B = 1: threshold)", fontsize=9)
+    ax.legend(fontsize=7)
     return _save(fig, figures_dir, "tumbling_bisection")
 
 
@@ -1126,7 +1146,8 @@ def build_report(vconfig: Mapping, plan: Mapping, runs_dir, bisections, report_p
                 f"{len(group['interface_width'])} widths): λ_c ≈ {_f(group['limit'], 3)} "
                 f"(Keller–Skalak-fit route {_f(group['keller_skalak_fit_limit'], 3)}) against "
                 f"Keller–Skalak {_f(ks)}.")
-        figure(plot_tumbling(tumbling, figures_dir), "θ(t) of the bisection steps")
+        figure(plot_tumbling(tumbling, figures_dir),
+               "θ(t) of the bisection steps; B(λ) of every step with its Keller–Skalak fit")
 
     # 5. Inextensibility
     if inext is not None:
