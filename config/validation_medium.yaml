@@ -30,7 +30,7 @@ cases:
   equilibrium:
     interface_width: [0.15, 0.125, 0.1]
     reduced_volume: [0.95, 0.9, 0.85, 0.8, 0.7, 0.6]
-    initial_shape: [prolate, oblate]
+    initial_shape: prolate
     tolerance: 0.03
     parameters:
       capillary_number: 0.0
@@ -38,6 +38,13 @@ cases:
       stop_when_settled: true
       settle_window: 0.5
       settle_tolerance: 1.0e-3
+    branch_scan:
+      # The oblate branch: relaxed like the prolate one where the shape stays convex, and up
+      # to 10 τ_κ below τ = 0.88, where a discocyte must form out of the initial spheroid
+      # (still convex after 2 and after 6 τ_κ at τ = 0.7). ε = 0.1 is left to the full config.
+      - {initial_shape: oblate, reduced_volume: [0.95, 0.9], interface_width: [0.15, 0.125, 0.1]}
+      - {initial_shape: oblate, reduced_volume: [0.85, 0.8, 0.7, 0.6],
+         interface_width: [0.15, 0.125], end_time: 10.0, settle_window: 1.0}
 
   tank_treading:
     # Two widths in an L = 7.5 box: the default boxes (L = 4.8-5.4) hold the shape but not its

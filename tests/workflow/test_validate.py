@@ -266,3 +266,27 @@ def test_dry_run_runs_the_bracket_ends_as_their_own_jobs(workdir, tmp_path):
     assert done.returncode == 0, done.stdout + done.stderr
     jobs = planned_jobs(done.stdout)
     assert jobs["validation_run"] == 21 + 4 and jobs["validation_bisect"] == 2
+
+
+def test_a_scan_may_be_a_list_of_overrides():
+    config = load(QUICK)
+    equilibrium = config["cases"]["equilibrium"]
+    single = validation_plan.build_plan(config)
+    equilibrium["branch_scan"] = [
+        dict(equilibrium["branch_scan"]),
+        {"initial_shape": "oblate", "reduced_volume": 0.7, "interface_width": [0.25, 0.2],
+         "end_time": 3.0},
+    ]
+    plan = validation_plan.build_plan(config)
+    scanned = [plan["runs"][i]["parameters"] for i in uses(plan, "equilibrium", "branch_scan")]
+    # the first entry gives the same runs as before; the second adds two long oblate runs
+    assert set(uses(single, "equilibrium", "branch_scan")) < set(
+        uses(plan, "equilibrium", "branch_scan"))
+    long = [p for p in scanned if p["end_time"] == 3.0]
+    assert len(scanned) == 4 and len(long) == 2
+    assert {p["interface_width"] for p in long} == {0.25, 0.2}
+    assert all(p["initial_shape"] == "oblate" and p["reduced_volume"] == 0.7 for p in long)
+    equilibrium["branch_scan"].append(0.7)
+    with pytest.raises(validation_plan.ValidationConfigError,
+                       match=r"cases.equilibrium.branch_scan\[2\]"):
+        validation_plan.build_plan(config)

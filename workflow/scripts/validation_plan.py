@@ -39,6 +39,8 @@ SEARCH_KEYS = ("bracket", "steps", "check_bracket", "decision_fraction", "max_ex
 
 
 #: Extra runs of a case: overrides of its axes and parameters (interface width: the first one).
+#: A scan is one mapping of overrides or a list of them (e.g. the oblate branch relaxed longer
+#: at low τ than at high τ).
 SCANS = ("box_scan", "capillary_scan", "branch_scan")
 
 
@@ -85,6 +87,13 @@ def _runs_of(case: str, section: Mapping, shared: Mapping, role: str,
     return runs
 
 
+def _scan_specs(spec: Any) -> list:
+    """The override mappings of a scan entry: none, one mapping, or a list of them."""
+    if not spec:
+        return []
+    return list(spec) if isinstance(spec, (list, tuple)) else [spec]
+
+
 def check_config(vconfig: Mapping) -> None:
     """Raise ValidationConfigError naming the first unknown or malformed key."""
     if not isinstance(vconfig, Mapping):
@@ -104,6 +113,11 @@ def check_config(vconfig: Mapping) -> None:
         extra = sorted(set(section) - CASE_KEYS - set(CASE_AXES))
         if extra:
             raise ValidationConfigError(f"cases.{case}: unknown keys {extra}")
+        for scan in SCANS:
+            for index, spec in enumerate(_scan_specs(section.get(scan))):
+                if not isinstance(spec, Mapping):
+                    raise ValidationConfigError(
+                        f"cases.{case}.{scan}[{index}]: {spec!r} is not a mapping of overrides")
     tumbling = cases.get("tumbling")
     if tumbling is not None:
         _check_search("cases.tumbling", tumbling)
@@ -235,10 +249,8 @@ def build_plan(vconfig: Mapping) -> dict:
         add(_runs_of(case, section, shared, "main"))
         first_width = _axis(case, "interface_width", section.get("interface_width"))[0]
         for scan in SCANS:
-            spec = section.get(scan)
-            if not spec:
-                continue
-            override = {k: v for k, v in spec.items()}
-            override.setdefault("interface_width", first_width)
-            add(_runs_of(case, section, shared, scan, override=override))
+            for spec in _scan_specs(section.get(scan)):
+                override = dict(spec)
+                override.setdefault("interface_width", first_width)
+                add(_runs_of(case, section, shared, scan, override=override))
     return {"runs": runs, "bisections": bisections}
