@@ -39,12 +39,15 @@ cases:
       settle_window: 0.5
       settle_tolerance: 1.0e-3
     branch_scan:
-      # The oblate branch: relaxed like the prolate one where the shape stays convex, and up
-      # to 10 τ_κ below τ = 0.88, where a discocyte must form out of the initial spheroid
-      # (still convex after 2 and after 6 τ_κ at τ = 0.7). ε = 0.1 is left to the full config.
-      - {initial_shape: oblate, reduced_volume: [0.95, 0.9], interface_width: [0.15, 0.125, 0.1]}
-      - {initial_shape: oblate, reduced_volume: [0.85, 0.8, 0.7, 0.6],
-         interface_width: [0.15, 0.125], end_time: 10.0, settle_window: 1.0}
+      # The oblate branch, relaxed like the prolate one where 2 τ_κ suffice, and where a
+      # discocyte must form out of the initial spheroid (τ = 0.8, 0.7) up to 10 τ_κ with the
+      # phase-field relaxation weakened to τ_φ = 1: at τ_φ = 0.2 the under-resolved rim loses
+      # area steadily (τ = 0.7: −3, −1, −0.2 %/τ_κ at ε = 0.15, 0.125, 0.1), which raises τ and
+      # keeps the shape convex (docs/physics.md, "Phase-field relaxation and the oblate rim").
+      - {initial_shape: oblate, reduced_volume: [0.95, 0.9, 0.85, 0.6],
+         interface_width: [0.15, 0.125, 0.1]}
+      - {initial_shape: oblate, reduced_volume: [0.8, 0.7], interface_width: [0.125, 0.1],
+         end_time: 10.0, settle_window: 1.0, phase_field_relaxation_time: 1.0}
 
   tank_treading:
     # Two widths in an L = 7.5 box: the default boxes (L = 4.8-5.4) hold the shape but not its
