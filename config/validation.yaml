@@ -17,8 +17,8 @@
 name: full                          # results/validation/<name>/ holds the runs
 title: Full validation
 description: >-
-  Three interface widths per case (ε = 0.2, 0.15, 0.1 at ε/h = 1.2), relaxation up to 12 τ_κ with
-  the settle stop, shear to a strain of 10 in L = 7.5 boxes, and a 5-step bisection of the
+  Three interface widths per case (ε = 0.2, 0.15, 0.1 at ε/h = 1.2; the oblate branch at 0.125,
+  0.1, 0.075), relaxation up to 12 τ_κ with the settle stop, shear to a strain of 10 in L = 7.5 boxes, and a 5-step bisection of the
   tumbling threshold at two widths (ε = 0.2, 0.15).
 report: docs/validation.md          # the generated report
 figures: docs/validation            # its figures (PNG), linked from the report
@@ -44,12 +44,17 @@ cases:
   equilibrium:
     interface_width: [0.2, 0.15, 0.1]
     reduced_volume: [0.95, 0.9, 0.85, 0.8, 0.7, 0.6]
-    initial_shape: [prolate, oblate]
+    initial_shape: prolate
     tolerance: 0.03
-    # the oblate branch relaxes slowly (convex after 2–6 τ_κ where a discocyte is expected,
-    # docs/validation.md): up to 12 τ_κ, stopped once E_b changes by < 10⁻³ over 1 τ_κ
+    # up to 12 τ_κ, stopped once E_b changes by < 10⁻³ over 1 τ_κ
     parameters: {capillary_number: 0.0, end_time: 12.0, stop_when_settled: true,
                  settle_window: 1.0, settle_tolerance: 1.0e-3}
+    # The oblate branch at finer widths and with the phase-field relaxation weakened to
+    # τ_φ = 1: its rim (radius 0.1-0.28 R) erodes at ε ≥ 0.125 with the default τ_φ = 0.2,
+    # which raises τ and keeps the shape convex (docs/physics.md, "Phase-field relaxation and
+    # the oblate rim").
+    branch_scan: {initial_shape: oblate, interface_width: [0.125, 0.1, 0.075],
+                  phase_field_relaxation_time: 1.0}
 
   # 3. Tank-treading at λ = 1: θ(τ) at C_κ = 0.5, in (0, 45°), falling as τ falls; plus the
   #    dependence on the box size and on C_κ at τ = 0.9 (at the widest interface width).

@@ -52,13 +52,20 @@ def test_full_plan_covers_the_issue():
     plan = validation_plan.build_plan(load(FULL))
     eq = [plan["runs"][i]["parameters"] for i in uses(plan, "equilibrium")]
     assert {p["reduced_volume"] for p in eq} == {0.95, 0.9, 0.85, 0.8, 0.7, 0.6}
-    assert {p["initial_shape"] for p in eq} == {"prolate", "oblate"}
+    assert {p["initial_shape"] for p in eq} == {"prolate"}
     assert {p["interface_width"] for p in eq} == {0.2, 0.15, 0.1}
+    # the oblate branch: all six τ at finer widths, with the weaker phase-field relaxation
+    oblate = [plan["runs"][i]["parameters"] for i in uses(plan, "equilibrium", "branch_scan")]
+    assert {p["reduced_volume"] for p in oblate} == {0.95, 0.9, 0.85, 0.8, 0.7, 0.6}
+    assert {p["initial_shape"] for p in oblate} == {"oblate"}
+    assert {p["interface_width"] for p in oblate} == {0.125, 0.1, 0.075}
+    assert {p["phase_field_relaxation_time"] for p in oblate} == {1.0}
     tt = [plan["runs"][i]["parameters"] for i in uses(plan, "tank_treading")]
     assert {p["reduced_volume"] for p in tt} == {0.95, 0.9, 0.85, 0.8}
     assert {p["capillary_number"] for p in tt} == {0.5}
     assert {p["box_length"] for p in tt} == {7.5}
-    # sphere, equilibrium, tank-treading, box scan, C_κ scan, inextensibility, bracket ends
+    # sphere, equilibrium (both branches), tank-treading, box scan, C_κ scan,
+    # inextensibility, bracket ends
     assert len(plan["runs"]) == 3 + 36 + 12 + 3 + 2 + 3 + 4
     bisections = list(plan["bisections"].values())
     assert sorted(b["parameters"]["interface_width"] for b in bisections) == [0.15, 0.2]
