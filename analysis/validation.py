@@ -46,6 +46,7 @@ __all__ = [
     "tank_treading_results",
     "tumbling_results",
     "threshold_width_limit",
+    "box_size_limit",
     "inextensibility_results",
     "steady_inextensibility",
     "build_report",
@@ -479,6 +480,26 @@ def tumbling_results(bisections) -> list[dict]:
                 [s.get("fitted_b", math.nan) for s in steps]),
             "bracket_checked": bool(spec.get("check_bracket")), "steps": steps,
         })
+    return out
+
+
+def box_size_limit(box_lengths, values) -> dict:
+    """L → ∞ of a quantity measured in periodic boxes of side L: value(L) = value_∞ + c/L³.
+
+    A tank-treading vesicle is force-free, so its periodic images act on it through their
+    stresslets, whose lattice sum is proportional to the volume fraction V/L³ (Hasimoto's
+    periodic Stokeslet corrections at the stresslet order): the image correction of θ falls as
+    L⁻³. Least squares in x = L⁻³ over two or more box sizes; returns ``value`` (the L → ∞
+    limit), ``slope`` (c) and ``points`` (NaN where fewer than two distinct L are finite).
+    """
+    box = np.asarray(box_lengths, dtype=float)
+    y = np.asarray(values, dtype=float)
+    good = np.isfinite(box) & np.isfinite(y) & (box > 0)
+    out = {"value": math.nan, "slope": math.nan, "points": int(good.sum())}
+    if np.unique(box[good]).size < 2:
+        return out
+    slope, intercept = np.polyfit(box[good] ** -3.0, y[good], 1)
+    out.update(value=float(intercept), slope=float(slope))
     return out
 
 
@@ -1038,16 +1059,42 @@ def build_report(vconfig: Mapping, plan: Mapping, runs_dir, bisections, report_p
             for r in tank["scans"]:
                 if r["role"] == "box_scan" and r["status"] == "completed":
                     by_box.setdefault((r["reduced_volume"], r["box_length"]), []).append(r)
+            # ε → 0 angle per (τ, box): the box scans, and the main runs where they share a box
+            limits_by_box: dict[float, dict[float, float]] = {}
+            for s in tank["summary"]:
+                boxes = {r["box_length"] for r in s["items"]}
+                if s["basis"] == "ε → 0" and len(boxes) == 1 and all(
+                        math.isfinite(b) for b in boxes):
+                    limits_by_box.setdefault(s["reduced_volume"], {})[boxes.pop()] = s["theta"]
             for (tau, box), items in sorted(by_box.items()):
                 limit = _extrapolate([r["interface_width"] for r in items],
                                      [_theta(r) for r in items])
                 if math.isfinite(limit["value"]):
+                    limits_by_box.setdefault(tau, {})[box] = limit["value"]
                     ks = theory.keller_skalak_prolate_angle(tau, 1.0)
                     body += ["", f"Box L = {box:g} at τ = {tau:g}: θ = "
                              f"{_list([_theta(r) for r in items], _deg)} at ε = "
                              f"{_list([r['interface_width'] for r in items])}, ε → 0 "
                              f"**{_deg(limit['value'])}** (Keller–Skalak {_deg(ks)}, "
                              f"{_pct(_relative(limit['value'], ks))})."]
+            for tau, per_box in sorted(limits_by_box.items()):
+                if tau not in {t for t, _ in by_box}:
+                    continue
+                boxes = sorted(per_box)
+                fit = box_size_limit(boxes, [per_box[b] for b in boxes])
+                if not math.isfinite(fit["value"]):
+                    continue
+                ks = theory.keller_skalak_prolate_angle(tau, 1.0)
+                body += ["", f"**Box size → ∞** at τ = {tau:g}: the ε → 0 angles "
+                         f"{_list([per_box[b] for b in boxes], _deg)} at L = {_list(boxes)} "
+                         f"fitted with θ(L) = θ_∞ + c/L³ (the images' stresslets scale with the "
+                         f"volume fraction) give θ_∞ = **{_deg(fit['value'])}**, c = "
+                         f"{_f(math.degrees(fit['slope']), 3)}° R³ (Keller–Skalak {_deg(ks)}, "
+                         f"{_pct(_relative(fit['value'], ks))})."]
+                summary_rows.append(["3 tank-treading", f"θ at τ = {tau:g}, ε → 0 and L → ∞",
+                                     _deg(fit["value"]), f"{_deg(ks)} (KS)",
+                                     "Keller–Skalak", _pct(_relative(fit["value"], ks))
+                                     + " (KS)"])
         figure(plot_tank_treading(tank, runs_dir, figures_dir),
                "tank-treading angle against τ and θ(t) of every run")
         for s in tank["summary"]:

@@ -277,6 +277,21 @@ def test_steady_inextensibility_separates_the_tension_start_up_from_the_steady_d
     assert all(np.isnan(v) for v in short.values())
 
 
+def test_box_size_limit_removes_the_volume_fraction_correction():
+    from analysis.validation import box_size_limit
+
+    boxes = np.array([4.8, 6.0, 7.5])
+    fit = box_size_limit(boxes, 0.47 - 3.3 / boxes**3)
+    assert fit["value"] == pytest.approx(0.47, rel=1e-9)
+    assert fit["slope"] == pytest.approx(-3.3, rel=1e-9) and fit["points"] == 3
+    # a 1/L law is not removed: the limit of 0.47 − 0.5/L misses 0.47 by far more than a 1/L³ law
+    wrong = box_size_limit(boxes, 0.47 - 0.5 / boxes)
+    assert abs(wrong["value"] - 0.47) > 0.02
+    # one box size (or missing values) gives no limit
+    assert math.isnan(box_size_limit([6.0, 6.0], [0.4, 0.41])["value"])
+    assert math.isnan(box_size_limit([6.0, 7.5], [0.4, math.nan])["value"])
+
+
 def test_threshold_limit_extrapolates_the_coupling_not_the_threshold():
     from analysis.validation import threshold_width_limit
 
