@@ -63,8 +63,12 @@ cases:
       settle_window: 1.0            # 0.5 τ_κ stopped the runs on the plateau near t ≈ 1.8
       settle_tolerance: 1.0e-3
     box_scan: {reduced_volume: 0.9, interface_width: [0.15, 0.1], box_length: [4.8, 6.0]}
-    capillary_scan: {reduced_volume: 0.9, interface_width: 0.15, capillary_number: [0.25, 1.0],
-                     end_time: 4.0}
+    capillary_scan:
+      - {reduced_volume: 0.9, interface_width: 0.15, capillary_number: 0.25, end_time: 4.0}
+      # with the default τ_σ = 400 the grid-scale tension mode also grows at C_κ = 1, from a
+      # strain of ≈ 1.5 on (failure at t = 2.9 in this box); τ_σ = 1 damps it
+      - {reduced_volume: 0.9, interface_width: 0.15, capillary_number: 1.0, end_time: 4.0,
+         tension_diffusion_time: 1.0}
 
   tumbling:
     interface_width: [0.2, 0.15]
