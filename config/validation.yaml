@@ -70,8 +70,12 @@ cases:
       settle_window: 1.0
       settle_tolerance: 2.0e-3
     box_scan: {reduced_volume: 0.9, box_length: [6.0, 9.0, 11.0]}
-    # C_κ = 2 needs the stronger tension diffusion (docs/physics.md); the scan stays below it
-    capillary_scan: {reduced_volume: 0.9, capillary_number: [0.25, 1.0], end_time: 10.0}
+    # From C_κ = 1 on, runs beyond a strain of ≈ 1.5 need the stronger tension diffusion
+    # (docs/physics.md, "Tension regularisation at high C_κ")
+    capillary_scan:
+      - {reduced_volume: 0.9, capillary_number: 0.25, end_time: 20.0}
+      - {reduced_volume: 0.9, capillary_number: [1.0, 2.0], end_time: 10.0,
+         tension_diffusion_time: 1.0}
 
   # 4. Tumbling threshold at τ = 0.9: bisection in λ (each step one run; the bracket halves
   #    around the boundary). Theory: small-deformation 2.14, Keller-Skalak 5.27.

@@ -66,7 +66,7 @@ def test_full_plan_covers_the_issue():
     assert {p["box_length"] for p in tt} == {7.5}
     # sphere, equilibrium (both branches), tank-treading, box scan, C_κ scan,
     # inextensibility, bracket ends
-    assert len(plan["runs"]) == 3 + 36 + 12 + 3 + 2 + 3 + 4
+    assert len(plan["runs"]) == 3 + 36 + 12 + 3 + 3 + 3 + 4
     bisections = list(plan["bisections"].values())
     assert sorted(b["parameters"]["interface_width"] for b in bisections) == [0.15, 0.2]
     assert all(b["check_bracket"] and b["steps"] == 5 and b["max_expansions"] == 2
@@ -129,7 +129,7 @@ def test_dry_run_of_the_full_validation(workdir):
     done = snakemake(workdir, "-n", "validate", configfile=SWEEP, env=_env(None))
     assert done.returncode == 0, done.stdout + done.stderr
     jobs = planned_jobs(done.stdout)
-    assert jobs["validation_run"] == 63 and jobs["validation_bisect"] == 2
+    assert jobs["validation_run"] == 64 and jobs["validation_bisect"] == 2
     assert "results/validation/full/outcomes/" in done.stdout
 
 
