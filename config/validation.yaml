@@ -18,8 +18,8 @@ name: full                          # results/validation/<name>/ holds the runs
 title: Full validation
 description: >-
   Three interface widths per case (ε = 0.2, 0.15, 0.1 at ε/h = 1.2; the oblate branch at 0.125,
-  0.1, 0.075), relaxation up to 12 τ_κ with the settle stop, shear to a strain of 10 in L = 7.5 boxes, and a 5-step bisection of the
-  tumbling threshold at two widths (ε = 0.2, 0.15).
+  0.1, 0.075), relaxation up to 12 τ_κ with the settle stop, shear to a strain of 10 in L = 7.5
+  boxes, and a 4-step bisection of the tumbling threshold at two widths (ε = 0.2, 0.15).
 report: docs/validation.md          # the generated report
 figures: docs/validation            # its figures (PNG), linked from the report
 
@@ -80,15 +80,18 @@ cases:
   # 4. Tumbling threshold at τ = 0.9: bisection in λ (each step one run; the bracket halves
   #    around the boundary). Theory: small-deformation 2.14, Keller-Skalak 5.27.
   tumbling:
-    # two widths: λ_c falls from ≈ 17 (ε = 0.2) to between 11.5 and 14 (ε = 0.15), docs/validation.md
+    # two widths: λ_c falls from ≈ 17 (ε = 0.2) to ≈ 12.4 (ε = 0.15) in the medium validation
+    # (ε/h = 1.0), docs/validation.md; the brackets hold those values with room for ε/h = 1.2
     interface_width: [0.2, 0.15]
     reduced_volume: 0.9
     capillary_number: 2.0
-    bracket: [5.0, 20.0]            # [λ tank-treading, λ beyond]; check_bracket runs the ends
+    bracket: [12.0, 22.0]           # [λ tank-treading, λ beyond]; check_bracket runs the ends
     check_bracket: true
     max_expansions: 2               # a bracket that misses λ_c is widened (× expansion_factor)
     expansion_factor: 2.0
-    steps: 5
+    steps: 4
+    width_overrides:
+      0.15: {bracket: [9.0, 16.0]}
     decision_fraction: 0.5          # the last half of θ(t) decides an unsettled run
     parameters:
       end_time: 5.0                 # strain 10

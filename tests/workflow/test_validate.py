@@ -69,8 +69,10 @@ def test_full_plan_covers_the_issue():
     assert len(plan["runs"]) == 3 + 36 + 12 + 3 + 3 + 3 + 4
     bisections = list(plan["bisections"].values())
     assert sorted(b["parameters"]["interface_width"] for b in bisections) == [0.15, 0.2]
-    assert all(b["check_bracket"] and b["steps"] == 5 and b["max_expansions"] == 2
+    assert all(b["check_bracket"] and b["steps"] == 4 and b["max_expansions"] == 2
                for b in bisections)
+    brackets = {b["parameters"]["interface_width"]: b["bracket"] for b in bisections}
+    assert brackets == {0.2: [12.0, 22.0], 0.15: [9.0, 16.0]}
     assert len(uses(plan, "tumbling", "bracket")) == 4
 
 
