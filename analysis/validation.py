@@ -480,6 +480,8 @@ def tumbling_results(bisections) -> list[dict]:
                 [s.get("fitted_b", math.nan) for s in steps]),
             "bracket_checked": bool(spec.get("check_bracket")), "steps": steps,
         })
+    out.sort(key=lambda item: (-float(item["parameters"]["reduced_volume"]),
+                               -float(item["parameters"].get("interface_width", 0.0))))
     return out
 
 
@@ -1155,7 +1157,8 @@ def build_report(vconfig: Mapping, plan: Mapping, runs_dir, bisections, report_p
                          f"f2 = {_f(ks_fit['f2'], 3)}, B = 1 at λ_c ≈ "
                          f"**{_f(ks_fit['estimate'], 3)}** (a fixed-shape estimate; a prolate "
                          f"spheroid of this τ has f2 ≈ 0.4).", ""]
-            summary_rows.append(["4 tumbling", f"λ_c at τ = {p['reduced_volume']:g}",
+            summary_rows.append(["4 tumbling", f"λ_c at τ = {p['reduced_volume']:g}, ε = "
+                                 f"{p['interface_width']:g}",
                                  f"{_f(item['estimate'])} ± {_f(item['half_width'])}",
                                  f"{_f(item['keller_skalak'])} (KS), "
                                  f"{_f(item['small_deformation'])} (SD)",
@@ -1166,7 +1169,8 @@ def build_report(vconfig: Mapping, plan: Mapping, runs_dir, bisections, report_p
                        or item["final_bracket"][0] <= item["small_deformation"]
                        <= item["final_bracket"][1])
             findings.append(
-                f"Tumbling threshold at τ = {p['reduced_volume']:g}: λ_c ∈ "
+                f"Tumbling threshold at τ = {p['reduced_volume']:g}, ε = "
+                f"{p['interface_width']:g}: λ_c ∈ "
                 f"[{_f(item['final_bracket'][0])}, {_f(item['final_bracket'][1])}]"
                 f"{' (provisional verdicts)' if item['provisional'] else ''}; the bracket "
                 f"{'contains a' if between else 'contains neither'} theoretical value "

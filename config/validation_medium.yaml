@@ -1,15 +1,17 @@
-# Medium validation (same structure as config/validation.yaml), sized for about 2.5 hours of the
+# Medium validation (same structure as config/validation.yaml), sized for about 5 hours of the
 # project's 2-core machine:
 #   VESICLE_VALIDATION_CONFIG=config/validation_medium.yaml snakemake validate --cores 2
-# Three interface widths ε = 0.15, 0.125, 0.1 at ε/h = 1.0 (grids 32³–64³), relaxation to 2 τ_κ,
-# shear with the settle stop (strain ≤ 2), all six reduced volumes on both branches, and a
-# 3-step bisection of the tumbling threshold at ε = 0.2 inside a simulated bracket.
+# Interface widths ε = 0.15, 0.125, 0.1 at ε/h = 1.0 (grids 30³–80³), relaxation to 2 τ_κ (the
+# oblate branch at τ = 0.8, 0.7 to 10 τ_κ), shear with the settle stop (strain ≤ 2) in L = 7.5
+# boxes, all six reduced volumes on both branches, and the tumbling threshold bisected at
+# ε = 0.2 and 0.15 inside simulated brackets.
 
 name: medium
 title: Medium validation
 description: >-
-  Three interface widths (ε = 0.15, 0.125, 0.1 at ε/h = 1.0); relaxation to 2 τ_κ; shear with the
-  settle stop up to a strain of 2; a 3-step bisection of the tumbling threshold at ε = 0.2 inside a simulated bracket.
+  Interface widths ε = 0.15, 0.125, 0.1 at ε/h = 1.0; relaxation to 2 τ_κ (oblate τ = 0.8, 0.7:
+  10 τ_κ); shear with the settle stop up to a strain of 2 in L = 7.5 boxes; the tumbling
+  threshold bisected at ε = 0.2 and 0.15 inside simulated brackets.
 report: docs/validation.md
 figures: docs/validation
 
@@ -111,17 +113,19 @@ cases:
 
 # Shown at the top of the report: what this run is and what the full validation adds.
 scope: |
-  **This is the medium validation** (`config/validation_medium.yaml`, 61 runs and a bisection on
-  the project's shared 2-core machine with `--cores 2`). Interface widths ε = 0.15, 0.125, 0.1 at
-  ε/h = 1.0 (grids 30³–80³); relaxation to at most 2 τ_κ with the settle stop (window 0.5 τ_κ);
-  shear to a strain of 2 with the settle stop (window 1 τ_κ, tolerance 10⁻³ rad), which none of
-  the default-box runs reached; all six reduced volumes on both branches; box scans at ε = 0.15
-  and 0.1 and a C_κ scan at ε = 0.15; and a search of the tumbling threshold at ε = 0.2, C_κ = 2
-  (simulated bracket ends, three bisection steps, tension diffusion τ_σ = 1). The sphere,
-  relaxation and inextensibility runs took 1 h 11 min of wall time in all; the shear runs and
-  the threshold search about 1 h 25 min (three invocations, one of them stopped to widen the tumbling bracket). The full validation (`config/validation.yaml`, ε/h = 1.2,
-  relaxation up to 12 τ_κ, strain 10 in L = 7.5 boxes, the threshold at ε = 0.2 and 0.15) needs
-  one to two days of one core.
+  **This is the medium validation** (`config/validation_medium.yaml`: 59 runs, the four bracket
+  ends among them, and five bisection steps, on the project's shared 2-core machine with
+  `--cores 2`). Interface widths ε = 0.15,
+  0.125, 0.1 at ε/h = 1.0 (grids 30³–80³). Relaxation to at most 2 τ_κ with the settle stop
+  (window 0.5 τ_κ); the oblate branch at τ = 0.8 and 0.7 instead to 10 τ_κ at ε = 0.125 and 0.1
+  with τ_φ = 1. Shear at ε = 0.15 and 0.1 in L = 7.5 boxes to a strain of 2 with the settle stop
+  (window 1 τ_κ); box scans L = 4.8 and 6 at τ = 0.9; a C_κ scan at ε = 0.15. The tumbling
+  threshold at C_κ = 2 (τ_σ = 1) at ε = 0.2 (3 bisection steps) and ε = 0.15 (2 steps), each
+  inside a simulated bracket. Wall time: about 5 h of the 2-core machine in all, in several
+  invocations (the runs of each section are listed with their wall times). The full validation
+  (`config/validation.yaml`: ε/h = 1.2, the oblate branch at ε = 0.125–0.075, relaxation up to
+  12 τ_κ, strain 10, box scan to L = 11, four steps per threshold search) needs one to two days
+  of one core.
 
 # Shown at the end of the report: the reading of this run's numbers (markdown).
 notes: |
@@ -135,60 +139,63 @@ notes: |
     reference at each shape's own τ_meas the ε → 0 errors are −0.1 %, −0.3 %, −0.8 %, −0.9 %,
     +1.7 %. Every shape class is as expected (prolate, with the dumbbell variant from τ = 0.8
     down).
-  - *Tank-treading, trend.* θ lies inside (0, 45°) and falls as τ falls, on every width and after
-    ε → 0.
-  - *Tank-treading in a large box.* The slow fall of θ in the default boxes is the periodic images:
-    at τ = 0.9, ε = 0.15 the late slope of θ is −0.46 °/τ_κ at L = 5.4, −0.28 at L = 6 and
-    +0.18 at L = 7.5, where the run settled at θ = 28.0° (the settle stop ended it at a
-    strain of 1.6). At ε = 0.1 both larger boxes settled: θ = 26.1° at L = 6 and 27.4° at L = 7.5 (late slopes +0.14 and +0.19 °/τ_κ) against 24.1° and still falling (−0.36 °/τ_κ) in the default L = 4.8 box. Through ε = 0.15 and 0.1 at L = 7.5 the ε → 0 angle is 26.1°, −3.5 % against Keller–Skalak (at L = 6: 25.5°, −5.6 %). Keller–Skalak gives 27.0° for a prolate spheroid of this τ,
-    small-deformation theory 23.7°.
-  - *Tumbling threshold, bracketed.* At τ = 0.9, C_κ = 2, ε = 0.2 (30³, L = 6) λ = 5.5, 12.75 and
-    16.375 tank-tread (fitted Keller–Skalak B = 1.313, 1.076, 1.015) and λ = 18.19 and 20 do not
-    (B = 0.988, 0.962): λ_c ∈ [16.4, 18.2]. The Keller–Skalak form B(λ) fitted through the five
-    B gives λ_c ≈ 17.2 with r = 0.61 and f2 = 0.10; all five steps are provisional (none settled
-    or tumbled within a strain of 5; near λ_c the dynamics slow down, as they must).
+  - *Tank-treading angles (L = 7.5).* θ lies inside (0, 45°) and falls as τ falls, on both widths
+    and after ε → 0: 31.4°, 26.1°, 22.3°, 18.3° at τ = 0.95, 0.9, 0.85, 0.8 against Keller–Skalak
+    32.3°, 27.0°, 23.0°, 19.7° (−2.8 %, −3.5 %, −2.9 %, −7.0 %). Only τ = 0.8 at ε = 0.1 is still
+    drifting (−0.37 °/τ_κ at a strain of 2); the other late slopes are within ±0.22 °/τ_κ.
+  - *Periodic images.* At τ = 0.9 the ε → 0 angle grows with the box: 24.8°, 25.5°, 26.1° at
+    L = 4.8, 6, 7.5 (the default boxes, 4.8–5.4, hold the shape but not its images). The images
+    act through their stresslets, whose lattice sum scales with the volume fraction, so
+    θ(L) = θ_∞ + c/L³: θ_∞ = 26.4°, −2.1 % against Keller–Skalak (small deformation: 23.7°).
+  - *Tumbling threshold at two widths.* At τ = 0.9, C_κ = 2, L = 6: λ_c ∈ [16.4, 18.2] at ε = 0.2
+    (30³, to strain 5) and λ_c ∈ [12.1, 12.75] at ε = 0.15 (40³, to strain 3); the Keller–Skalak
+    form fitted through each width's steps gives 17.2 and 12.4. The steps' B(λ) curves are smooth
+    and each search's bracket ends were simulated. The coupling between internal flow and
+    rotation, 1/(λ_c − 1) = r·f2 in Keller–Skalak's theory, grows as the interface sharpens (f2 =
+    0.10 → 0.145 against 0.40 for a sharp spheroid). Extrapolated linearly in ε it gives
+    λ_c(ε → 0) ≈ 7.0, of the order of Keller–Skalak's 5.27. With two widths this limit is an
+    estimate, not a converged value.
   - *Local inextensibility, steady part.* Once the tension has built up (second half of each run)
     the max local stretch falls with ε: 0.0149, 0.0103, 0.0078 τ_κ⁻¹ (about ε^1.6), and the area
     drift is −0.14 %/τ_κ at ε = 0.15 and below 0.03 %/τ_κ at ε = 0.125 and 0.1.
 
   **What does not, and why.**
-  - *Tumbling threshold against theory.* λ_c ≈ 17 is three times the Keller–Skalak value 5.27
-    (small-deformation 2.14). The fitted f2 = 0.10 (a spheroid has 0.40) says the internal
-    viscosity acts about four times more weakly than for a sharp membrane. At ε = 0.2 the interface
-    is 0.28 R wide against a vesicle half-thickness of 0.8 R, so much of the interior has a viscosity
-    between η_in and η_out. The width matters. Three runs at ε = 0.15 (40³, L = 6, to t = 1.5:
-    `vesicle run --reduced-volume 0.9 --capillary-number 2 --viscosity-ratio λ --interface-width
-    0.15 --width-to-spacing 1 --box-length 6 --end-time 1.5 --initial-inclination 0.4
-    --tension-diffusion-time 1 --stokes-tolerance 1e-5`, 15–21 min each) give B = 1.088 at λ = 9,
-    1.021 at λ = 11.5 and 0.969 at λ = 14, so λ_c ∈ [11.5, 14] there. With B fitted over the same window
-    (t = 0.75–1.5) at both widths, the Keller–Skalak form puts λ_c at 16.5 for ε = 0.2 (f2 = 0.108)
-    and 12.4 for ε = 0.15 (f2 = 0.143, three points). If f2 is linear in ε, its ε → 0 value is ≈ 0.25, and
-    λ_c ≈ 7.6: a rough estimate, not a validated number, though it is of the Keller–Skalak order.
-    A bisection at two or more widths, ε ≤ 0.15, is needed. It costs about three times the ε = 0.2
-    search per width (about 1 h of one core at ε = 0.2). C_κ = 2 and the L = 6 box also shift
-    λ_c. Neither effect is separated here.
-  - *Tension regularisation.* At C_κ = 2 the paper's tension diffusion (τ_σ = 400 τ_κ) does not
-    damp a grid-scale tension mode that grows from the outer gate layers (docs/physics.md,
-    "Tension regularisation at high C_κ"): the first medium run failed at λ = 5.5. The search
-    uses τ_σ = 1. At λ = 1 that changes θ by 0.03° against τ_σ = 4 (27.87° and 27.90° over
-    t = 0.75–1.5) but halves the area loss (−1.8 % and −3.9 % over 1.5 τ_κ). The C_κ = 2 runs
-    therefore carry an area change of about 1 % per τ_κ, which raises τ by the same order.
-  - *Tank-treading angles in the default boxes are not settled.* The boxes that hold the initial
-    shape (L = 4.5–6) give θ still falling by 0.3–0.8 °/τ_κ at a strain of 2 (table). The ε → 0
-    values built on them (30.5°, 21.8°, 19.6°, 18.0° for τ = 0.95–0.8; −5 % to −19 % against
-    Keller–Skalak) inherit both the image effect and the widths' different boxes. They validate
-    the trend only. Converged angles need L ≳ 7.5 R at every width (≈ 2–4× the cost of these
-    runs) and a strain of 5–10.
-  - *Oblate branch.* On the finest width E_b is within 0.2–2.6 % of the reference for
-    τ = 0.95–0.7. After ε → 0 the values overshoot (+8.6 % to +63 % below τ = 0.9), even against the
-    reference at τ_meas (+6 % to +51 %). The error at τ_meas *grows* as ε falls (e.g. τ = 0.7:
-    −3.6 %, +1.7 %, +5.8 %), because the shapes on the finer grids are further from equilibrium
-    after 2 τ_κ. They are still convex, where the reference is a discocyte below τ ≈ 0.88. Relaxing
-    longer helps, but slowly: at τ = 0.7, ε = 0.125, 6 τ_κ (`vesicle run --reduced-volume 0.7
-    --capillary-number 0 --interface-width 0.125 --width-to-spacing 1 --initial-shape oblate
-    --end-time 6`) E_b/8πκ falls from 1.656 at t = 2 to 1.611 at t = 6, +1.3 % above the
-    reference at its τ_meas = 0.744, and is still falling; the shape is still convex. The oblate
-    branch needs relaxations of ≳ 10 τ_κ; the criterion applies to the prolate branch only.
+  - *Tumbling verdicts are provisional.* No step settled or tumbled within its strain of 3–5: near
+    λ_c the relaxation of θ slows down, and every verdict comes from the Keller–Skalak B fitted to
+    the second half of θ(t) (B = 0.993 and 1.007 on the two sides of the last ε = 0.15 bracket).
+    The widths were also run to different strains (5 and 3), so their B come from different
+    windows. The C_κ = 2 runs carry an area change of about 1 % per τ_κ from the tension diffusion
+    τ_σ = 1 that keeps them stable (docs/physics.md, "Tension regularisation at high C_κ"), and
+    the L = 6 box and C_κ = 2 shift λ_c by amounts not separated here. A third width (ε = 0.1,
+    about 1.5 h per step on one core) would test the linear-in-ε coupling.
+  - *Tension mode at C_κ = 1.* With the paper's τ_σ = 400 the grid-scale tension mode also grows
+    at C_κ = 1, later than at C_κ = 2: in the L = 7.5 box at ε = 0.15 the max local stretch rose
+    from 0.09 at t = 1 to 41 at t = 2.8 and the run failed at t = 2.92. The C_κ scan runs C_κ = 1
+    with τ_σ = 1: θ = 28.5° there (strain 4, still falling by 0.31 °/τ_κ) against 28.0° at
+    C_κ = 0.5 and at C_κ = 0.25. The C_κ = 0.25 run reached only a strain of 1 and is still
+    rising (+0.74 °/τ_κ). Within these drifts θ does not depend on C_κ between 0.25 and 1,
+    as expected for a shape this close to its relaxed one.
+  - *Tank-treading at the finest width.* Between ε = 0.15 and 0.1 θ falls by 0.1–1.7°, more at
+    lower τ. For τ ≤ 0.9 the finest-width angles lie 1.3–10 % above Keller–Skalak and the
+    two-width ε → 0 values 3–7 % below it, so the theory lies between them and the remaining gap
+    is the extrapolation from two widths, plus the slow drift at τ = 0.8. At τ = 0.95 both are
+    2–3 % below.
+  - *Oblate branch.* Above τ = 0.88 the oblate shapes are convex as they should be, and E_b is
+    within −1.8 % and +1.7 % of the reference after ε → 0 (+0.7 % and +2.9 % at τ_meas). Below,
+    no run forms the expected discocyte. Two causes were found. (1) At the default τ_φ = 0.2 the
+    rim, a ring of radius 0.1–0.28 R, erodes at coarse widths (τ = 0.7: −2.9, −1.0, −0.2 % of
+    area per τ_κ at ε = 0.15, 0.125, 0.1), because the phase-field relaxation moves an interface
+    curved on a scale of a few ε independently of the flow. That raises τ and keeps the shape on
+    the convex oblate shapes of higher τ (docs/physics.md, "Phase-field relaxation and the oblate
+    rim"). (2) With τ_φ = 1 the erosion stops (area −0.15 %/τ_κ after the start-up at ε = 0.1),
+    but after 10 τ_κ at τ = 0.8 and 0.7 the shapes are still convex. They sit 2.1–2.9 % and
+    2.0–4.5 % above the reference at their τ_meas (0.83 and 0.73). The convex oblate shape is
+    long-lived here: the error at τ_meas falls by only 0.1–0.2 % per τ_κ (τ = 0.7, ε = 0.1: +6.1 % at t = 2,
+    +4.5 % at t = 10; τ = 0.8: +3.4 % and +2.9 %), and it grows as ε falls. At that rate the
+    discocyte is tens of τ_κ away. Reaching it needs either a far longer relaxation or an initial
+    shape that already has the dimples (not built). The 3 % criterion
+    applies to the prolate branch only. The τ = 0.85 and 0.6 oblate points (2 τ_κ, τ_φ = 0.2)
+    are under-relaxed, and their ε → 0 values (+8.6 %, +63 %) are not results.
   - *Inextensibility over the whole run.* The start-up, while σ grows from zero, changes the area
     by −0.29 %, −0.30 %, −0.35 % at ε = 0.15, 0.125, 0.1, and the max local stretch is set by the
     first samples (0.10–0.17). Neither falls with ε over this range. It is a property of starting
