@@ -121,8 +121,9 @@ scope: |
   with τ_φ = 1. Shear at ε = 0.15 and 0.1 in L = 7.5 boxes to a strain of 2 with the settle stop
   (window 1 τ_κ); box scans L = 4.8 and 6 at τ = 0.9; a C_κ scan at ε = 0.15. The tumbling
   threshold at C_κ = 2 (τ_σ = 1) at ε = 0.2 (3 bisection steps) and ε = 0.15 (2 steps), each
-  inside a simulated bracket. Wall time: about 5 h of the 2-core machine in all, in several
-  invocations (the runs of each section are listed with their wall times). The full validation
+  inside a simulated bracket. The 64 runs' wall times (listed per section) add up to 9.6 h of
+  one core, measured while up to six runs shared the two cores; on its own the config takes
+  about 5 h with `--cores 2`, most of it the two bisections' steps, which run one after another. The full validation
   (`config/validation.yaml`: ε/h = 1.2, the oblate branch at ε = 0.125–0.075, relaxation up to
   12 τ_κ, strain 10, box scan to L = 11, four steps per threshold search) needs one to two days
   of one core.
