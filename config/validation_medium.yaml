@@ -192,9 +192,14 @@ notes: |
     but after 10 τ_κ at τ = 0.8 and 0.7 the shapes are still convex. They sit 2.1–2.9 % and
     2.0–4.5 % above the reference at their τ_meas (0.83 and 0.73). The convex oblate shape is
     long-lived here: the error at τ_meas falls by only 0.1–0.2 % per τ_κ (τ = 0.7, ε = 0.1: +6.1 % at t = 2,
-    +4.5 % at t = 10; τ = 0.8: +3.4 % and +2.9 %), and it grows as ε falls. At that rate the
-    discocyte is tens of τ_κ away. Reaching it needs either a far longer relaxation or an initial
-    shape that already has the dimples (not built). The 3 % criterion
+    +4.5 % at t = 10; τ = 0.8: +3.4 % and +2.9 %), and it grows as ε falls. Continuing both
+    ε = 0.1 runs from their final states for 15 τ_κ more (`vesicle run --seed-run
+    results/validation/medium/runs/<run>.nc --end-time 15` with the run's own parameters) forms
+    the dimples at τ = 0.7. By t = 25 the shape is classified a discocyte and has settled at
+    τ_meas = 0.735, E_b/8πκ = 1.673, +3.8 % above the reference there. At τ = 0.8 the shape is
+    still convex at t = 25 (τ_meas = 0.836, +2.5 %). The oblate branch therefore needs ≈ 25 τ_κ
+    from the spheroid and finer widths than 0.1 to meet a 3 % criterion. A dimpled initial
+    shape (not built) would shorten the relaxation. The 3 % criterion
     applies to the prolate branch only. The τ = 0.85 and 0.6 oblate points (2 τ_κ, τ_φ = 0.2)
     are under-relaxed, and their ε → 0 values (+8.6 %, +63 %) are not results.
   - *Inextensibility over the whole run.* The start-up, while σ grows from zero, changes the area
