@@ -38,6 +38,7 @@ __all__ = [
     "small_deformation_valid",
     "keller_skalak_f2",
     "keller_skalak_b",
+    "keller_skalak_b_of",
     "keller_skalak_angle",
     "keller_skalak_critical_viscosity_ratio",
     "keller_skalak_tumbling_period",
@@ -172,13 +173,19 @@ def _shape_r(a1: float, a2: float) -> float:
     return (a1**2 - a2**2) / (a1**2 + a2**2)
 
 
+def keller_skalak_b_of(r, f2, viscosity_ratio):
+    """Return B = r + (1 − r²)/(r[1 + f2(λ − 1)]) from the shape constants r ∈ (0, 1] and f2 > 0
+    (scalars or NumPy arrays): the form the validation fits to measured B(λ)."""
+    return r + (1.0 - r * r) / (r * (1.0 + f2 * (viscosity_ratio - 1.0)))
+
+
 def keller_skalak_b(a1: float, a2: float, a3: float, viscosity_ratio: float) -> float:
-    """Return B = r + (1 − r²)/(r[1 + f2(λ − 1)]) of the Keller–Skalak equation; inf for a1 = a2."""
+    """Return B of the Keller–Skalak equation (:func:`keller_skalak_b_of`) for an ellipsoid with
+    semi-axes a1, a2 (shear plane) and a3; inf for a1 = a2."""
     r = _shape_r(a1, a2)
     if r <= 0.0:
         return math.inf
-    f2 = keller_skalak_f2(a1, a2, a3)
-    return r + (1.0 - r**2) / (r * (1.0 + f2 * (float(viscosity_ratio) - 1.0)))
+    return float(keller_skalak_b_of(r, keller_skalak_f2(a1, a2, a3), float(viscosity_ratio)))
 
 
 def keller_skalak_angle(a1: float, a2: float, a3: float, viscosity_ratio: float) -> float:

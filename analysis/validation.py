@@ -149,7 +149,7 @@ def fit_keller_skalak_threshold(viscosity_ratios, fitted_b) -> dict:
 
     def residual(x):
         r, f2 = x
-        return r + (1.0 - r * r) / (r * (1.0 + f2 * (lam - 1.0))) - b
+        return theory.keller_skalak_b_of(r, f2, lam) - b
 
     fit = least_squares(residual, x0=[0.5, 0.4], bounds=([1e-3, 1e-6], [0.999, 100.0]))
     r, f2 = (float(v) for v in fit.x)
@@ -798,7 +798,7 @@ def plot_tumbling(tumbling: list[dict], figures_dir: Path) -> str | None:
         if math.isfinite(fit["estimate"]):
             grid = np.linspace(1.0, max(float(np.nanmax(lam)), fit["estimate"]) * 1.1, 200)
             r, f2 = fit["r"], fit["f2"]
-            ax.plot(grid, r + (1.0 - r * r) / (r * (1.0 + f2 * (grid - 1.0))), "-",
+            ax.plot(grid, theory.keller_skalak_b_of(r, f2, grid), "-",
                     color=points.get_color(), lw=0.8)
     ax.axhline(1.0, color="0.5", lw=0.5)
     ax.axvline(tumbling[0]["keller_skalak"], color="0.3", ls=":", lw=0.8,
