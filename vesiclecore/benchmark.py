@@ -33,7 +33,6 @@ from vesiclecore._runtime import get_threads, set_threads
 from vesiclecore.config import SimulationParameters
 from vesiclecore.integrator import RK4Stepper, RKC2Stepper
 from vesiclecore.model import VesicleModel
-from vesiclecore.shapes import ellipsoid_phase_field
 
 __all__ = ["run_benchmark", "DEFAULT_SIZES"]
 
@@ -63,8 +62,7 @@ def _timed(function, repeats):
 
 
 def _state(model, params):
-    phi = ellipsoid_phase_field(model.grid.coordinates, params.initial_semi_axes(),
-                                params.interface_width, inclination=0.4)
+    phi = params.initial_phase_field(model.grid.coordinates, inclination=0.4)
     sigma = np.zeros(model.grid.shape)
     return phi, sigma
 

@@ -19,7 +19,7 @@ from vesiclecore.grid import Grid, fft_friendly_size
 
 __all__ = ["SimulationParameters", "TimeStepLimits", "time_step_limits", "interface_half_width"]
 
-INITIAL_SHAPES = ("prolate", "oblate", "sphere", "ellipsoid")
+INITIAL_SHAPES = ("prolate", "oblate", "sphere", "ellipsoid", "discocyte")
 STOKES_SOLVERS = ("auto", "direct", "relaxation")
 BENDING_FORCES = ("helfrich", "variational")
 FFTW_PLANNING = ("measure", "estimate", "patient")
@@ -140,6 +140,7 @@ class SimulationParameters:
     tension_diffusion_time: float = 400.0
     initial_shape: str = "prolate"
     initial_axis_ratios: tuple[float, float] | None = None
+    initial_dimple_depth: float = 0.25
     initial_inclination: float = 0.0
     seed_run: str | None = None
     stokes_solver: str = "auto"
@@ -230,6 +231,18 @@ class SimulationParameters:
                 raise ValueError(
                     f"initial_axis_ratios = {list(ratios)!r}: need 0 < c/a <= b/a <= 1, not both 1"
                 )
+        if (not isinstance(self.initial_dimple_depth, int | float)
+                or isinstance(self.initial_dimple_depth, bool)
+                or not 0.0 < self.initial_dimple_depth < 1.0):
+            raise ValueError(
+                f"initial_dimple_depth = {self.initial_dimple_depth!r}: must lie in (0, 1) "
+                "(1 − centre/rim thickness of a discocyte initial shape)"
+            )
+        if self.initial_shape == "discocyte" and self.reduced_volume >= 1.0:
+            raise ValueError(
+                f"reduced_volume = {self.reduced_volume!r}: initial_shape = 'discocyte' needs a "
+                "reduced volume below 1"
+            )
         for name in ("check_time_step", "stop_when_settled", "conserve_volume"):
             if not isinstance(getattr(self, name), bool):
                 raise ValueError(f"{name} = {getattr(self, name)!r}: must be true or false")
@@ -298,10 +311,22 @@ class SimulationParameters:
 
     # ------------------------------------------------------------------ derived quantities
     def initial_semi_axes(self):
-        """Semi-axes (x, y, z) of the initial ellipsoid with V = 4π/3 (see :mod:`vesiclecore.shapes`)."""
-        from vesiclecore.shapes import semi_axes_for
+        """Half-extents (x, y, z) of the initial shape with V = 4π/3 before its rotation: the
+        semi-axes of an ellipsoid, (R, max |y|, R) of a discocyte (:mod:`vesiclecore.shapes`)."""
+        from vesiclecore.shapes import initial_extents
 
-        return semi_axes_for(self.initial_shape, self.reduced_volume, self.initial_axis_ratios)
+        return initial_extents(self.initial_shape, self.reduced_volume, self.initial_axis_ratios,
+                               self.initial_dimple_depth)
+
+    def initial_phase_field(self, coordinates, inclination: float | None = None):
+        """φ of the initial shape on the grid with these cell centres (:mod:`vesiclecore.shapes`);
+        ``inclination`` (rad) defaults to ``initial_inclination``."""
+        from vesiclecore.shapes import initial_phase_field
+
+        return initial_phase_field(
+            self.initial_shape, self.reduced_volume, coordinates, self.interface_width,
+            self.initial_inclination if inclination is None else inclination,
+            self.initial_axis_ratios, self.initial_dimple_depth)
 
     def minimum_box_length(self) -> float:
         """Smallest box that holds the initial shape and its interface zone on both sides."""

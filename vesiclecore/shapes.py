@@ -1,8 +1,11 @@
-"""Initial shapes: ellipsoids of given reduced volume with V = 4π/3, from the true signed distance.
+"""Initial shapes of given reduced volume with V = 4π/3, from the true signed distance.
 
-φ = tanh(d / (√2 ε)) with d the Euclidean signed distance to the ellipsoid surface (positive
-outside), so the φ = 0 surface is exactly the ellipsoid and carries the target volume and reduced
-volume (PHYSICS.md, "Initial condition").
+φ = tanh(d / (√2 ε)) with d the Euclidean signed distance to the initial surface (positive
+outside), so the φ = 0 surface is exactly that surface and carries the target volume and reduced
+volume (PHYSICS.md, "Initial condition"). The surfaces are ellipsoids (prolate, oblate, triaxial)
+and a biconcave disc (``discocyte``, :class:`DiscocyteProfile`), the start of the oblate branch
+below τ ≈ 0.88, where a relaxation from the convex oblate spheroid needs ≈ 25 τ_κ to form the
+dimples (docs/physics.md, "Phase-field relaxation and the oblate rim").
 
 Orientation: the semi-axes (a ≥ b ≥ c) lie along (x, y, z), then the shape is rotated about z by
 ``inclination`` (rad, from +x towards +y). A prolate spheroid has its long axis along x; an oblate
@@ -15,12 +18,19 @@ import math
 
 import numba
 import numpy as np
-from scipy.optimize import brentq
+from scipy.integrate import quad
+from scipy.optimize import brentq, minimize_scalar
+from scipy.spatial import cKDTree
 from scipy.special import elliprg
 
 from vesiclecore._runtime import jit_parallel
 
 __all__ = [
+    "DiscocyteProfile",
+    "discocyte_profile_for",
+    "discocyte_reduced_volume_limit",
+    "initial_extents",
+    "initial_phase_field",
     "ellipsoid_area",
     "ellipsoid_reduced_volume",
     "semi_axes_for",
@@ -70,7 +80,8 @@ def semi_axes_for(initial_shape: str, reduced_volume: float, axis_ratios=None) -
         direction = np.array([1.0, b_over_a, c_over_a])
     else:
         raise ValueError(
-            f"initial_shape = {initial_shape!r}: must be prolate, oblate, sphere or ellipsoid"
+            f"initial_shape = {initial_shape!r}: not an ellipsoid (prolate, oblate, sphere or "
+            "ellipsoid)"
         )
 
     def mismatch(s):
@@ -140,12 +151,8 @@ def signed_distance_to_ellipsoid(coordinates: np.ndarray, semi_axes, inclination
     ``coordinates`` are the 1-D cell centres; ``semi_axes`` along (x, y, z) before the rotation by
     ``inclination`` about z (rad, from +x towards +y).
     """
-    c = np.asarray(coordinates, dtype=float)
-    n = c.size
-    z, y, x = np.meshgrid(c, c, c, indexing="ij")
-    cos_t, sin_t = math.cos(inclination), math.sin(inclination)
-    body_x = cos_t * x + sin_t * y
-    body_y = -sin_t * x + cos_t * y
+    n = np.asarray(coordinates).size
+    body_x, body_y, z = _body_coordinates(coordinates, inclination)
     out = np.empty(n**3)
     _signed_distance_kernel(
         body_x.ravel(), body_y.ravel(), z.ravel(), *(float(a) for a in semi_axes), out
@@ -156,4 +163,191 @@ def signed_distance_to_ellipsoid(coordinates: np.ndarray, semi_axes, inclination
 def ellipsoid_phase_field(coordinates, semi_axes, interface_width, inclination=0.0):
     """Return φ = tanh(d/(√2 ε)) for the ellipsoid (φ = −1 inside, +1 outside)."""
     d = signed_distance_to_ellipsoid(coordinates, semi_axes, inclination)
+    return np.tanh(d / (math.sqrt(2.0) * interface_width))
+
+
+# ------------------------------------------------------------------------------------------------
+# Biconcave disc (discocyte)
+# ------------------------------------------------------------------------------------------------
+#: Default relative depth of the discocyte's dimple, 1 − (thickness at the centre)/(thickness at
+#: the rim): a shallow dimple, so the relaxation only has to deepen it (docs/physics.md).
+DEFAULT_DIMPLE_DEPTH = 0.25
+#: Points on the quarter meridian (u ∈ [0, π/2]) sampled for the distance: the chords deviate from
+#: the curve by ≈ (π/2 · |dx/du| / n)² κ / 8 ≈ 1e-7 R, far below any grid spacing.
+_PROFILE_SAMPLES = 4001
+
+
+def _centre_coefficient(dimple_depth: float) -> float:
+    """Return c of the profile (c + ρ²)√(1 − ρ²) whose dimple has the relative depth given.
+
+    The thickness √(1 − q)(c + q) (q = ρ²) peaks at q* = (2 − c)/3 with the value
+    2((1 + c)/3)^{3/2}, so centre/rim = c / (2((1 + c)/3)^{3/2}), which rises from 0 (c = 0, the
+    faces touch) to 1 (c = 2, no dimple).
+    """
+    target = 1.0 - dimple_depth
+
+    def mismatch(c):
+        return c / (2.0 * ((1.0 + c) / 3.0) ** 1.5) - target
+
+    return float(brentq(mismatch, 0.0, 2.0, xtol=1e-15, rtol=1e-14))
+
+
+class DiscocyteProfile:
+    """Axisymmetric biconcave disc, symmetry axis along y (like the oblate spheroid).
+
+    The surface is |y| = Y(r) = R s √(1 − ρ²)(c + ρ²), ρ = r/R ≤ 1, r the distance from the
+    y axis: c sets the dimple (:func:`_centre_coefficient`), s the thickness, R the radius. The
+    rim is a smooth ellipse-like edge (Y ∝ √(1 − ρ²)), the centre a smooth minimum of the
+    thickness for c < 2. Volume V = 4π R³ s (c/3 + 2/15) from ∫ρ√(1−ρ²) = 1/3, ∫ρ³√(1−ρ²) = 2/15;
+    area by quadrature over the meridian angle u (ρ = sin u), where the integrand is smooth.
+    """
+
+    def __init__(self, radius: float, thickness_scale: float, centre_coefficient: float):
+        self.radius = float(radius)
+        self.thickness_scale = float(thickness_scale)
+        self.centre_coefficient = float(centre_coefficient)
+
+    # geometry of the unit-radius meridian, u ∈ [0, π/2]: (ρ, Y/R) = (sin u, s cos u (c + sin²u))
+    def _meridian(self, u):
+        s, c = self.thickness_scale, self.centre_coefficient
+        sin_u, cos_u = np.sin(u), np.cos(u)
+        return sin_u, s * cos_u * (c + sin_u**2)
+
+    def _meridian_speed(self, u):
+        s, c = self.thickness_scale, self.centre_coefficient
+        sin_u, cos_u = math.sin(u), math.cos(u)
+        dy = s * sin_u * (2.0 * cos_u**2 - c - sin_u**2)
+        return math.hypot(cos_u, dy)
+
+    @property
+    def volume(self) -> float:
+        """Enclosed volume (R³ units of the profile's radius)."""
+        c = self.centre_coefficient
+        return 4.0 * math.pi * self.radius**3 * self.thickness_scale * (c / 3.0 + 2.0 / 15.0)
+
+    @property
+    def area(self) -> float:
+        """Surface area: 2 × 2π R² ∫ sin u |d(ρ, Y/R)/du| du over the upper half."""
+        integral, _ = quad(lambda u: math.sin(u) * self._meridian_speed(u), 0.0, math.pi / 2,
+                           epsabs=1e-13, epsrel=1e-12, limit=200)
+        return 4.0 * math.pi * self.radius**2 * integral
+
+    @property
+    def reduced_volume(self) -> float:
+        """τ = V/((4π/3)(A/4π)^{3/2}) (Eq. 58)."""
+        return self.volume / ((4.0 * math.pi / 3.0) * (self.area / (4.0 * math.pi)) ** 1.5)
+
+    @property
+    def half_thickness(self) -> float:
+        """Largest |y| on the surface (at the rim's crest, ρ² = (2 − c)/3)."""
+        c = self.centre_coefficient
+        peak = 2.0 * ((1.0 + c) / 3.0) ** 1.5 if c < 2.0 else c
+        return self.radius * self.thickness_scale * peak
+
+    def extents(self) -> np.ndarray:
+        """Half-extents along (x, y, z) before the rotation: (R, max |y|, R)."""
+        return np.array([self.radius, self.half_thickness, self.radius])
+
+    def signed_distance(self, radial: np.ndarray, axial: np.ndarray) -> np.ndarray:
+        """Signed distance (positive outside) of points at distance ``radial`` from the symmetry
+        axis and height ``axial`` along it.
+
+        The closest point of a surface of revolution lies in the point's meridian half-plane and
+        (by the mirror symmetries) on the quarter meridian r ≥ 0, y ≥ 0, so the distance is the
+        planar distance from (r, |y|) to that curve: the nearest of a dense sampling (k-d tree),
+        refined to the two chords at that sample.
+        """
+        r = np.abs(np.asarray(radial, dtype=float)).ravel()
+        y = np.abs(np.asarray(axial, dtype=float)).ravel()
+        u = np.linspace(0.0, math.pi / 2, _PROFILE_SAMPLES)
+        rho, height = self._meridian(u)
+        curve = self.radius * np.column_stack([rho, height])
+        points = np.column_stack([r, y])
+        _, nearest = cKDTree(curve).query(points, workers=-1)
+        distance = np.full(r.size, np.inf)
+        for offset in (-1, 0):
+            start = np.clip(nearest + offset, 0, _PROFILE_SAMPLES - 2)
+            a, b = curve[start], curve[start + 1]
+            chord = b - a
+            t = np.clip(((points - a) * chord).sum(axis=1) / (chord * chord).sum(axis=1), 0, 1)
+            gap = points - (a + t[:, None] * chord)
+            distance = np.minimum(distance, np.hypot(gap[:, 0], gap[:, 1]))
+        rho_point = np.clip(r / self.radius, 0.0, 1.0)
+        surface = (self.radius * self.thickness_scale * np.sqrt(1.0 - rho_point**2)
+                   * (self.centre_coefficient + rho_point**2))
+        inside = (r < self.radius) & (y < surface)
+        return np.where(inside, -distance, distance).reshape(np.shape(radial))
+
+
+def _check_dimple_depth(dimple_depth) -> float:
+    if (not isinstance(dimple_depth, int | float) or isinstance(dimple_depth, bool)
+            or not 0.0 < float(dimple_depth) < 1.0):
+        raise ValueError(
+            f"initial_dimple_depth = {dimple_depth!r}: must lie in (0, 1) (1 − centre/rim "
+            "thickness of the discocyte)"
+        )
+    return float(dimple_depth)
+
+
+def _most_spherical_discocyte(centre_coefficient: float) -> tuple[float, float]:
+    """(τ, s) of the profile family at fixed c where τ(s) peaks."""
+    best = minimize_scalar(lambda s: -DiscocyteProfile(1.0, s, centre_coefficient).reduced_volume,
+                           bounds=(1e-3, 20.0), method="bounded", options={"xatol": 1e-10})
+    return float(-best.fun), float(best.x)
+
+
+def discocyte_reduced_volume_limit(dimple_depth: float = DEFAULT_DIMPLE_DEPTH) -> float:
+    """Largest reduced volume of a discocyte with this dimple depth (thicker ones bulge)."""
+    return _most_spherical_discocyte(_centre_coefficient(_check_dimple_depth(dimple_depth)))[0]
+
+
+def discocyte_profile_for(reduced_volume: float,
+                          dimple_depth: float = DEFAULT_DIMPLE_DEPTH) -> DiscocyteProfile:
+    """Return the discocyte with V = 4π/3, the target τ and the given dimple depth.
+
+    At fixed dimple, τ rises with the thickness s from 0 (a flat disc) to a maximum and falls again
+    (the disc bulges into a spool); the flat root s below that maximum is the discocyte.
+    """
+    depth = _check_dimple_depth(dimple_depth)
+    c = _centre_coefficient(depth)
+    limit, s_peak = _most_spherical_discocyte(c)
+    if not 0.0 < reduced_volume < limit:
+        raise ValueError(
+            f"reduced_volume = {reduced_volume!r}: a discocyte with initial_dimple_depth = "
+            f"{depth:g} has reduced volume in (0, {limit:.4f}); use a shallower dimple or "
+            "initial_shape = 'oblate' (the oblate branch is convex above τ ≈ 0.88)"
+        )
+    s = brentq(lambda s: DiscocyteProfile(1.0, s, c).reduced_volume - reduced_volume,
+               1e-6, s_peak, xtol=1e-14, rtol=1e-13)
+    unit = DiscocyteProfile(1.0, s, c)
+    radius = (4.0 * math.pi / 3.0 / unit.volume) ** (1.0 / 3.0)
+    return DiscocyteProfile(radius, s, c)
+
+
+def _body_coordinates(coordinates, inclination):
+    c = np.asarray(coordinates, dtype=float)
+    z, y, x = np.meshgrid(c, c, c, indexing="ij")
+    cos_t, sin_t = math.cos(inclination), math.sin(inclination)
+    return cos_t * x + sin_t * y, -sin_t * x + cos_t * y, z
+
+
+def initial_extents(initial_shape: str, reduced_volume: float, axis_ratios=None,
+                    dimple_depth: float = DEFAULT_DIMPLE_DEPTH) -> np.ndarray:
+    """Half-extents along (x, y, z) of the initial shape before its rotation (R): the semi-axes
+    of an ellipsoid, (R, max |y|, R) of the discocyte."""
+    if initial_shape == "discocyte":
+        return discocyte_profile_for(reduced_volume, dimple_depth).extents()
+    return semi_axes_for(initial_shape, reduced_volume, axis_ratios)
+
+
+def initial_phase_field(initial_shape: str, reduced_volume: float, coordinates,
+                        interface_width: float, inclination: float = 0.0, axis_ratios=None,
+                        dimple_depth: float = DEFAULT_DIMPLE_DEPTH) -> np.ndarray:
+    """Return φ = tanh(d/(√2 ε)) on the grid (z, y, x) of the named initial shape (V = 4π/3)."""
+    if initial_shape != "discocyte":
+        axes = semi_axes_for(initial_shape, reduced_volume, axis_ratios)
+        return ellipsoid_phase_field(coordinates, axes, interface_width, inclination)
+    profile = discocyte_profile_for(reduced_volume, dimple_depth)
+    body_x, body_y, z = _body_coordinates(coordinates, inclination)
+    d = profile.signed_distance(np.hypot(body_x, z), body_y)
     return np.tanh(d / (math.sqrt(2.0) * interface_width))

@@ -32,7 +32,6 @@ from vesiclecore.grid import Grid
 from vesiclecore.integrator import RK4Stepper, RKC2Stepper
 from vesiclecore.io import RunFileError, load_state, utc_now, write_run_file
 from vesiclecore.model import VesicleModel
-from vesiclecore.shapes import ellipsoid_phase_field
 from vesiclecore.stokes import StokesConvergenceError
 
 __all__ = ["Simulation", "RunResult", "checkpoint_path", "RunInterrupted"]
@@ -109,12 +108,7 @@ class Simulation:
             self.phi, self.sigma = phi.copy(), sigma.copy()
             self.model.velocity[...] = u
         else:
-            self.phi = ellipsoid_phase_field(
-                self.grid.coordinates,
-                parameters.initial_semi_axes(),
-                parameters.interface_width,
-                parameters.initial_inclination,
-            )
+            self.phi = parameters.initial_phase_field(self.grid.coordinates)
             self.sigma = np.zeros(self.grid.shape)
         self.step_index = 0
         self.samples: list[Sample] = []

@@ -1,8 +1,10 @@
-"""Initial shapes: spheroid axes for a target reduced volume, true signed distance."""
+"""Initial shapes: spheroid axes and discocyte profiles for a target reduced volume, true signed
+distance."""
 
 import numpy as np
 import pytest
 
+from vesiclecore.config import SimulationParameters
 from vesiclecore.grid import Grid
 from vesiclecore.shape_measures import (
     gyration_tensor,
@@ -12,8 +14,13 @@ from vesiclecore.shape_measures import (
     reduced_volume,
 )
 from vesiclecore.shapes import (
+    DiscocyteProfile,
+    _signed_distance_kernel,
+    discocyte_profile_for,
+    discocyte_reduced_volume_limit,
     ellipsoid_phase_field,
     ellipsoid_reduced_volume,
+    initial_phase_field,
     semi_axes_for,
     signed_distance_to_ellipsoid,
 )
@@ -71,3 +78,92 @@ def test_phase_field_surface_carries_target_volume_and_angle():
     assert volume == pytest.approx(4 * np.pi / 3, rel=0.005)
     assert reduced_volume(volume, area) == pytest.approx(0.9, abs=0.005)
     assert inclination_angle(gyration_tensor(phi, grid.spacing)) == pytest.approx(0.4, abs=2e-3)
+
+
+# ------------------------------------------------------------------ discocyte
+
+
+def test_discocyte_without_dimple_limit_is_the_oblate_spheroid():
+    """c → ∞ at fixed s·c is the spheroid Y = R s c √(1 − ρ²): its volume, τ (Carlson's area) and
+    signed distance (the ellipsoid kernel) must be reproduced."""
+    c = 1e7
+    profile = DiscocyteProfile(1.3, 0.5 / c, c)
+    axes = (1.3, 1.3 * 0.5, 1.3)  # (x, y, z): symmetry axis along y
+    assert profile.volume == pytest.approx(4 * np.pi / 3 * np.prod(axes), rel=1e-6)
+    assert profile.reduced_volume == pytest.approx(ellipsoid_reduced_volume(*axes), abs=1e-6)
+    rr, yy = np.meshgrid(np.linspace(0.0, 2.5, 9), np.linspace(-1.2, 1.2, 9))
+    expected = np.empty(rr.size)
+    _signed_distance_kernel(rr.ravel(), yy.ravel(), np.zeros(rr.size), *axes, expected)
+    np.testing.assert_allclose(profile.signed_distance(rr, yy).ravel(), expected, atol=2e-6)
+
+
+@pytest.mark.parametrize("tau", [0.85, 0.8, 0.7, 0.6])
+def test_discocyte_hits_volume_reduced_volume_and_dimple(tau):
+    profile = discocyte_profile_for(tau, 0.25)
+    assert profile.volume == pytest.approx(4 * np.pi / 3, rel=1e-12)
+    assert profile.reduced_volume == pytest.approx(tau, abs=1e-10)
+    rho = np.linspace(0.0, 1.0, 100001)
+    thickness = (profile.thickness_scale * np.sqrt(1 - rho**2)
+                 * (profile.centre_coefficient + rho**2))
+    assert thickness[0] / thickness.max() == pytest.approx(0.75, abs=1e-6)
+    assert profile.radius * thickness.max() == pytest.approx(profile.half_thickness, rel=1e-8)
+
+
+def test_discocyte_area_by_brute_force_surface_of_revolution():
+    """The quadrature area equals a fine polygonal meridian swept around the axis."""
+    profile = discocyte_profile_for(0.7)
+    u = np.linspace(0.0, np.pi / 2, 200001)
+    r = profile.radius * np.sin(u)
+    y = profile.radius * profile.thickness_scale * np.cos(u) * (profile.centre_coefficient
+                                                                 + np.sin(u) ** 2)
+    segment = np.hypot(np.diff(r), np.diff(y))
+    area = 2 * np.sum(2 * np.pi * 0.5 * (r[1:] + r[:-1]) * segment)
+    assert profile.area == pytest.approx(area, rel=1e-8)
+
+
+def test_discocyte_signed_distance_against_brute_force():
+    profile = discocyte_profile_for(0.65, 0.4)
+    u = np.linspace(0.0, np.pi, 400001)
+    curve_r = profile.radius * np.sin(u)
+    curve_y = (profile.radius * profile.thickness_scale * np.cos(u)
+               * (profile.centre_coefficient + np.sin(u) ** 2))
+    rng = np.random.default_rng(3)
+    points = rng.uniform([0.0, -1.0], [2.0, 1.0], size=(60, 2))
+    points[0] = (0.0, 0.0)  # the centre of the dimple, inside
+    points[1] = (0.0, 0.5)  # above the dimple, outside
+    d = profile.signed_distance(points[:, 0], points[:, 1])
+    for (r, y), value in zip(points, d, strict=True):
+        brute = np.hypot(curve_r - r, curve_y - y).min()
+        assert abs(value) == pytest.approx(brute, abs=1e-5)
+    assert d[0] < 0 < d[1]
+    centre = profile.radius * profile.thickness_scale * profile.centre_coefficient
+    assert d[0] == pytest.approx(-centre, abs=1e-6)  # nearest point: the dimple's bottom
+
+
+def test_discocyte_phase_field_carries_target_volume_and_orientation():
+    grid = Grid(64, 5.0)
+    phi = initial_phase_field("discocyte", 0.7, grid.coordinates, 0.1, inclination=0.3)
+    area, volume = mesh_area_volume(*membrane_mesh(phi, grid.spacing))
+    assert volume == pytest.approx(4 * np.pi / 3, rel=0.01)
+    assert reduced_volume(volume, area) == pytest.approx(0.7, abs=0.005)
+    assert inclination_angle(gyration_tensor(phi, grid.spacing)) == pytest.approx(0.3, abs=2e-3)
+    # the dimple: along the symmetry axis (rotated y) the interior is thinner at the centre
+    centre = grid.shape[0] // 2
+    assert phi[centre, centre, centre] < 0
+
+
+def test_discocyte_limits_and_errors():
+    assert discocyte_reduced_volume_limit(0.25) == pytest.approx(0.8756, abs=2e-4)
+    assert discocyte_reduced_volume_limit(0.1) > discocyte_reduced_volume_limit(0.25)
+    with pytest.raises(ValueError, match=r"reduced_volume = 0.9: a discocyte with "
+                                         r"initial_dimple_depth = 0.25 has reduced volume in"):
+        discocyte_profile_for(0.9, 0.25)
+    with pytest.raises(ValueError, match=r"initial_dimple_depth = 1.5: must lie in \(0, 1\)"):
+        SimulationParameters(initial_shape="discocyte", reduced_volume=0.7,
+                             initial_dimple_depth=1.5)
+    with pytest.raises(ValueError, match=r"reduced_volume = 0.95: a discocyte"):
+        SimulationParameters(initial_shape="discocyte", reduced_volume=0.95, interface_width=0.15)
+    params = SimulationParameters(initial_shape="discocyte", reduced_volume=0.7,
+                                  interface_width=0.15)
+    extents = params.initial_semi_axes()
+    assert extents[0] == extents[2] > extents[1]

@@ -288,7 +288,12 @@ $defs:
         exclusiveMinimum: 0
       initial_shape:
         description: Initial shape with the target reduced volume and V = 4π/3.
-        enum: [prolate, oblate, sphere, ellipsoid]
+        enum: [prolate, oblate, sphere, ellipsoid, discocyte]
+      initial_dimple_depth:
+        description: 1 − centre/rim thickness of a discocyte initial shape (default 0.25).
+        type: number
+        exclusiveMinimum: 0
+        exclusiveMaximum: 1
       initial_axis_ratios:
         description: "[b/a, c/a] of an ellipsoid initial shape."
         type: [array, "null"]
