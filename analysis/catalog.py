@@ -26,7 +26,12 @@ import xarray as xr
 from analysis import io, plotting
 from analysis.extrapolation import fit_sharp_interface_limit
 from analysis.inclination import grid_spacing
-from analysis.reference import BRANCHES, equilibrium_reference, reference_reduced_energy
+from analysis.reference import (
+    BRANCHES,
+    equilibrium_reference,
+    reference_branch,
+    reference_reduced_energy,
+)
 from analysis.regimes import classify
 from analysis.runfile import RunFileError, open_run, run_parameter
 from analysis.shapes import describe_shape, principal_frame_mesh
@@ -123,9 +128,9 @@ def catalog_row(path) -> tuple[dict | None, tuple | None]:
             shape_class=shape.shape_class,
             shape_variant=shape.variant,
         )
-        if row["branch"] in BRANCHES:
+        if reference_branch(row["branch"]) is not None:
             row["reference_reduced_bending_energy"] = reference_reduced_energy(
-                row["final_reduced_volume"], row["branch"])
+                row["final_reduced_volume"], reference_branch(row["branch"]))
         return row, mesh
 
 

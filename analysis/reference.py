@@ -16,12 +16,21 @@ import numpy as np
 import pandas as pd
 from scipy.interpolate import PchipInterpolator
 
-__all__ = ["equilibrium_reference", "reference_reduced_energy", "REFERENCE_FILE", "BRANCHES"]
+__all__ = ["equilibrium_reference", "reference_reduced_energy", "reference_branch",
+           "REFERENCE_FILE", "BRANCHES"]
 
 REFERENCE_FILE = "equilibrium_shapes_c0.csv"
 
 #: Branches with a reference curve.
 BRANCHES = ("prolate", "oblate")
+#: The reference branch a relaxation from each initial shape belongs to: the biconcave
+#: ``discocyte`` start relaxes onto the oblate branch (biconcave below τ ≈ 0.88).
+_BRANCH_OF_INITIAL_SHAPE = {"prolate": "prolate", "oblate": "oblate", "discocyte": "oblate"}
+
+
+def reference_branch(initial_shape: str) -> str | None:
+    """Return the reference branch of a relaxation from ``initial_shape`` (None: no reference)."""
+    return _BRANCH_OF_INITIAL_SHAPE.get(str(initial_shape))
 
 
 @lru_cache(maxsize=1)

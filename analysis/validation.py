@@ -31,7 +31,7 @@ from analysis.extrapolation import fit_sharp_interface_limit
 from analysis.inclination import grid_spacing, inclination_series
 from analysis.io import atomic_path, save_figure
 from analysis.plotting import new_figure
-from analysis.reference import reference_reduced_energy
+from analysis.reference import reference_branch, reference_reduced_energy
 from analysis.regimes import classify
 from analysis.runfile import RunFileError, open_run
 
@@ -290,7 +290,8 @@ def sphere_results(plan: Mapping, runs_dir) -> dict:
 
 
 def equilibrium_results(plan: Mapping, runs_dir, tolerance: float = 0.03) -> dict:
-    """Case 2: per (branch, τ) E_b/(8πκ) per width, the ε → 0 limit and the reference."""
+    """Case 2: per (branch, initial shape, τ) E_b/(8πκ) per width, the ε → 0 limit and the
+    reference (a ``discocyte`` start belongs to the oblate branch, reported on its own)."""
     rows = []
     for role in ("main", "branch_scan"):
         for run_id, params in _runs_of(plan, "equilibrium", role):
@@ -298,8 +299,9 @@ def equilibrium_results(plan: Mapping, runs_dir, tolerance: float = 0.03) -> dic
             record = run_record(path, params)
             row, _ = catalog_row(path) if path.exists() else (None, None)
             row = row or {}
+            start = str(params.get("initial_shape", "prolate"))
             record.update(
-                branch=str(params.get("initial_shape", "prolate")),
+                branch=reference_branch(start) or start, initial_shape=start,
                 reduced_volume=float(params["reduced_volume"]),
                 energy=float(row.get("reduced_bending_energy", math.nan)),
                 measured_reduced_volume=float(row.get("final_reduced_volume", math.nan)),
@@ -317,9 +319,11 @@ def equilibrium_results(plan: Mapping, runs_dir, tolerance: float = 0.03) -> dic
             rows.append(record)
     groups = {}
     for r in rows:
-        groups.setdefault((r["branch"], r["reduced_volume"]), []).append(r)
+        groups.setdefault((r["branch"], r["initial_shape"], r["reduced_volume"]), []).append(r)
     summary = []
-    for (branch, tau), items in sorted(groups.items(), key=lambda kv: (kv[0][0], -kv[0][1])):
+    # by branch; on a branch the start of the branch's own name first; τ descending
+    for (branch, start, tau), items in sorted(
+            groups.items(), key=lambda kv: (kv[0][0], kv[0][0] != kv[0][1], kv[0][1], -kv[0][2])):
         items.sort(key=lambda r: -r["interface_width"])
         eps = [r["interface_width"] for r in items]
         energy = _extrapolate(eps, [r["energy"] for r in items])
@@ -332,7 +336,8 @@ def equilibrium_results(plan: Mapping, runs_dir, tolerance: float = 0.03) -> dic
         value = energy["value"] if extrapolated else finest["energy"]
         expected = _expected_shape(branch, tau)
         summary.append({
-            "branch": branch, "reduced_volume": tau, "widths": eps,
+            "branch": branch, "initial_shape": start, "reduced_volume": tau, "widths": eps,
+            "label": branch if start == branch else f"{branch}, from {start}",
             "energies": [r["energy"] for r in items],
             "measured_reduced_volumes": [r["measured_reduced_volume"] for r in items],
             "energy_limit": energy["value"], "energy_limit_error": energy["error"],
@@ -707,7 +712,14 @@ def plot_equilibrium(equilibrium: dict, figures_dir: Path) -> str | None:
     for branch, color in (("prolate", "C0"), ("oblate", "C3")):
         ax.plot(v, reference_reduced_energy(v, branch), "-", color=color, lw=1,
                 label=f"reference, {branch}")
-        items = [s for s in equilibrium["summary"] if s["branch"] == branch]
+    starts = dict.fromkeys((s["branch"], s["initial_shape"], s["label"])
+                           for s in equilibrium["summary"])
+    colors = {("prolate", "prolate"): "C0", ("oblate", "oblate"): "C3"}
+    spare = iter(("C2", "C1", "C4", "C5"))
+    for branch, start, label in starts:
+        color = colors.get((branch, start)) or next(spare, "C7")
+        items = [s for s in equilibrium["summary"]
+                 if s["branch"] == branch and s["initial_shape"] == start]
         for s in items:
             ax.plot([s["reduced_volume"]] * len(s["energies"]), s["energies"], "x", color=color,
                     ms=5, alpha=0.6)
@@ -716,7 +728,7 @@ def plot_equilibrium(equilibrium: dict, figures_dir: Path) -> str | None:
                   if math.isfinite(s["energy_limit"])]
         if limits:
             ax.plot(*zip(*limits, strict=True), "o", color=color, mfc="none", ms=8,
-                    label=f"ε → 0, {branch}")
+                    label=f"ε → 0, {label}")
     ax.set_xlabel("reduced volume τ")
     ax.set_ylabel("E_b / (8πκ)")
     ax.set_title("× nominal τ, · measured τ, per interface width", fontsize=9)
@@ -946,7 +958,9 @@ def build_report(vconfig: Mapping, plan: Mapping, runs_dir, bisections, report_p
                  f"Reference: {REFERENCE_SOURCE_SHAPES}, at the nominal τ. Criterion: prolate "
                  f"branch, τ from 0.95 to 0.7, within {tol:.0%} after ε → 0. Shape class "
                  "(`analysis.shapes`) on the finest grid; expected: prolate on the prolate branch, "
-                 "oblate (discocyte below τ ≈ 0.88) on the oblate branch. τ_meas is the reduced "
+                 "oblate (discocyte below τ ≈ 0.88) on the oblate branch, whether relaxed from the "
+                 "oblate spheroid or (rows 'from discocyte') from a biconcave disc "
+                 "(docs/physics.md, \"Initial shapes\"). τ_meas is the reduced "
                  "volume of the φ = 0 surface at the end of the run; the error at τ_meas compares "
                  "each run with the reference at its own τ_meas (the coarse widths lose area, so "
                  "their shapes end at a larger τ than the nominal one), and its ε → 0 value is "
@@ -956,7 +970,7 @@ def build_report(vconfig: Mapping, plan: Mapping, runs_dir, bisections, report_p
                          "error at τ_meas per ε", "error at τ_meas, ε → 0",
                          "within tol.", "shape (expected)",
                          "regime", "wall time"],
-                        [[s["branch"], _f(s["reduced_volume"]), _list(s["widths"]),
+                        [[s["label"], _f(s["reduced_volume"]), _list(s["widths"]),
                           _list(s["grids"]), _list(s["boxes"]), _list(s["energies"]),
                           _list(s["measured_reduced_volumes"]),
                           _f(s["energy_limit"]) + (f" ± {_f(s['energy_limit_error'], 2)}"
@@ -977,12 +991,12 @@ def build_report(vconfig: Mapping, plan: Mapping, runs_dir, bisections, report_p
         figure(plot_equilibrium(equilibrium, figures_dir),
                "equilibrium energies against the reference branches")
         for s in equilibrium["summary"]:
-            summary_rows.append([f"2 equilibrium, {s['branch']}",
+            summary_rows.append([f"2 equilibrium, {s['label']}",
                                  f"E_b/(8πκ) at τ = {s['reduced_volume']:g}, {s['basis']}",
                                  _f(s["value"]),
                                  _f(s["reference"]), "reference table",
                                  _pct(s["relative_error"])])
-            summary_rows.append([f"2 equilibrium, {s['branch']}",
+            summary_rows.append([f"2 equilibrium, {s['label']}",
                                  f"E_b/(8πκ) at τ = {s['reduced_volume']:g}, finest ε",
                                  _f(s["finest_energy"]),
                                  _f(s["reference"]), "reference table",
@@ -993,10 +1007,20 @@ def build_report(vconfig: Mapping, plan: Mapping, runs_dir, bisections, report_p
         drift_tau = [s["measured_reduced_volumes"][-1] - s["reduced_volume"]
                      for s in equilibrium["summary"] if s["measured_reduced_volumes"]
                      and math.isfinite(s["measured_reduced_volumes"][-1])]
-        wrong_text = ", ".join(f"{s['branch']} τ = {s['reduced_volume']:g}" for s in wrong)
-        flat = [s for s in equilibrium["summary"] if s["shape_ok"] and s["variant_ok"] is False]
-        flat_text = (f"; the discocyte expected on the oblate branch is missing (still convex) "
-                     f"at τ = {_list([s['reduced_volume'] for s in flat])}" if flat else "")
+        wrong_text = ", ".join(f"{s['label']} τ = {s['reduced_volume']:g}" for s in wrong)
+        flat_text = ""
+        for start in dict.fromkeys(s["initial_shape"] for s in equilibrium["summary"]):
+            flat = [s for s in equilibrium["summary"] if s["initial_shape"] == start
+                    and s["shape_ok"] and s["variant_ok"] is False]
+            if flat:
+                flat_text += (f"; the discocyte expected on the oblate branch is missing (still "
+                              f"convex) from the {start} start at τ = "
+                              f"{_list([s['reduced_volume'] for s in flat])}")
+        formed = [s for s in equilibrium["summary"] if s["variant_ok"]]
+        if formed:
+            flat_text += ("; the discocyte forms at τ = "
+                          + ", ".join(f"{s['reduced_volume']:g} ({s['initial_shape']} start)"
+                                      for s in formed))
         findings.append(
             f"Equilibrium energies: {len(passed)} of {len(tested)} prolate points in τ ∈ "
             f"[0.7, 0.95] within {tol:.0%} of the reference after ε → 0; shape classes "

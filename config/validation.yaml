@@ -53,8 +53,13 @@ cases:
     # τ_φ = 1: its rim (radius 0.1-0.28 R) erodes at ε ≥ 0.125 with the default τ_φ = 0.2,
     # which raises τ and keeps the shape convex (docs/physics.md, "Phase-field relaxation and
     # the oblate rim").
-    branch_scan: {initial_shape: oblate, interface_width: [0.125, 0.1, 0.075],
-                  phase_field_relaxation_time: 1.0}
+    # The same branch from a biconcave disc (discocyte, dimple depth 0.25): the dimples exist
+    # from the start instead of forming after ≈ 25 τ_κ (docs/physics.md, "Initial shapes").
+    branch_scan:
+      - {initial_shape: oblate, interface_width: [0.125, 0.1, 0.075],
+         phase_field_relaxation_time: 1.0}
+      - {initial_shape: discocyte, reduced_volume: [0.85, 0.8, 0.7, 0.6],
+         interface_width: [0.125, 0.1, 0.075], phase_field_relaxation_time: 1.0}
 
   # 3. Tank-treading at λ = 1: θ(τ) at C_κ = 0.5, in (0, 45°), falling as τ falls; plus the
   #    dependence on the box size and on C_κ at τ = 0.9 (at the widest interface width).

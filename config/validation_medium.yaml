@@ -50,6 +50,12 @@ cases:
          interface_width: [0.15, 0.125, 0.1]}
       - {initial_shape: oblate, reduced_volume: [0.8, 0.7], interface_width: [0.125, 0.1],
          end_time: 10.0, settle_window: 1.0, phase_field_relaxation_time: 1.0}
+      # The oblate branch from a biconcave disc (discocyte, dimple depth 0.25, docs/physics.md,
+      # "Initial shapes"): the dimples exist from the start, so 6 τ_κ replace the ≈ 25 τ_κ the
+      # spheroid needs; three widths down to ε = 0.075 for the ε → 0 fit.
+      - {initial_shape: discocyte, reduced_volume: [0.85, 0.8, 0.7, 0.6],
+         interface_width: [0.125, 0.1, 0.075], end_time: 6.0, settle_window: 1.0,
+         phase_field_relaxation_time: 1.0}
 
   tank_treading:
     # Two widths in an L = 7.5 box: the default boxes (L = 4.8-5.4) hold the shape but not its

@@ -23,6 +23,8 @@ from analysis.validation import (
     steady_inextensibility,
     tumbling_verdict,
 )
+from vesiclecore.grid import Grid
+from vesiclecore.shapes import initial_phase_field
 
 TAU_EQ = 0.85
 
@@ -135,6 +137,16 @@ def _plan_and_runs(tmp_path):
         time=np.arange(0.0, 2.0, 0.02),
         bending_energy=np.full(100, 8 * np.pi * float(reference_reduced_energy(0.8, "oblate"))),
         phi_final=ellipsoid_phi(32, 4.8, (1.343, 0.5544, 1.343), 0.2))
+    # Oblate τ = 0.8 from the discocyte start, two widths: biconcave, linear in ε towards the
+    # reference + 2 %; grouped apart from the spheroid start at the same τ.
+    ref_oblate = float(reference_reduced_energy(0.8, "oblate"))
+    for eps in (0.2, 0.1):
+        add(f"eq-disc-{eps}", "equilibrium", {"interface_width": eps, "reduced_volume": 0.8,
+                                             "initial_shape": "discocyte"}, role="branch_scan",
+            reduced_volume=0.8, capillary_number=0.0, interface_width=eps,
+            time=np.arange(0.0, 2.0, 0.02),
+            bending_energy=np.full(100, 8 * np.pi * ref_oblate * (1.02 + eps)),
+            phi_final=initial_phase_field("discocyte", 0.8, Grid(32, 4.8).coordinates, 0.2))
     # Prolate τ = 0.95: 10 % too low after ε → 0 (fails the 3 %); one width has no run file.
     ref95 = float(reference_reduced_energy(0.95, "prolate"))
     for eps in WIDTHS[:2]:
@@ -215,9 +227,16 @@ def test_sphere_and_equilibrium_measures(tmp_path):
         tau_meas = row["measured_reduced_volume"]
         expected = row["energy"] / float(reference_reduced_energy(tau_meas, row["branch"])) - 1
         assert row["error_at_measured"] == pytest.approx(expected, rel=1e-9)
-    oblate = next(s for s in eq["summary"] if s["branch"] == "oblate")
+    oblate = next(s for s in eq["summary"] if s["label"] == "oblate")
     assert oblate["shape_class"] == "oblate" and oblate["shape_ok"]
     assert oblate["variant_ok"] is False                    # convex, a discocyte is expected
+    disc = next(s for s in eq["summary"] if s["initial_shape"] == "discocyte")
+    assert disc["label"] == "oblate, from discocyte" and disc["branch"] == "oblate"
+    assert disc["widths"] == [0.2, 0.1] and oblate["widths"] == [0.2]
+    assert disc["reference"] == pytest.approx(float(reference_reduced_energy(0.8, "oblate")))
+    assert disc["relative_error"] == pytest.approx(0.02, abs=1e-9)
+    assert disc["variant_ok"] is True and disc["shape_variant"] == "discocyte"
+    assert not disc["in_tolerance_range"]                   # the criterion is the prolate branch
     assert by_tau[TAU_EQ]["variant_ok"] is None             # no variant expected on the prolate branch
     errors = by_tau[TAU_EQ]["errors_at_measured"]
     slope, intercept = np.polyfit(WIDTHS, errors, 1)
@@ -248,7 +267,9 @@ def test_build_report(tmp_path):
         assert path.exists() and path.stat().st_size > 5000, name
         assert f"](validation/{name}.png)" in text
     assert "1 of 2 prolate points" in text                  # τ = 0.85 passes, τ = 0.95 fails
-    assert "the discocyte expected on the oblate branch is missing (still convex) at τ = 0.8" in text
+    assert ("the discocyte expected on the oblate branch is missing (still convex) from the "
+            "oblate start at τ = 0.8; the discocyte forms at τ = 0.8 (discocyte start)" in text)
+    assert "| oblate, from discocyte | 0.8 | 0.2, 0.1 |" in text
     assert "-10.0 %" in text                                # the τ = 0.95 error
     assert "missing" in text                                # the run without a file
     assert "θ falls as τ falls: **yes** (ε → 0), **yes** (finest width;" in text
