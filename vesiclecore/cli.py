@@ -105,6 +105,7 @@ def _load_parameters(args):
 
 
 def _run(args) -> int:
+    from vesiclecore.io import RunFileBusy
     from vesiclecore.simulation import RunInterrupted, Simulation
 
     try:
@@ -115,6 +116,9 @@ def _run(args) -> int:
         return EXIT_BAD_INPUT
     try:
         result = simulation.run(resume=not args.no_resume)
+    except RunFileBusy as error:
+        print(f"vesicle: error: {error}", file=sys.stderr)
+        return EXIT_BAD_INPUT
     except RunInterrupted as error:
         print(f"vesicle: error: {error}; resume by running the same command", file=sys.stderr)
         return EXIT_INTERRUPTED

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import contextlib
 import datetime as _dt
+import fcntl
 import os
 import uuid
 from collections.abc import Mapping, Sequence
@@ -23,6 +24,9 @@ from vesiclecore.grid import Grid
 __all__ = [
     "RUN_FILE_VERSION",
     "RunFileError",
+    "RunFileBusy",
+    "run_file_lock",
+    "wait_for_run_file",
     "SERIES_VARIABLES",
     "write_run_file",
     "open_run_file",
@@ -55,6 +59,62 @@ SWEEP_AXIS_ATTRS = {
     "viscosity_ratio": ("viscosity ratio lambda = eta_in/eta_out", "1"),
     "interface_width": ("interface width epsilon", "R"),
 }
+
+
+class RunFileBusy(RuntimeError):
+    """Another process is writing this run file (it holds the run's lock)."""
+
+
+def _lock_path(path: str | os.PathLike) -> Path:
+    path = Path(path)
+    return path.with_name(path.name + ".lock")
+
+
+@contextlib.contextmanager
+def run_file_lock(path: str | os.PathLike):
+    """Hold the exclusive lock of the run file ``path`` (``<path>.lock``, flock) for a run.
+
+    Two processes computing the same run would overwrite each other's checkpoint and run file;
+    the second one is refused at once with :class:`RunFileBusy`, naming the holder's pid. The
+    lock dies with its process (no stale locks after a kill); the lock file is left in place,
+    since removing it could let a third process lock a file the second one no longer sees.
+    """
+    lock = _lock_path(path)
+    lock.parent.mkdir(parents=True, exist_ok=True)
+    with open(lock, "a+") as handle:
+        try:
+            fcntl.flock(handle, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            handle.seek(0)
+            holder = handle.read().strip() or "unknown"
+            raise RunFileBusy(
+                f"output = {path}: another process (pid {holder}) is computing this run; wait "
+                "for it to finish or choose another output"
+            ) from None
+        handle.seek(0)
+        handle.truncate()
+        handle.write(f"{os.getpid()}\n")
+        handle.flush()
+        try:
+            yield
+        finally:
+            fcntl.flock(handle, fcntl.LOCK_UN)
+
+
+def wait_for_run_file(path: str | os.PathLike) -> bool:
+    """Block until no process holds the lock of the run file ``path``; True if one did."""
+    lock = _lock_path(path)
+    if not lock.exists():
+        return False
+    with open(lock, "a+") as handle:
+        try:
+            fcntl.flock(handle, fcntl.LOCK_EX | fcntl.LOCK_NB)
+            waited = False
+        except BlockingIOError:
+            fcntl.flock(handle, fcntl.LOCK_EX)
+            waited = True
+        fcntl.flock(handle, fcntl.LOCK_UN)
+    return waited
 
 
 class RunFileError(ValueError):

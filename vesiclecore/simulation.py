@@ -30,7 +30,7 @@ from vesiclecore.config import SimulationParameters
 from vesiclecore.diagnostics import Sample, measure
 from vesiclecore.grid import Grid
 from vesiclecore.integrator import RK4Stepper, RKC2Stepper
-from vesiclecore.io import RunFileError, load_state, utc_now, write_run_file
+from vesiclecore.io import RunFileError, load_state, run_file_lock, utc_now, write_run_file
 from vesiclecore.model import VesicleModel
 from vesiclecore.stokes import StokesConvergenceError
 
@@ -187,7 +187,17 @@ class Simulation:
 
     # ------------------------------------------------------------------ the loop
     def run(self, resume: bool = True) -> RunResult:
-        """Run to ``end_time`` (or until settled / failed) and write the run file."""
+        """Run to ``end_time`` (or until settled / failed) and write the run file.
+
+        With an output path the run holds that file's lock (:func:`vesiclecore.io.run_file_lock`):
+        a second process started on the same output is refused with ``RunFileBusy``.
+        """
+        if self.output_path is None:
+            return self._run(resume)
+        with run_file_lock(self.output_path):
+            return self._run(resume)
+
+    def _run(self, resume: bool) -> RunResult:
         p = self.parameters
         wall_start = _time.perf_counter()
         resumed = resume and self._resume_from_checkpoint()

@@ -1,4 +1,4 @@
-"""Run files: round trip, atomic replacement, clear errors for bad files."""
+"""Run files: round trip, atomic replacement, clear errors for bad files, one writer per run."""
 
 import numpy as np
 import pytest
@@ -84,3 +84,48 @@ def test_newer_version_is_refused(tmp_path):
     dataset.to_netcdf(newer)
     with pytest.raises(RunFileError, match=r"newer\.nc: run_file_version = 99 is newer"):
         open_run_file(newer)
+
+
+def test_run_file_lock_refuses_a_second_writer_and_dies_with_its_process(tmp_path):
+    import os
+    import subprocess
+    import sys
+    import time
+
+    from vesiclecore.io import RunFileBusy, run_file_lock, wait_for_run_file
+
+    run = tmp_path / "runs" / "a.nc"
+    assert not wait_for_run_file(run)                 # never locked: nothing to wait for
+    with run_file_lock(run):
+        with pytest.raises(RunFileBusy, match=rf"output = .*a.nc: another process \(pid "
+                                              rf"{os.getpid()}\) is computing this run"):
+            with run_file_lock(run):
+                pass
+    with run_file_lock(run):                          # released: free again
+        pass
+    # a holder in another process: the waiter blocks until it exits, then the lock is free
+    holder = subprocess.Popen([sys.executable, "-c", (
+        "import sys, time; from vesiclecore.io import run_file_lock\n"
+        f"with run_file_lock({str(run)!r}):\n"
+        "    print('held', flush=True); time.sleep(1.0)\n")], stdout=subprocess.PIPE, text=True)
+    assert holder.stdout.readline().strip() == "held"
+    start = time.perf_counter()
+    assert wait_for_run_file(run)
+    assert time.perf_counter() - start > 0.5
+    holder.wait(timeout=30)
+    assert not wait_for_run_file(run)
+
+
+def test_simulation_refuses_an_output_another_run_is_writing(tmp_path):
+    from vesiclecore.config import SimulationParameters
+    from vesiclecore.io import RunFileBusy, run_file_lock
+    from vesiclecore.simulation import Simulation
+
+    output = tmp_path / "run.nc"
+    params = SimulationParameters(reduced_volume=1.0, initial_shape="sphere", grid_points=24,
+                                  interface_width=0.2, box_length=4.8, capillary_number=0.0,
+                                  end_time=0.01)
+    with run_file_lock(output):
+        with pytest.raises(RunFileBusy):
+            Simulation(params, output).run()
+    assert not output.exists()

@@ -299,3 +299,38 @@ def test_a_scan_may_be_a_list_of_overrides():
     with pytest.raises(validation_plan.ValidationConfigError,
                        match=r"cases.equilibrium.branch_scan\[2\]"):
         validation_plan.build_plan(config)
+
+
+def test_a_step_finished_by_another_process_is_reused_not_rerun(tmp_path, monkeypatch):
+    """run_step waits for a step another process holds, then reuses its run file when the file
+    carries the step's parameters (and reruns when it does not)."""
+    import logging
+
+    import numpy as np
+    import validation_bisect
+    from runtable import canonical_parameters, make_run_id
+
+    monkeypatch.syspath_prepend(str(REPO / "tests" / "analysis"))
+    from synthetic_runs import keller_skalak_tumbling, make_run_dataset
+
+    base = {"reduced_volume": 0.9, "capillary_number": 2.0, "interface_width": 0.2,
+            "end_time": 2.0}
+    parameters = canonical_parameters({**base, "viscosity_ratio": 14.0})
+    run_id = make_run_id(parameters)
+    runs_dir = tmp_path / "medium"
+    (runs_dir / "runs").mkdir(parents=True)
+    t = np.linspace(0.0, 2.0, 201)
+    ds = make_run_dataset(reduced_volume=0.9, capillary_number=2.0, viscosity_ratio=14.0,
+                          interface_width=0.2, time=t,
+                          theta=keller_skalak_tumbling(t, b=0.8, gamma=2.0, theta0=0.4))
+    ds.attrs.update(end_time=2.0, wall_time_seconds=123.0)
+    ds.to_netcdf(runs_dir / "runs" / f"{run_id}.nc")
+    calls = []
+    monkeypatch.setattr(validation_bisect, "run_one", lambda *a, **k: calls.append(a) or {})
+    record = validation_bisect.run_step(base, 14.0, runs_dir, 1, logging.getLogger("test"))
+    assert calls == [] and record["side"] == "beyond" and record["wall_time_seconds"] == 123.0
+    # a file of other parameters under that name is not reused
+    other = {**base, "end_time": 3.0}
+    assert not validation_bisect.finished_run_matches(runs_dir / "runs" / f"{run_id}.nc",
+                                                      canonical_parameters(
+                                                          {**other, "viscosity_ratio": 14.0}))

@@ -5,9 +5,12 @@ Each step is one solver run at the midpoint of the current bracket [λ tank-trea
 towards the boundary (:func:`search_threshold`; with ``check_bracket`` the ends are simulated first
 and a bracket that misses the threshold is widened up to ``max_expansions`` times). Runs already
 finished (same run id, run file completed) are reused, so an
-interrupted bisection resumes where it stopped. The record lists every step.
+interrupted bisection resumes where it stopped. A step another process is computing at that moment
+(it holds the run file's lock, ``vesiclecore.io.run_file_lock``) is waited for and then reused if
+its run file carries the step's parameters. The record lists every step.
 """
 
+import math
 import sys
 from pathlib import Path
 
@@ -15,8 +18,32 @@ from adapter import read_json, setup_logging, write_json
 from runtable import canonical_parameters, make_run_id
 from validation_simulate import run_one
 
-from analysis.runfile import RunFileError, open_run
+from analysis.runfile import RunFileError, open_run, run_parameter
 from analysis.validation import tumbling_verdict
+from vesiclecore.io import wait_for_run_file
+
+
+def _same_value(stored, wanted) -> bool:
+    if isinstance(wanted, bool):
+        return stored is not None and bool(stored) == wanted
+    if isinstance(wanted, int | float):
+        try:
+            return math.isclose(float(stored), float(wanted), rel_tol=1e-12, abs_tol=1e-15)
+        except (TypeError, ValueError):
+            return False
+    return str(stored) == str(wanted)
+
+
+def finished_run_matches(run_file: Path, parameters: dict) -> bool:
+    """True if ``run_file`` is a finished run (completed or failed) with these parameters."""
+    try:
+        with open_run(run_file) as run:
+            if run.attrs.get("status") not in ("completed", "failed"):
+                return False
+            return all(_same_value(run_parameter(run, key), value)
+                       for key, value in parameters.items())
+    except (RunFileError, OSError):
+        return False
 
 
 def run_step(base: dict, viscosity_ratio: float, runs_dir: Path, threads: int, log,
@@ -26,11 +53,21 @@ def run_step(base: dict, viscosity_ratio: float, runs_dir: Path, threads: int, l
     run_id = make_run_id(parameters)
     run_file = runs_dir / "runs" / f"{run_id}.nc"
     outcome_file = runs_dir / "outcomes" / f"{run_id}.json"
+    if wait_for_run_file(run_file):
+        log.info("lambda = %g: waited for another process computing %s", viscosity_ratio, run_id)
     if not outcome_file.exists():
-        run_file.unlink(missing_ok=True)
-        outcome = run_one(parameters, runs_dir / "configs" / f"{run_id}.yaml", run_file, threads,
-                          sys.stderr)
-        write_json(outcome_file, {**outcome, "run_id": run_id})
+        if finished_run_matches(run_file, parameters):
+            log.info("lambda = %g: reusing the finished run file %s", viscosity_ratio, run_file)
+            with open_run(run_file) as run:
+                wall = run.attrs.get("wall_time_seconds")
+            write_json(outcome_file, {"solver_status": "reused", "run_id": run_id,
+                                      "run_file": str(run_file), "run_file_exists": True,
+                                      "wall_time_seconds": None if wall is None else float(wall)})
+        else:
+            run_file.unlink(missing_ok=True)
+            outcome = run_one(parameters, runs_dir / "configs" / f"{run_id}.yaml", run_file,
+                              threads, sys.stderr)
+            write_json(outcome_file, {**outcome, "run_id": run_id})
     outcome = read_json(outcome_file)
     try:
         with open_run(run_file) as run:
