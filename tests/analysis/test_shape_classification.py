@@ -56,6 +56,20 @@ def test_biconcave_disc_is_an_oblate_discocyte():
     assert shape.asymmetry < 0.1
 
 
+@pytest.mark.parametrize("tau, depth", [(0.8, 0.25), (0.7, 0.25), (0.6, 0.4)])
+def test_the_solvers_discocyte_start_is_a_discocyte_at_its_reduced_volume(tau, depth):
+    """The solver's biconcave initial shape (vesiclecore.shapes) is what the classifier calls a
+    discocyte, at the target τ."""
+    from vesiclecore.grid import Grid
+    from vesiclecore.shapes import initial_phase_field
+
+    grid = Grid(40, 5.0)
+    phi = initial_phase_field("discocyte", tau, grid.coordinates, 0.125, dimple_depth=depth)
+    shape = describe_shape(phi, grid.spacing)
+    assert (shape.shape_class, shape.variant) == ("oblate", "discocyte"), shape
+    assert shape.reduced_volume == pytest.approx(tau, abs=0.005)
+
+
 def test_classify_from_semi_axes_alone():
     assert classify_shape((1.5, 0.8, 0.8)) == ("prolate", "unknown convexity")
     assert classify_shape((1.2, 1.2, 0.7), convexity=0.9, asymmetry=0.0) == ("oblate",
