@@ -9,6 +9,9 @@ Measures (all from :mod:`vesiclecore.shape_measures` plus a convex hull):
 * triaxiality T = (a1² − a2²)/(a1² − a3²) (1 for a prolate, 0 for an oblate spheroid);
 * convexity V/V_hull of the φ = 0 mesh (1 for convex shapes; < 1 for biconcave discocytes,
   dumbbells and cups);
+* dimple: 1 − (thickness at the centre)/(largest thickness) along the shortest principal axis,
+  from the φ = 0 mesh (0 for a convex oblate shape, whose thickest point is its centre; > 0 for a
+  biconcave disc, also one whose dimple is too shallow to lower the convexity below its threshold);
 * asymmetry: the largest |skewness| ⟨ξ³⟩/⟨ξ²⟩^{3/2} of the interior (weight (1 − φ)/2) along a
   principal axis ξ: 0 for shapes with three mirror planes (ellipsoids, discocytes), large for a
   cup-shaped stomatocyte whose invagination opens on one side;
@@ -21,7 +24,8 @@ Classes (``shape_class``, DATA_MODEL.md) and the finer ``variant``:
 * concave (convexity < ``convex_threshold``) and asymmetric (> ``asymmetry_threshold``):
   ``stomatocyte`` (variant ``cup``);
 * otherwise by triaxiality: T ≥ 2/3 ``prolate`` (variant ``convex`` or, if concave, ``dumbbell``),
-  T ≤ 1/3 ``oblate`` (``convex`` or ``discocyte``), in between ``other`` (``triaxial``).
+  T ≤ 1/3 ``oblate`` (``convex``, or ``discocyte`` if concave or its dimple exceeds
+  ``dimple_threshold``), in between ``other`` (``triaxial``).
 """
 
 from __future__ import annotations
@@ -51,6 +55,7 @@ class ShapeThresholds:
 
     sphere_tolerance: float = 0.05
     convex_threshold: float = 0.98
+    dimple_threshold: float = 0.03
     asymmetry_threshold: float = 0.25
     prolate_triaxiality: float = 2.0 / 3.0
     oblate_triaxiality: float = 1.0 / 3.0
@@ -70,6 +75,7 @@ class ShapeDescription:
     area: float
     volume: float
     reduced_volume: float
+    dimple: float = math.nan
 
     def as_dict(self) -> dict:
         """Return the fields as a plain dict."""
@@ -100,11 +106,12 @@ def classify_shape(
     convexity: float = math.nan,
     asymmetry: float = math.nan,
     thresholds: ShapeThresholds | None = None,
+    dimple: float = math.nan,
 ) -> tuple[str, str]:
-    """Return (shape_class, variant) from semi-axes (R), convexity and asymmetry.
+    """Return (shape_class, variant) from semi-axes (R), convexity, asymmetry and dimple.
 
-    NaN convexity or asymmetry (not measured) are treated as convex and symmetric; the variant then
-    says ``unknown convexity``.
+    NaN convexity, asymmetry or dimple (not measured) are treated as convex, symmetric and without
+    dimple; the variant then says ``unknown convexity``.
     """
     th = thresholds or ShapeThresholds()
     a = np.sort(np.asarray(semi_axes, dtype=float))[::-1]
@@ -122,8 +129,30 @@ def classify_shape(
     if t >= th.prolate_triaxiality:
         return "prolate", "dumbbell" if concave else convex_word
     if t <= th.oblate_triaxiality:
-        return "oblate", "discocyte" if concave else convex_word
+        dimpled = bool(np.isfinite(dimple) and dimple > th.dimple_threshold)
+        return "oblate", "discocyte" if concave or dimpled else convex_word
     return "other", "concave triaxial" if concave else "triaxial"
+
+
+def _dimple_depth(vertices, axes, spacing) -> float:
+    """1 − (thickness at the centre)/(largest thickness) along the shortest principal axis.
+
+    The mesh vertices, centred on their mean, are taken in the principal frame (ξ1, ξ2, ξ3; ξ3
+    along the shortest axis); the half-thickness at distance ρ = |(ξ1, ξ2)| from that axis is the
+    largest |ξ3| in an annulus of width h (R) there, and the centre's is that of ρ < h. NaN when
+    the centre has no vertex (a ring) or the mesh is empty.
+    """
+    if len(vertices) == 0:
+        return math.nan
+    frame = (vertices - vertices.mean(axis=0)) @ axes
+    rho = np.hypot(frame[:, 0], frame[:, 1])
+    height = np.abs(frame[:, 2])
+    bins = np.floor(rho / spacing).astype(int)
+    half_thickness = np.zeros(bins.max() + 1)
+    np.maximum.at(half_thickness, bins, height)
+    if half_thickness[0] <= 0.0:
+        return math.nan
+    return float(1.0 - half_thickness[0] / half_thickness.max())
 
 
 def _interior_skewness(phi, spacing, axes) -> float:
@@ -156,7 +185,8 @@ def describe_shape(phi, spacing: float, thresholds: ShapeThresholds | None = Non
     except QhullError:
         convexity = math.nan
     asymmetry = _interior_skewness(phi, spacing, axes)
-    shape_class, variant = classify_shape(semi_axes, convexity, asymmetry, thresholds)
+    dimple = _dimple_depth(vertices, axes, spacing)
+    shape_class, variant = classify_shape(semi_axes, convexity, asymmetry, thresholds, dimple)
     return ShapeDescription(
         shape_class=shape_class,
         variant=variant,
@@ -168,6 +198,7 @@ def describe_shape(phi, spacing: float, thresholds: ShapeThresholds | None = Non
         area=area,
         volume=volume,
         reduced_volume=float(6.0 * math.sqrt(math.pi) * volume / area**1.5),
+        dimple=dimple,
     )
 
 

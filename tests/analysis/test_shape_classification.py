@@ -68,6 +68,24 @@ def test_the_solvers_discocyte_start_is_a_discocyte_at_its_reduced_volume(tau, d
     shape = describe_shape(phi, grid.spacing)
     assert (shape.shape_class, shape.variant) == ("oblate", "discocyte"), shape
     assert shape.reduced_volume == pytest.approx(tau, abs=0.005)
+    assert shape.dimple == pytest.approx(depth, abs=0.01)   # the profile's own dimple depth
+
+
+def test_a_shallow_dimple_is_a_discocyte_though_nearly_convex():
+    """A 5 % dimple keeps V/V_hull above the convexity threshold; the dimple measure sees it,
+    and a convex oblate spheroid has none (its centre is its thickest point)."""
+    from vesiclecore.grid import Grid
+    from vesiclecore.shapes import initial_phase_field
+
+    grid = Grid(48, 4.8)
+    phi = initial_phase_field("discocyte", 0.7, grid.coordinates, 0.1, inclination=0.3,
+                              dimple_depth=0.05)
+    shape = describe_shape(phi, grid.spacing)
+    assert shape.convexity > 0.98 and shape.dimple == pytest.approx(0.05, abs=0.005)
+    assert shape.variant == "discocyte"
+    spheroid = describe_shape(ellipsoid_phi(40, 5.0, oblate_axes(0.6), EPS, inclination=0.3,
+                                            tilt=0.2), 5.0 / 40)
+    assert spheroid.dimple == 0.0 and spheroid.variant == "convex"
 
 
 def test_classify_from_semi_axes_alone():
