@@ -1008,19 +1008,22 @@ def build_report(vconfig: Mapping, plan: Mapping, runs_dir, bisections, report_p
                      for s in equilibrium["summary"] if s["measured_reduced_volumes"]
                      and math.isfinite(s["measured_reduced_volumes"][-1])]
         wrong_text = ", ".join(f"{s['label']} τ = {s['reduced_volume']:g}" for s in wrong)
-        flat_text = ""
+        missing, formed = [], []
         for start in dict.fromkeys(s["initial_shape"] for s in equilibrium["summary"]):
-            flat = [s for s in equilibrium["summary"] if s["initial_shape"] == start
-                    and s["shape_ok"] and s["variant_ok"] is False]
+            of_start = [s for s in equilibrium["summary"] if s["initial_shape"] == start]
+            flat = [s["reduced_volume"] for s in of_start
+                    if s["shape_ok"] and s["variant_ok"] is False]
+            dimpled = [s["reduced_volume"] for s in of_start if s["variant_ok"]]
             if flat:
-                flat_text += (f"; the discocyte expected on the oblate branch is missing (still "
-                              f"convex) from the {start} start at τ = "
-                              f"{_list([s['reduced_volume'] for s in flat])}")
-        formed = [s for s in equilibrium["summary"] if s["variant_ok"]]
+                missing.append(f"at τ = {_list(flat)} from the {start} start")
+            if dimpled:
+                formed.append(f"at τ = {_list(dimpled)} from the {start} start")
+        flat_text = ""
+        if missing:
+            flat_text += ("; the discocyte expected on the oblate branch is missing (convex) "
+                          + " and ".join(missing))
         if formed:
-            flat_text += ("; the discocyte forms at τ = "
-                          + ", ".join(f"{s['reduced_volume']:g} ({s['initial_shape']} start)"
-                                      for s in formed))
+            flat_text += "; the discocyte forms " + " and ".join(formed)
         findings.append(
             f"Equilibrium energies: {len(passed)} of {len(tested)} prolate points in τ ∈ "
             f"[0.7, 0.95] within {tol:.0%} of the reference after ε → 0; shape classes "

@@ -52,9 +52,10 @@ cases:
          end_time: 10.0, settle_window: 1.0, phase_field_relaxation_time: 1.0}
       # The oblate branch from a biconcave disc (discocyte, dimple depth 0.25, docs/physics.md,
       # "Initial shapes"): the dimples exist from the start, so 6 τ_κ replace the ≈ 25 τ_κ the
-      # spheroid needs; three widths down to ε = 0.075 for the ε → 0 fit.
+      # spheroid needs; four widths down to ε = 0.05 (80³) for the ε → 0 fit, since the thin
+      # centre of the disc is only 4-9 ε thick at ε ≥ 0.075.
       - {initial_shape: discocyte, reduced_volume: [0.85, 0.8, 0.7, 0.6],
-         interface_width: [0.125, 0.1, 0.075], end_time: 6.0, settle_window: 1.0,
+         interface_width: [0.125, 0.1, 0.075, 0.05], end_time: 6.0, settle_window: 1.0,
          phase_field_relaxation_time: 1.0}
 
   tank_treading:

@@ -267,8 +267,8 @@ def test_build_report(tmp_path):
         assert path.exists() and path.stat().st_size > 5000, name
         assert f"](validation/{name}.png)" in text
     assert "1 of 2 prolate points" in text                  # τ = 0.85 passes, τ = 0.95 fails
-    assert ("the discocyte expected on the oblate branch is missing (still convex) from the "
-            "oblate start at τ = 0.8; the discocyte forms at τ = 0.8 (discocyte start)" in text)
+    assert ("the discocyte expected on the oblate branch is missing (convex) at τ = 0.8 from the "
+            "oblate start; the discocyte forms at τ = 0.8 from the discocyte start" in text)
     assert "| oblate, from discocyte | 0.8 | 0.2, 0.1 |" in text
     assert "-10.0 %" in text                                # the τ = 0.95 error
     assert "missing" in text                                # the run without a file
