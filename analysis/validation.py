@@ -307,6 +307,7 @@ def equilibrium_results(plan: Mapping, runs_dir, tolerance: float = 0.03) -> dic
                 measured_reduced_volume=float(row.get("final_reduced_volume", math.nan)),
                 shape_class=str(row.get("shape_class", "")),
                 shape_variant=str(row.get("shape_variant", "")),
+                dimple=float(row.get("dimple", math.nan)),
                 regime=str(row.get("regime", "")),
             )
             # the coarse widths lose area, so their shapes end at another τ than the nominal one:
@@ -350,6 +351,7 @@ def equilibrium_results(plan: Mapping, runs_dir, tolerance: float = 0.03) -> dic
             "error_at_measured_limit": measured_error["value"],
             "finest_relative_error": _relative(finest["energy"], reference),
             "shape_class": finest["shape_class"], "shape_variant": finest["shape_variant"],
+            "dimple": finest["dimple"],
             "expected_shape": expected,
             "shape_ok": (None if not finest["shape_class"]
                          else finest["shape_class"] == expected.split(" ")[0]),
@@ -960,7 +962,9 @@ def build_report(vconfig: Mapping, plan: Mapping, runs_dir, bisections, report_p
                  "(`analysis.shapes`) on the finest grid; expected: prolate on the prolate branch, "
                  "oblate (discocyte below τ ≈ 0.88) on the oblate branch, whether relaxed from the "
                  "oblate spheroid or (rows 'from discocyte') from a biconcave disc "
-                 "(docs/physics.md, \"Initial shapes\"). τ_meas is the reduced "
+                 "(docs/physics.md, \"Initial shapes\"). Dimple: 1 − centre/largest thickness along "
+                 "the short axis on the finest grid (`analysis.shapes`; a discocyte above 0.03 "
+                 "or when concave). τ_meas is the reduced "
                  "volume of the φ = 0 surface at the end of the run; the error at τ_meas compares "
                  "each run with the reference at its own τ_meas (the coarse widths lose area, so "
                  "their shapes end at a larger τ than the nominal one), and its ε → 0 value is "
@@ -968,7 +972,7 @@ def build_report(vconfig: Mapping, plan: Mapping, runs_dir, bisections, report_p
                  _table(["branch", "τ", "ε", "grid", "box L", "E_b/(8πκ) per ε", "τ_meas per ε",
                          "ε → 0", "reference", "rel. error", "basis", "rel. error, finest ε",
                          "error at τ_meas per ε", "error at τ_meas, ε → 0",
-                         "within tol.", "shape (expected)",
+                         "within tol.", "shape (expected)", "dimple",
                          "regime", "wall time"],
                         [[s["label"], _f(s["reduced_volume"]), _list(s["widths"]),
                           _list(s["grids"]), _list(s["boxes"]), _list(s["energies"]),
@@ -986,6 +990,7 @@ def build_report(vconfig: Mapping, plan: Mapping, runs_dir, bisections, report_p
                           + (" **wrong**" if s["shape_ok"] is False else "")
                           + (" **no discocyte**" if s["shape_ok"] and s["variant_ok"] is False
                              else ""),
+                          _f(s["dimple"], 2) if s["branch"] == "oblate" else "",
                           ", ".join(s["regimes"]), _wall(s["wall_time_seconds"])]
                          for s in equilibrium["summary"]])]
         figure(plot_equilibrium(equilibrium, figures_dir),

@@ -236,6 +236,7 @@ def test_sphere_and_equilibrium_measures(tmp_path):
     assert disc["reference"] == pytest.approx(float(reference_reduced_energy(0.8, "oblate")))
     assert disc["relative_error"] == pytest.approx(0.02, abs=1e-9)
     assert disc["variant_ok"] is True and disc["shape_variant"] == "discocyte"
+    assert disc["dimple"] == pytest.approx(0.25, abs=0.02)  # the start's dimple depth
     assert not disc["in_tolerance_range"]                   # the criterion is the prolate branch
     assert by_tau[TAU_EQ]["variant_ok"] is None             # no variant expected on the prolate branch
     errors = by_tau[TAU_EQ]["errors_at_measured"]

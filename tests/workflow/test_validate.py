@@ -56,17 +56,21 @@ def test_full_plan_covers_the_issue():
     assert {p["interface_width"] for p in eq} == {0.2, 0.15, 0.1}
     # the oblate branch: all six τ at finer widths, with the weaker phase-field relaxation
     oblate = [plan["runs"][i]["parameters"] for i in uses(plan, "equilibrium", "branch_scan")]
-    assert {p["reduced_volume"] for p in oblate} == {0.95, 0.9, 0.85, 0.8, 0.7, 0.6}
-    assert {p["initial_shape"] for p in oblate} == {"oblate"}
+    spheroid = [p for p in oblate if p["initial_shape"] == "oblate"]
+    disc = [p for p in oblate if p["initial_shape"] == "discocyte"]
+    assert len(spheroid) + len(disc) == len(oblate)
+    assert {p["reduced_volume"] for p in spheroid} == {0.95, 0.9, 0.85, 0.8, 0.7, 0.6}
+    # and the biconcave part of the branch from a biconcave start
+    assert {p["reduced_volume"] for p in disc} == {0.85, 0.8, 0.7, 0.6}
     assert {p["interface_width"] for p in oblate} == {0.125, 0.1, 0.075}
     assert {p["phase_field_relaxation_time"] for p in oblate} == {1.0}
     tt = [plan["runs"][i]["parameters"] for i in uses(plan, "tank_treading")]
     assert {p["reduced_volume"] for p in tt} == {0.95, 0.9, 0.85, 0.8}
     assert {p["capillary_number"] for p in tt} == {0.5}
     assert {p["box_length"] for p in tt} == {7.5}
-    # sphere, equilibrium (both branches), tank-treading, box scan, C_κ scan,
-    # inextensibility, bracket ends
-    assert len(plan["runs"]) == 3 + 36 + 12 + 3 + 3 + 3 + 4
+    # sphere, equilibrium (both branches, the discocyte start), tank-treading, box scan, C_κ
+    # scan, inextensibility, bracket ends
+    assert len(plan["runs"]) == 3 + 36 + 12 + 12 + 3 + 3 + 3 + 4
     bisections = list(plan["bisections"].values())
     assert sorted(b["parameters"]["interface_width"] for b in bisections) == [0.15, 0.2]
     assert all(b["check_bracket"] and b["steps"] == 4 and b["max_expansions"] == 2
@@ -131,7 +135,7 @@ def test_dry_run_of_the_full_validation(workdir):
     done = snakemake(workdir, "-n", "validate", configfile=SWEEP, env=_env(None))
     assert done.returncode == 0, done.stdout + done.stderr
     jobs = planned_jobs(done.stdout)
-    assert jobs["validation_run"] == 64 and jobs["validation_bisect"] == 2
+    assert jobs["validation_run"] == 76 and jobs["validation_bisect"] == 2
     assert "results/validation/full/outcomes/" in done.stdout
 
 
