@@ -6,7 +6,7 @@
 #
 #   snakemake validate --cores 1                                   # this config: 1–2 days of CPU
 #   VESICLE_VALIDATION_CONFIG=config/validation_quick.yaml snakemake validate --cores 1
-#   VESICLE_VALIDATION_CONFIG=config/validation_medium.yaml snakemake validate --cores 2   # ~5 h
+#   VESICLE_VALIDATION_CONFIG=config/validation_medium.yaml snakemake validate --cores 2   # ~6 h
 #
 # Every case runs at several interface widths ε with the grid spacing h = ε / width_to_spacing,
 # and the report extrapolates to ε → 0 (analysis.extrapolation.fit_sharp_interface_limit).
@@ -39,7 +39,8 @@ cases:
     reduced_volume: 1.0
     parameters: {capillary_number: 0.0, initial_shape: sphere, end_time: 1.0}
 
-  # 2. Equilibrium shapes without flow, from prolate and oblate spheroids: E_b/(8πκ) against
+  # 2. Equilibrium shapes without flow, from prolate and oblate spheroids (and, below τ = 0.88,
+  #    from a biconcave disc): E_b/(8πκ) against
   #    the reference table after ε → 0; the prolate branch (τ 0.95-0.7) must be within `tolerance`.
   equilibrium:
     interface_width: [0.2, 0.15, 0.1]

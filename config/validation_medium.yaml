@@ -1,17 +1,18 @@
-# Medium validation (same structure as config/validation.yaml), sized for about 5 hours of the
+# Medium validation (same structure as config/validation.yaml), sized for about 6 hours of the
 # project's 2-core machine:
 #   VESICLE_VALIDATION_CONFIG=config/validation_medium.yaml snakemake validate --cores 2
 # Interface widths ε = 0.15, 0.125, 0.1 at ε/h = 1.0 (grids 30³–80³), relaxation to 2 τ_κ (the
-# oblate branch at τ = 0.8, 0.7 to 10 τ_κ), shear with the settle stop (strain ≤ 2) in L = 7.5
-# boxes, all six reduced volumes on both branches, and the tumbling threshold bisected at
-# ε = 0.2 and 0.15 inside simulated brackets.
+# oblate branch at τ = 0.8, 0.7 to 10 τ_κ; from the discocyte down to ε = 0.05 in up to 6 τ_κ),
+# shear with the settle stop (strain ≤ 2) in L = 7.5 boxes, all six reduced volumes on both
+# branches, and the tumbling threshold bisected at ε = 0.2 and 0.15 inside simulated brackets.
 
 name: medium
 title: Medium validation
 description: >-
   Interface widths ε = 0.15, 0.125, 0.1 at ε/h = 1.0; relaxation to 2 τ_κ (oblate τ = 0.8, 0.7:
-  10 τ_κ); shear with the settle stop up to a strain of 2 in L = 7.5 boxes; the tumbling
-  threshold bisected at ε = 0.2 and 0.15 inside simulated brackets.
+  10 τ_κ; the oblate branch from the discocyte at ε = 0.125–0.05 up to 6 τ_κ); shear with the
+  settle stop up to a strain of 2 in L = 7.5 boxes; the tumbling threshold bisected at ε = 0.2
+  and 0.15 inside simulated brackets.
 report: docs/validation.md
 figures: docs/validation
 
@@ -120,20 +121,21 @@ cases:
 
 # Shown at the top of the report: what this run is and what the full validation adds.
 scope: |
-  **This is the medium validation** (`config/validation_medium.yaml`: 59 runs, the four bracket
+  **This is the medium validation** (`config/validation_medium.yaml`: 75 runs, the four bracket
   ends among them, and five bisection steps, on the project's shared 2-core machine with
-  `--cores 2`). Interface widths ε = 0.15,
-  0.125, 0.1 at ε/h = 1.0 (grids 30³–80³). Relaxation to at most 2 τ_κ with the settle stop
-  (window 0.5 τ_κ); the oblate branch at τ = 0.8 and 0.7 instead to 10 τ_κ at ε = 0.125 and 0.1
-  with τ_φ = 1. Shear at ε = 0.15 and 0.1 in L = 7.5 boxes to a strain of 2 with the settle stop
-  (window 1 τ_κ); box scans L = 4.8 and 6 at τ = 0.9; a C_κ scan at ε = 0.15. The tumbling
-  threshold at C_κ = 2 (τ_σ = 1) at ε = 0.2 (3 bisection steps) and ε = 0.15 (2 steps), each
-  inside a simulated bracket. The 64 runs' wall times (listed per section) add up to 9.6 h of
-  one core, measured while up to six runs shared the two cores; on its own the config takes
-  about 5 h with `--cores 2`, most of it the two bisections' steps, which run one after another. The full validation
-  (`config/validation.yaml`: ε/h = 1.2, the oblate branch at ε = 0.125–0.075, relaxation up to
-  12 τ_κ, strain 10, box scan to L = 11, four steps per threshold search) needs one to two days
-  of one core.
+  `--cores 2`). Interface widths ε = 0.15, 0.125, 0.1 at ε/h = 1.0 (grids 30³–80³). Relaxation
+  to at most 2 τ_κ with the settle stop (window 0.5 τ_κ); the oblate branch at τ = 0.8 and 0.7
+  from the spheroid instead to 10 τ_κ at ε = 0.125 and 0.1 with τ_φ = 1, and from the discocyte
+  at τ = 0.85–0.6 to at most 6 τ_κ (window 1 τ_κ) at ε = 0.125, 0.1, 0.075, 0.05 with τ_φ = 1.
+  Shear at ε = 0.15 and 0.1 in L = 7.5 boxes to a strain of 2 with the settle stop (window
+  1 τ_κ); box scans L = 4.8 and 6 at τ = 0.9; a C_κ scan at ε = 0.15. The tumbling threshold at
+  C_κ = 2 (τ_σ = 1) at ε = 0.2 (3 bisection steps) and ε = 0.15 (2 steps), each inside a
+  simulated bracket. The 80 runs' wall times (listed per section) add up to 11.5 h of one core,
+  measured while up to six runs shared the two cores; on its own the config takes about 6 h
+  with `--cores 2`, the bisections' steps running one after another. The full validation
+  (`config/validation.yaml`: ε/h = 1.2, the oblate branch at ε = 0.125–0.075 from both starts,
+  relaxation up to 12 τ_κ, strain 10, box scan to L = 11, four steps per threshold search)
+  needs one to two days of one core.
 
 # Shown at the end of the report: the reading of this run's numbers (markdown).
 notes: |
@@ -147,6 +149,17 @@ notes: |
     reference at each shape's own τ_meas the ε → 0 errors are −0.1 %, −0.3 %, −0.8 %, −0.9 %,
     +1.7 %. Every shape class is as expected (prolate, with the dumbbell variant from τ = 0.8
     down).
+  - *Oblate branch from the discocyte.* Relaxed from a biconcave disc (`initial_shape:
+    discocyte`, dimple depth 0.25, τ_φ = 1), the shapes at τ = 0.8, 0.7, 0.6 settle within 2–4 τ_κ
+    as discocytes (dimple 0.08, 0.31, 0.41 on the finest grid). τ = 0.85 ends as a nearly flat
+    disc at τ_meas = 0.873, its dimple falling from 0.034 at ε = 0.125 to 0.007 at ε = 0.05, below
+    the classifier's 0.03: the reference branch turns biconcave only below τ ≈ 0.88, so its
+    dimple there is shallow, and the report's "no discocyte" at τ = 0.85 is this threshold. Against the reference at each shape's own τ_meas the finest width,
+    ε = 0.05 (80³), is +0.3 %, +0.7 %, +1.2 %, +2.8 % off at τ = 0.85, 0.8, 0.7, 0.6, and the
+    ε → 0 fits of those errors are −0.6 %, −0.3 %, +1.4 %, −0.6 %. The error at a width falls
+    once the disc's thin centre spans many interface widths: at τ = 0.6 (centre 0.45 R thick)
+    it is +6.9 %, +6.8 %, +2.8 % at 5.1, 6.6, 8.9 ε; at τ = 0.8 (0.9 R) +3.1 %, +2.0 %, +0.7 % at
+    8.8, 12, 18 ε (docs/physics.md, "Phase-field relaxation and the oblate rim").
   - *Tank-treading angles (L = 7.5).* θ lies inside (0, 45°) and falls as τ falls, on both widths
     and after ε → 0: 31.4°, 26.1°, 22.3°, 18.3° at τ = 0.95, 0.9, 0.85, 0.8 against Keller–Skalak
     32.3°, 27.0°, 23.0°, 19.7° (−2.8 %, −3.5 %, −2.9 %, −7.0 %). Only τ = 0.8 at ε = 0.1 is still
@@ -188,27 +201,32 @@ notes: |
     two-width ε → 0 values 3–7 % below it, so the theory lies between them and the remaining gap
     is the extrapolation from two widths, plus the slow drift at τ = 0.8. At τ = 0.95 both are
     2–3 % below.
-  - *Oblate branch.* Above τ = 0.88 the oblate shapes are convex as they should be, and E_b is
-    within −1.8 % and +1.7 % of the reference after ε → 0 (+0.7 % and +2.9 % at τ_meas). Below,
-    no run forms the expected discocyte. Two causes were found. (1) At the default τ_φ = 0.2 the
-    rim, a ring of radius 0.1–0.28 R, erodes at coarse widths (τ = 0.7: −2.9, −1.0, −0.2 % of
-    area per τ_κ at ε = 0.15, 0.125, 0.1), because the phase-field relaxation moves an interface
-    curved on a scale of a few ε independently of the flow. That raises τ and keeps the shape on
-    the convex oblate shapes of higher τ (docs/physics.md, "Phase-field relaxation and the oblate
-    rim"). (2) With τ_φ = 1 the erosion stops (area −0.15 %/τ_κ after the start-up at ε = 0.1),
-    but after 10 τ_κ at τ = 0.8 and 0.7 the shapes are still convex. They sit 2.1–2.9 % and
-    2.0–4.5 % above the reference at their τ_meas (0.83 and 0.73). The convex oblate shape is
-    long-lived here: the error at τ_meas falls by only 0.1–0.2 % per τ_κ (τ = 0.7, ε = 0.1: +6.1 % at t = 2,
-    +4.5 % at t = 10; τ = 0.8: +3.4 % and +2.9 %), and it grows as ε falls. Continuing both
-    ε = 0.1 runs from their final states for 15 τ_κ more (`vesicle run --seed-run
-    results/validation/medium/runs/<run>.nc --end-time 15` with the run's own parameters) forms
-    the dimples at τ = 0.7. By t = 25 the shape is classified a discocyte and has settled at
-    τ_meas = 0.735, E_b/8πκ = 1.673, +3.8 % above the reference there. At τ = 0.8 the shape is
-    still convex at t = 25 (τ_meas = 0.836, +2.5 %). The oblate branch therefore needs ≈ 25 τ_κ
-    from the spheroid and finer widths than 0.1 to meet a 3 % criterion. A dimpled initial
-    shape (not built) would shorten the relaxation. The 3 % criterion
-    applies to the prolate branch only. The τ = 0.85 and 0.6 oblate points (2 τ_κ, τ_φ = 0.2)
-    are under-relaxed, and their ε → 0 values (+8.6 %, +63 %) are not results.
+  - *Oblate branch at the nominal τ.* The shapes lose 0.3–1.9 % of their area while the tension
+    builds up from σ = 0 (most of it within 0.5 τ_κ; most at τ = 0.85, whose disc start is
+    furthest from its relaxed shape), so they end at τ_meas 0.006–0.023 above the nominal τ.
+    Compared at the nominal τ, the discocyte runs at ε = 0.05 are −3.7 %, −1.9 %, 0.0 %, +2.0 %
+    off; the ε → 0 fits of the energies themselves (−4.5 %, −2.3 %, −0.2 %, +5.7 %) mix that
+    drift with the thin-centre error of the coarse widths, whose errors do not fall
+    monotonically. The comparison at τ_meas is the one that separates the energy from the
+    reduced volume. The 3 % criterion applies to the prolate branch only.
+  - *Oblate branch from the spheroid.* Above τ = 0.88 the oblate shapes are convex as they should
+    be, and E_b is within −1.8 % and +1.7 % of the reference after ε → 0 (+0.7 % and +2.9 % at
+    τ_meas). Below, the convex spheroid forms its dimples slowly. (1) At the default τ_φ = 0.2
+    the rim, a ring of radius 0.1–0.28 R, erodes at coarse widths (τ = 0.7: −2.9, −1.0, −0.2 %
+    of area per τ_κ at ε = 0.15, 0.125, 0.1), because the phase-field relaxation moves an
+    interface curved on a scale of a few ε independently of the flow; that raises τ and keeps
+    the shape on the convex oblate shapes of higher τ (docs/physics.md). The τ = 0.85 and 0.6
+    spheroid runs (2 τ_κ, τ_φ = 0.2) are under-relaxed, and their ε → 0 values (+8.6 %, +63 %)
+    are not results. (2) With τ_φ = 1 the erosion stops, and after 10 τ_κ at τ = 0.8 and 0.7
+    shallow dimples have formed: 0.017 and 0.027 at ε = 0.125, 0.04 and 0.085 at ε = 0.1 (the
+    latter classified discocytes by the dimple measure, though V/V_hull is still above 0.98).
+    They are 2.1–2.9 % and 2.0–4.5 % above the reference at their τ_meas (0.83 and 0.73), and
+    the error falls by only 0.1–0.2 % per τ_κ. Continued for 15 τ_κ more
+    (`vesicle run --seed-run results/validation/medium/runs/<run>.nc --end-time 15` with the
+    run's own parameters), the ε = 0.1 run at τ = 0.7 reaches a settled discocyte at
+    τ_meas = 0.735, +3.8 % above the reference there: the same error as the discocyte start at
+    that width (+3.9 %), so the two starts agree and the difference from the reference is the
+    width. The discocyte start reaches that state in 2 τ_κ instead of ≈ 25.
   - *Inextensibility over the whole run.* The start-up, while σ grows from zero, changes the area
     by −0.29 %, −0.30 %, −0.35 % at ε = 0.15, 0.125, 0.1, and the max local stretch is set by the
     first samples (0.10–0.17). Neither falls with ε over this range. It is a property of starting
