@@ -20,6 +20,9 @@ from vesiclecore.grid import Grid, fft_friendly_size
 __all__ = ["SimulationParameters", "TimeStepLimits", "time_step_limits", "interface_half_width"]
 
 INITIAL_SHAPES = ("prolate", "oblate", "sphere", "ellipsoid", "discocyte")
+#: Default relative depth of a discocyte initial shape's dimple, 1 − centre/rim thickness: a
+#: shallow dimple, so the relaxation only has to deepen it (vesiclecore.shapes, docs/physics.md).
+DEFAULT_DIMPLE_DEPTH = 0.25
 STOKES_SOLVERS = ("auto", "direct", "relaxation")
 BENDING_FORCES = ("helfrich", "variational")
 FFTW_PLANNING = ("measure", "estimate", "patient")
@@ -140,7 +143,7 @@ class SimulationParameters:
     tension_diffusion_time: float = 400.0
     initial_shape: str = "prolate"
     initial_axis_ratios: tuple[float, float] | None = None
-    initial_dimple_depth: float = 0.25
+    initial_dimple_depth: float = DEFAULT_DIMPLE_DEPTH
     initial_inclination: float = 0.0
     seed_run: str | None = None
     stokes_solver: str = "auto"

@@ -24,6 +24,7 @@ from scipy.spatial import cKDTree
 from scipy.special import elliprg
 
 from vesiclecore._runtime import jit_parallel
+from vesiclecore.config import DEFAULT_DIMPLE_DEPTH
 
 __all__ = [
     "DiscocyteProfile",
@@ -169,9 +170,6 @@ def ellipsoid_phase_field(coordinates, semi_axes, interface_width, inclination=0
 # ------------------------------------------------------------------------------------------------
 # Biconcave disc (discocyte)
 # ------------------------------------------------------------------------------------------------
-#: Default relative depth of the discocyte's dimple, 1 − (thickness at the centre)/(thickness at
-#: the rim): a shallow dimple, so the relaxation only has to deepen it (docs/physics.md).
-DEFAULT_DIMPLE_DEPTH = 0.25
 #: Points on the quarter meridian (u ∈ [0, π/2]) sampled for the distance: the chords deviate from
 #: the curve by ≈ (π/2 · |dx/du| / n)² κ / 8 ≈ 1e-7 R, far below any grid spacing.
 _PROFILE_SAMPLES = 4001
