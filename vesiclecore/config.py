@@ -111,6 +111,17 @@ def _check_positive(name, value, allow_zero=False):
         raise ValueError(f"{name} = {value!r}: must be {bound}")
 
 
+def check_dimple_depth(dimple_depth) -> float:
+    """Return ``initial_dimple_depth`` as a float, refusing values outside (0, 1)."""
+    if (not isinstance(dimple_depth, int | float) or isinstance(dimple_depth, bool)
+            or not 0.0 < float(dimple_depth) < 1.0):
+        raise ValueError(
+            f"initial_dimple_depth = {dimple_depth!r}: must lie in (0, 1) (1 − centre/rim "
+            "thickness of a discocyte initial shape)"
+        )
+    return float(dimple_depth)
+
+
 def _check_choice(name, value, choices):
     if value not in choices:
         raise ValueError(f"{name} = {value!r}: must be one of {', '.join(choices)}")
@@ -234,13 +245,7 @@ class SimulationParameters:
                 raise ValueError(
                     f"initial_axis_ratios = {list(ratios)!r}: need 0 < c/a <= b/a <= 1, not both 1"
                 )
-        if (not isinstance(self.initial_dimple_depth, int | float)
-                or isinstance(self.initial_dimple_depth, bool)
-                or not 0.0 < self.initial_dimple_depth < 1.0):
-            raise ValueError(
-                f"initial_dimple_depth = {self.initial_dimple_depth!r}: must lie in (0, 1) "
-                "(1 − centre/rim thickness of a discocyte initial shape)"
-            )
+        check_dimple_depth(self.initial_dimple_depth)
         if self.initial_shape == "discocyte" and self.reduced_volume >= 1.0:
             raise ValueError(
                 f"reduced_volume = {self.reduced_volume!r}: initial_shape = 'discocyte' needs a "

@@ -11,6 +11,7 @@ from __future__ import annotations
 import contextlib
 import datetime as _dt
 import fcntl
+import math
 import os
 import uuid
 from collections.abc import Mapping, Sequence
@@ -25,6 +26,7 @@ __all__ = [
     "RUN_FILE_VERSION",
     "RunFileError",
     "RunFileBusy",
+    "mismatched_parameters",
     "run_file_lock",
     "wait_for_run_file",
     "SERIES_VARIABLES",
@@ -128,6 +130,32 @@ def _attribute_value(value):
     if isinstance(value, list | tuple):
         return np.asarray(value, dtype=float)
     return value
+
+
+def _same_attribute(stored, value) -> bool:
+    """Compare a parameter with its netCDF attribute (bools stored as int8, tuples as arrays)."""
+    if value is None:
+        return stored is None
+    if stored is None:
+        return False
+    if isinstance(value, bool):
+        return int(stored) == int(value)
+    if isinstance(value, list | tuple):
+        return np.allclose(np.asarray(stored, dtype=float), np.asarray(value, dtype=float))
+    if isinstance(value, float | int):
+        try:
+            return math.isclose(float(stored), float(value), rel_tol=1e-12, abs_tol=0.0)
+        except (TypeError, ValueError):
+            return False
+    return str(stored) == str(value)
+
+
+def mismatched_parameters(attributes: Mapping[str, object], parameters: Mapping[str, object],
+                          ignored=()) -> list[str]:
+    """Names of ``parameters`` whose value differs from the run file's global attribute of that
+    name (as :func:`write_run_file` stores it), ``ignored`` names left out."""
+    return [key for key, value in parameters.items()
+            if key not in ignored and not _same_attribute(attributes.get(key), value)]
 
 
 @contextlib.contextmanager

@@ -24,7 +24,7 @@ from scipy.spatial import cKDTree
 from scipy.special import elliprg
 
 from vesiclecore._runtime import jit_parallel
-from vesiclecore.config import DEFAULT_DIMPLE_DEPTH
+from vesiclecore.config import DEFAULT_DIMPLE_DEPTH, check_dimple_depth
 
 __all__ = [
     "DiscocyteProfile",
@@ -277,16 +277,6 @@ class DiscocyteProfile:
         return np.where(inside, -distance, distance).reshape(np.shape(radial))
 
 
-def _check_dimple_depth(dimple_depth) -> float:
-    if (not isinstance(dimple_depth, int | float) or isinstance(dimple_depth, bool)
-            or not 0.0 < float(dimple_depth) < 1.0):
-        raise ValueError(
-            f"initial_dimple_depth = {dimple_depth!r}: must lie in (0, 1) (1 − centre/rim "
-            "thickness of the discocyte)"
-        )
-    return float(dimple_depth)
-
-
 def _most_spherical_discocyte(centre_coefficient: float) -> tuple[float, float]:
     """(τ, s) of the profile family at fixed c where τ(s) peaks."""
     best = minimize_scalar(lambda s: -DiscocyteProfile(1.0, s, centre_coefficient).reduced_volume,
@@ -296,7 +286,7 @@ def _most_spherical_discocyte(centre_coefficient: float) -> tuple[float, float]:
 
 def discocyte_reduced_volume_limit(dimple_depth: float = DEFAULT_DIMPLE_DEPTH) -> float:
     """Largest reduced volume of a discocyte with this dimple depth (thicker ones bulge)."""
-    return _most_spherical_discocyte(_centre_coefficient(_check_dimple_depth(dimple_depth)))[0]
+    return _most_spherical_discocyte(_centre_coefficient(check_dimple_depth(dimple_depth)))[0]
 
 
 def discocyte_profile_for(reduced_volume: float,
@@ -306,7 +296,7 @@ def discocyte_profile_for(reduced_volume: float,
     At fixed dimple, τ rises with the thickness s from 0 (a flat disc) to a maximum and falls again
     (the disc bulges into a spool); the flat root s below that maximum is the discocyte.
     """
-    depth = _check_dimple_depth(dimple_depth)
+    depth = check_dimple_depth(dimple_depth)
     c = _centre_coefficient(depth)
     limit, s_peak = _most_spherical_discocyte(c)
     if not 0.0 < reduced_volume < limit:

@@ -30,7 +30,14 @@ from vesiclecore.config import SimulationParameters
 from vesiclecore.diagnostics import Sample, measure
 from vesiclecore.grid import Grid
 from vesiclecore.integrator import RK4Stepper, RKC2Stepper
-from vesiclecore.io import RunFileError, load_state, run_file_lock, utc_now, write_run_file
+from vesiclecore.io import (
+    RunFileError,
+    load_state,
+    mismatched_parameters,
+    run_file_lock,
+    utc_now,
+    write_run_file,
+)
 from vesiclecore.model import VesicleModel
 from vesiclecore.stokes import StokesConvergenceError
 
@@ -163,10 +170,7 @@ class Simulation:
             return False
         stored = {k: v for k, v in dataset.attrs.items()}
         mine = self._attributes_of_parameters()
-        mismatched = [
-            k for k, v in mine.items()
-            if k not in _RESUME_IGNORED and not _same_attribute(stored.get(k), v)
-        ]
+        mismatched = mismatched_parameters(stored, mine, _RESUME_IGNORED)
         if mismatched or int(stored.get("grid_points", -1)) != self.grid.points:
             log.warning("ignoring checkpoint %s: parameters differ (%s)", path, ", ".join(mismatched))
             return False
@@ -442,19 +446,3 @@ def tension_instability_hint(stretch_history, tension_diffusion_time: float) -> 
             f"C_kappa = 2, see docs/physics.md)")
 
 
-def _same_attribute(stored, value) -> bool:
-    """Compare a parameter with its netCDF attribute (bools stored as int8, tuples as arrays)."""
-    if value is None:
-        return stored is None
-    if stored is None:
-        return False
-    if isinstance(value, bool):
-        return int(stored) == int(value)
-    if isinstance(value, list | tuple):
-        return np.allclose(np.asarray(stored, dtype=float), np.asarray(value, dtype=float))
-    if isinstance(value, float | int):
-        try:
-            return math.isclose(float(stored), float(value), rel_tol=1e-12, abs_tol=0.0)
-        except (TypeError, ValueError):
-            return False
-    return str(stored) == str(value)

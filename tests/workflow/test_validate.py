@@ -335,6 +335,6 @@ def test_a_step_finished_by_another_process_is_reused_not_rerun(tmp_path, monkey
     assert calls == [] and record["side"] == "beyond" and record["wall_time_seconds"] == 123.0
     # a file of other parameters under that name is not reused
     other = {**base, "end_time": 3.0}
-    assert not validation_bisect.finished_run_matches(runs_dir / "runs" / f"{run_id}.nc",
-                                                      canonical_parameters(
-                                                          {**other, "viscosity_ratio": 14.0}))
+    assert validation_bisect.finished_run(runs_dir / "runs" / f"{run_id}.nc",
+                                          canonical_parameters(
+                                              {**other, "viscosity_ratio": 14.0})) is None

@@ -10,7 +10,6 @@ interrupted bisection resumes where it stopped. A step another process is comput
 its run file carries the step's parameters. The record lists every step.
 """
 
-import math
 import sys
 from pathlib import Path
 
@@ -18,32 +17,22 @@ from adapter import read_json, setup_logging, write_json
 from runtable import canonical_parameters, make_run_id
 from validation_simulate import run_one
 
-from analysis.runfile import RunFileError, open_run, run_parameter
+from analysis.runfile import RunFileError, open_run
 from analysis.validation import tumbling_verdict
-from vesiclecore.io import wait_for_run_file
+from vesiclecore.io import mismatched_parameters, wait_for_run_file
 
 
-def _same_value(stored, wanted) -> bool:
-    if isinstance(wanted, bool):
-        return stored is not None and bool(stored) == wanted
-    if isinstance(wanted, int | float):
-        try:
-            return math.isclose(float(stored), float(wanted), rel_tol=1e-12, abs_tol=1e-15)
-        except (TypeError, ValueError):
-            return False
-    return str(stored) == str(wanted)
-
-
-def finished_run_matches(run_file: Path, parameters: dict) -> bool:
-    """True if ``run_file`` is a finished run (completed or failed) with these parameters."""
+def finished_run(run_file: Path, parameters: dict) -> dict | None:
+    """The attributes of ``run_file`` if it is a finished run (completed or failed) of these
+    parameters, else None."""
     try:
         with open_run(run_file) as run:
-            if run.attrs.get("status") not in ("completed", "failed"):
-                return False
-            return all(_same_value(run_parameter(run, key), value)
-                       for key, value in parameters.items())
+            attributes = dict(run.attrs)
     except (RunFileError, OSError):
-        return False
+        return None
+    if attributes.get("status") not in ("completed", "failed"):
+        return None
+    return None if mismatched_parameters(attributes, parameters) else attributes
 
 
 def run_step(base: dict, viscosity_ratio: float, runs_dir: Path, threads: int, log,
@@ -56,10 +45,10 @@ def run_step(base: dict, viscosity_ratio: float, runs_dir: Path, threads: int, l
     if wait_for_run_file(run_file):
         log.info("lambda = %g: waited for another process computing %s", viscosity_ratio, run_id)
     if not outcome_file.exists():
-        if finished_run_matches(run_file, parameters):
+        finished = finished_run(run_file, parameters)
+        if finished is not None:
             log.info("lambda = %g: reusing the finished run file %s", viscosity_ratio, run_file)
-            with open_run(run_file) as run:
-                wall = run.attrs.get("wall_time_seconds")
+            wall = finished.get("wall_time_seconds")
             write_json(outcome_file, {"solver_status": "reused", "run_id": run_id,
                                       "run_file": str(run_file), "run_file_exists": True,
                                       "wall_time_seconds": None if wall is None else float(wall)})
