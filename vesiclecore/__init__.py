@@ -4,6 +4,6 @@ Main entry points: :class:`vesiclecore.config.SimulationParameters` (validated i
 :class:`vesiclecore.simulation.Simulation` (the time loop) and the ``vesicle`` command line.
 """
 
-from vesiclecore import _runtime  # noqa: F401  (sets the threading policy before numba/pyfftw load)
+from vesiclecore import _environment  # noqa: F401  (the threading policy, before numba/pyfftw load)
 
 __version__ = "0.1.0"

@@ -31,6 +31,7 @@ import numpy as np
 
 from vesiclecore._runtime import get_threads, set_threads
 from vesiclecore.config import SimulationParameters
+from vesiclecore.initial_state import initial_phase_field_of
 from vesiclecore.integrator import RK4Stepper, RKC2Stepper
 from vesiclecore.model import VesicleModel
 
@@ -62,7 +63,7 @@ def _timed(function, repeats):
 
 
 def _state(model, params):
-    phi = params.initial_phase_field(model.grid.coordinates, inclination=0.4)
+    phi = initial_phase_field_of(params, model.grid.coordinates, inclination=0.4)
     sigma = np.zeros(model.grid.shape)
     return phi, sigma
 

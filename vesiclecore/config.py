@@ -16,13 +16,15 @@ from dataclasses import dataclass
 from typing import Any
 
 from vesiclecore.grid import Grid, fft_friendly_size
+from vesiclecore.shapes import (
+    DEFAULT_DIMPLE_DEPTH,
+    INITIAL_SHAPES,
+    check_dimple_depth,
+    initial_extents,
+)
 
 __all__ = ["SimulationParameters", "TimeStepLimits", "time_step_limits", "interface_half_width"]
 
-INITIAL_SHAPES = ("prolate", "oblate", "sphere", "ellipsoid", "discocyte")
-#: Default relative depth of a discocyte initial shape's dimple, 1 − centre/rim thickness: a
-#: shallow dimple, so the relaxation only has to deepen it (vesiclecore.shapes, docs/physics.md).
-DEFAULT_DIMPLE_DEPTH = 0.25
 STOKES_SOLVERS = ("auto", "direct", "relaxation")
 BENDING_FORCES = ("helfrich", "variational")
 FFTW_PLANNING = ("measure", "estimate", "patient")
@@ -39,6 +41,34 @@ TIME_STEP_SAFETY = 0.5
 RKC_ADVECTION_NUMBER = 0.1
 #: a user's RKC2 step beyond dt |v|/h = 0.5 is refused (|R(iy)| − 1 ≈ 3e-3 per step there)
 RKC_MAX_ADVECTION_NUMBER = 0.5
+#: real stability interval of damped RKC2 with s stages ≈ RKC_BETA s² (damping 2/13)
+RKC_BETA = 0.653
+
+# ---- what one run may cost: refused before any computation (docs/interfaces.md, "Limits")
+#: largest N per side, given or derived (512³ needs ≈ 150 GB with every buffer, see below)
+MAX_GRID_POINTS = 512
+#: most RKC2 stages per step: a normal run needs 3–10; hundreds mean a stiffness far beyond it
+MAX_RKC_STAGES = 200
+#: most time steps of one run (a fine-grid shear run to a strain of 30 needs ≈ 4·10⁵)
+MAX_TIME_STEPS = 2_000_000
+#: most time-series samples (each one meshes the φ = 0 surface)
+MAX_SAMPLES = 1_000_000
+#: memory model of one run, measured as peak RSS (docs/performance.md, "Memory"): interpreter,
+#: Numba and FFTW; the fields, geometry, rate and Stokes buffers per grid point; the Krylov basis
+#: of the GMRES solve when λ ≠ 1; each φ snapshot is held as float32 and stacked once more when a
+#: run file or checkpoint is written
+BASE_MEMORY_BYTES = 450e6
+FIELD_BYTES_PER_POINT = 300
+#: Krylov vectors the GMRES solve of λ ≠ 1 keeps between restarts (vesiclecore.stokes)
+GMRES_RESTART = 40
+#: the basis (restart + 1 vectors) and the GMRES solve's right-hand side, guess and solution
+KRYLOV_BYTES_PER_POINT = (GMRES_RESTART + 4) * 3 * 8
+SNAPSHOT_BYTES_PER_POINT = 2 * 4
+
+
+def rkc2_stages_for(time_step: float, spectral_radius: float) -> int:
+    """Return the number of stages that makes RKC2 stable for dt·ρ (with one stage of margin)."""
+    return max(2, int(math.ceil(math.sqrt(time_step * spectral_radius / RKC_BETA))) + 1)
 
 
 def interface_half_width(interface_width: float) -> float:
@@ -111,17 +141,6 @@ def _check_positive(name, value, allow_zero=False):
         raise ValueError(f"{name} = {value!r}: must be {bound}")
 
 
-def check_dimple_depth(dimple_depth) -> float:
-    """Return ``initial_dimple_depth`` as a float, refusing values outside (0, 1)."""
-    if (not isinstance(dimple_depth, int | float) or isinstance(dimple_depth, bool)
-            or not 0.0 < float(dimple_depth) < 1.0):
-        raise ValueError(
-            f"initial_dimple_depth = {dimple_depth!r}: must lie in (0, 1) (1 − centre/rim "
-            "thickness of a discocyte initial shape)"
-        )
-    return float(dimple_depth)
-
-
 def _check_choice(name, value, choices):
     if value not in choices:
         raise ValueError(f"{name} = {value!r}: must be one of {', '.join(choices)}")
@@ -176,6 +195,7 @@ class SimulationParameters:
     settle_window: float = 2.0
     checkpoint_interval: float | None = None
     checkpoint_wall_seconds: float = 600.0
+    max_memory_gb: float = 16.0
 
     # ------------------------------------------------------------------ validation
     def __post_init__(self):
@@ -207,6 +227,7 @@ class SimulationParameters:
             "settle_window",
             "checkpoint_wall_seconds",
             "rkc_max_time_step",
+            "max_memory_gb",
         ):
             _check_positive(name, getattr(self, name))
         if not isinstance(self.spontaneous_curvature, int | float) or not math.isfinite(
@@ -278,7 +299,9 @@ class SimulationParameters:
             self._check_grid()
 
     def _check_grid(self):
-        """Check that the grid resolves the interface and the box holds the initial shape."""
+        """Check that the grid resolves the interface, the box holds the initial shape and the
+        run fits its limits (:meth:`check_cost`)."""
+        self._check_grid_size()
         h = self.grid_spacing
         ratio = self.interface_width / h
         if ratio < MIN_WIDTH_TO_SPACING - 1e-12:
@@ -297,6 +320,85 @@ class SimulationParameters:
         if self.time_step is not None and self.check_time_step:
             self.check_time_step_against(self.time_step_limits(), self.grid_spacing,
                                          self.resolved_box_length)
+        self.check_cost(self.resolved_grid_points, self.resolved_box_length)
+
+    def _check_grid_size(self):
+        """Refuse a derived grid beyond MAX_GRID_POINTS before anything is allocated."""
+        n = self.resolved_grid_points
+        if n > MAX_GRID_POINTS:
+            raise ValueError(
+                f"grid_points = {n} (derived from interface_width = {self.interface_width:g}, "
+                f"width_to_spacing = {self.width_to_spacing:g} and box_length = "
+                f"{self.resolved_box_length:.4g}): must be <= {MAX_GRID_POINTS} per side; widen "
+                "the interface, lower width_to_spacing or give a smaller box_length"
+            )
+
+    def estimated_memory_bytes(self, grid_points: int | None = None) -> float:
+        """Peak memory of the run (bytes) on an N³ grid (default: the resolved one), from the
+        measured memory model above (BASE_MEMORY_BYTES and the bytes per grid point)."""
+        n = self.resolved_grid_points if grid_points is None else int(grid_points)
+        per_point = FIELD_BYTES_PER_POINT + self.snapshot_count * SNAPSHOT_BYTES_PER_POINT
+        if not self.uses_direct_stokes:
+            per_point += KRYLOV_BYTES_PER_POINT
+        return BASE_MEMORY_BYTES + float(n) ** 3 * per_point
+
+    @property
+    def snapshot_count(self) -> int:
+        """Number of φ snapshots a run to ``end_time`` stores (the first, every interval, the last)."""
+        return int(math.floor(self.end_time / self.snapshot_interval + 1e-9)) + 2
+
+    def check_cost(self, grid_points: int, box_length: float) -> None:
+        """Refuse a run beyond the limits of one run — memory (``max_memory_gb``), time steps,
+        samples, RKC2 stages per step — before anything is computed; each message names the
+        parameters that set the cost and how to lower it."""
+        if grid_points > MAX_GRID_POINTS:
+            raise ValueError(f"grid_points = {grid_points}: must be <= {MAX_GRID_POINTS} per side")
+        need_gb = self.estimated_memory_bytes(grid_points) / 1e9
+        if need_gb > self.max_memory_gb:
+            raise ValueError(
+                f"max_memory_gb = {self.max_memory_gb:g}: the run needs about {need_gb:.3g} GB "
+                f"(N = {grid_points} per side, {self.snapshot_count} phi snapshots"
+                f"{'' if self.uses_direct_stokes else ', the GMRES basis of viscosity_ratio != 1'}"
+                "); coarsen the grid, raise snapshot_interval, or raise max_memory_gb if the "
+                "machine has the memory"
+            )
+        samples = self.end_time / self.output_interval
+        if samples > MAX_SAMPLES:
+            raise ValueError(
+                f"output_interval = {self.output_interval:g}: {samples:.3g} samples to end_time = "
+                f"{self.end_time:g}, more than the {MAX_SAMPLES:,} allowed; raise output_interval"
+            )
+        spacing = box_length / grid_points
+        dt = self.resolved_time_step(spacing, box_length)
+        steps = self.end_time / dt
+        if steps > MAX_TIME_STEPS:
+            raise ValueError(
+                f"time_step = {dt:.3g}: {steps:.3g} steps to end_time = {self.end_time:g}, more "
+                f"than the {MAX_TIME_STEPS:,} allowed; the step is set by "
+                f"{'time_step' if self.time_step is not None else self._step_setter(spacing, box_length)}"
+                " and rounded down to fit output_interval"
+            )
+        if self.time_integrator == "rkc2":
+            limits = self.time_step_limits(spacing, box_length)
+            stages = rkc2_stages_for(dt, limits.stiff_spectral_radius)
+            if stages > MAX_RKC_STAGES:
+                process = min(("tension", "bending", "phase_field"),
+                              key=lambda name: getattr(limits, name))
+                setter = {"tension": f"tension_stiffness = {self.resolved_tension_stiffness:g}",
+                          "bending": "bending on this grid",
+                          "phase_field": "phase_field_relaxation_time = "
+                                         f"{self.phase_field_relaxation_time:g}"}[process]
+                raise ValueError(
+                    f"{setter}: RKC2 would need {stages:.3g} stages per step (dt = {dt:.3g}), more "
+                    f"than the {MAX_RKC_STAGES} allowed; the {process.replace('_', '-')} "
+                    "relaxation is far stiffer than a membrane needs"
+                )
+
+    def _step_setter(self, spacing: float, box_length: float) -> str:
+        """Name what sets the automatic time step, for the step-count message."""
+        if self.time_integrator == "rk4":
+            return f"the {self.time_step_limits(spacing, box_length).limiting_process} limit of RK4"
+        return "advection (capillary_number and the grid spacing) and rkc_max_time_step"
 
     def check_time_step_against(self, limit: TimeStepLimits, spacing: float, box_length: float):
         """Refuse a time step outside the stable range of the chosen integrator."""
@@ -321,20 +423,8 @@ class SimulationParameters:
     def initial_semi_axes(self):
         """Half-extents (x, y, z) of the initial shape with V = 4π/3 before its rotation: the
         semi-axes of an ellipsoid, (R, max |y|, R) of a discocyte (:mod:`vesiclecore.shapes`)."""
-        from vesiclecore.shapes import initial_extents
-
         return initial_extents(self.initial_shape, self.reduced_volume, self.initial_axis_ratios,
                                self.initial_dimple_depth)
-
-    def initial_phase_field(self, coordinates, inclination: float | None = None):
-        """φ of the initial shape on the grid with these cell centres (:mod:`vesiclecore.shapes`);
-        ``inclination`` (rad) defaults to ``initial_inclination``."""
-        from vesiclecore.shapes import initial_phase_field
-
-        return initial_phase_field(
-            self.initial_shape, self.reduced_volume, coordinates, self.interface_width,
-            self.initial_inclination if inclination is None else inclination,
-            self.initial_axis_ratios, self.initial_dimple_depth)
 
     def minimum_box_length(self) -> float:
         """Smallest box that holds the initial shape and its interface zone on both sides."""

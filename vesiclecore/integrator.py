@@ -1,9 +1,18 @@
-"""Classical fourth-order Runge–Kutta for the state (φ, σ), as in Appendix C of the paper.
+"""Time steppers of the state (φ, σ): classical RK4 (Appendix C of the paper) and RKC2.
 
-The flow is slaved to the state (quasi-static Stokes), so the velocity is recomputed at every stage
-inside the rate evaluation. The stepper owns all its scratch arrays; the linear combinations are
-fused Numba kernels (one pass over both fields per stage). The rate at the start of a step can be
-computed ahead (``prepare``) for diagnostics and is then reused as the first stage.
+``rkc2`` (the default) is the second-order Runge–Kutta–Chebyshev scheme, whose stage count absorbs
+the stiffness of tension, bending and phase-field relaxation; ``rk4`` is the paper's scheme with
+its step set by those processes (docs/physics.md, "Time integration"). The flow is slaved to the
+state (quasi-static Stokes), so the velocity is recomputed at every stage inside the rate
+evaluation.
+
+Both steppers call ``interrupt_check()`` (a no-op unless the owner sets one) before every stage:
+a signal is then honoured within a step of many stages. When it raises, the step is abandoned
+and (φ, σ) hold the state at the step's start again.
+
+The steppers own all their scratch arrays; the linear combinations are fused Numba kernels (one
+pass over both fields per stage). The rate at the start of a step can be computed ahead
+(``prepare``) for diagnostics and is then reused as the first stage.
 """
 
 from __future__ import annotations
@@ -12,9 +21,10 @@ import numba
 import numpy as np
 
 from vesiclecore._runtime import jit_parallel
+from vesiclecore.config import rkc2_stages_for
 from vesiclecore.model import VesicleModel
 
-__all__ = ["RK4Stepper"]
+__all__ = ["RK4Stepper", "RKC2Stepper", "rkc2_coefficients"]
 
 
 @jit_parallel
@@ -49,6 +59,10 @@ def _finish(y_a, y_b, acc_a, acc_b, k_a, k_b, dt):
         yb[idx] += scale * (ab[idx] + kb[idx])
 
 
+def _no_interrupt() -> None:
+    """Default ``interrupt_check`` of the steppers: never interrupts."""
+
+
 class RK4Stepper:
     """Advance (φ, σ) in place by classical RK4 steps of size dt."""
 
@@ -62,6 +76,7 @@ class RK4Stepper:
         self._stage_phi = np.zeros(shape)
         self._stage_sigma = np.zeros(shape)
         self._first_rate_ready = False
+        self.interrupt_check = _no_interrupt
 
     def prepare(self, phi: np.ndarray, sigma: np.ndarray) -> None:
         """Evaluate the rates at the current state; the model then holds its geometry and flow."""
@@ -77,11 +92,15 @@ class RK4Stepper:
         if not self._first_rate_ready:
             model.rates(phi, sigma, k_phi, k_sigma)
         self._first_rate_ready = False
+        # (φ, σ) change only in _finish: an interrupt before it leaves the step's start state
         _stage(phi, sigma, k_phi, k_sigma, 0.5 * dt, acc_phi, acc_sigma, 1.0, st_phi, st_sigma, True)
+        self.interrupt_check()
         model.rates(st_phi, st_sigma, k_phi, k_sigma)
         _stage(phi, sigma, k_phi, k_sigma, 0.5 * dt, acc_phi, acc_sigma, 2.0, st_phi, st_sigma, False)
+        self.interrupt_check()
         model.rates(st_phi, st_sigma, k_phi, k_sigma)
         _stage(phi, sigma, k_phi, k_sigma, dt, acc_phi, acc_sigma, 2.0, st_phi, st_sigma, False)
+        self.interrupt_check()
         model.rates(st_phi, st_sigma, k_phi, k_sigma)
         _finish(phi, sigma, acc_phi, acc_sigma, k_phi, k_sigma, dt)
 
@@ -89,8 +108,6 @@ class RK4Stepper:
 # ----------------------------------------------------------------------------- RKC2
 #: damping of the Runge–Kutta–Chebyshev polynomial (Sommeijer, Shampine & Verwer 1997)
 RKC_DAMPING = 2.0 / 13.0
-#: real stability interval of damped RKC2 with s stages ≈ RKC_BETA s²
-RKC_BETA = 0.653
 
 
 def rkc2_coefficients(stages: int, damping: float = RKC_DAMPING):
@@ -122,11 +139,6 @@ def rkc2_coefficients(stages: int, damping: float = RKC_DAMPING):
         mu_tilde = 2 * b[j] * w1 / b[j - 1]
         stages_out.append((mu, nu, mu_tilde, -a[j - 1] * mu_tilde))
     return b[1] * w1, stages_out
-
-
-def rkc2_stages_for(time_step: float, spectral_radius: float) -> int:
-    """Return the number of stages that makes RKC2 stable for dt·ρ (with one stage of margin)."""
-    return max(2, int(np.ceil(np.sqrt(time_step * spectral_radius / RKC_BETA))) + 1)
 
 
 @jit_parallel
@@ -178,6 +190,7 @@ class RKC2Stepper:
         self._first_rate_ready = False
         self._coefficients = {}
         self.last_stages = 0
+        self.interrupt_check = _no_interrupt
 
     def prepare(self, phi: np.ndarray, sigma: np.ndarray) -> None:
         """Evaluate the rates at the current state; the model then holds its geometry and flow."""
@@ -207,11 +220,16 @@ class RKC2Stepper:
         if s % 2 == 1:
             even[0][...], even[1][...] = y0_a, y0_b  # Y_0 into the even buffer
         _rkc_first(y0_a, y0_b, f0_a, f0_b, mu_tilde_1 * dt, odd[0], odd[1])  # Y_1
-        for j, (mu, nu, mu_tilde, gamma_tilde) in enumerate(stages, start=2):
-            previous = odd if j % 2 == 0 else even  # Y_{j−1}
-            target = even if j % 2 == 0 else odd  # holds Y_{j−2}, receives Y_j
-            model.rates(previous[0], previous[1], self._f_phi, self._f_sigma)
-            _rkc_stage(y0_a, y0_b, previous[0], previous[1], target[0], target[1],
-                       self._f_phi, self._f_sigma, f0_a, f0_b,
-                       1.0 - mu - nu, mu, nu, mu_tilde * dt, gamma_tilde * dt)
+        try:
+            for j, (mu, nu, mu_tilde, gamma_tilde) in enumerate(stages, start=2):
+                previous = odd if j % 2 == 0 else even  # Y_{j−1}
+                target = even if j % 2 == 0 else odd  # holds Y_{j−2}, receives Y_j
+                self.interrupt_check()
+                model.rates(previous[0], previous[1], self._f_phi, self._f_sigma)
+                _rkc_stage(y0_a, y0_b, previous[0], previous[1], target[0], target[1],
+                           self._f_phi, self._f_sigma, f0_a, f0_b,
+                           1.0 - mu - nu, mu, nu, mu_tilde * dt, gamma_tilde * dt)
+        except BaseException:  # abandoned mid-step: (φ, σ) served as stage buffers
+            phi[...], sigma[...] = y0_a, y0_b
+            raise
         self.last_stages = s

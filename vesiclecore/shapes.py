@@ -1,11 +1,11 @@
-"""Initial shapes of given reduced volume with V = 4π/3, from the true signed distance.
+"""Initial shapes of given reduced volume with V = 4π/3: their vocabulary and geometry.
 
-φ = tanh(d / (√2 ε)) with d the Euclidean signed distance to the initial surface (positive
-outside), so the φ = 0 surface is exactly that surface and carries the target volume and reduced
-volume (PHYSICS.md, "Initial condition"). The surfaces are ellipsoids (prolate, oblate, triaxial)
-and a biconcave disc (``discocyte``, :class:`DiscocyteProfile`), the start of the oblate branch
-below τ ≈ 0.88, where a relaxation from the convex oblate spheroid needs ≈ 25 τ_κ to form the
-dimples (docs/physics.md, "Phase-field relaxation and the oblate rim").
+Pure geometry, free of Numba, so that the parameter checks of :mod:`vesiclecore.config` can use
+it anywhere; the phase field of a shape on the grid is built by :mod:`vesiclecore.initial_state`
+from the true signed distance (docs/physics.md, "Initial shapes"). The surfaces are ellipsoids
+(prolate, oblate, triaxial) and a biconcave disc (``discocyte``, :class:`DiscocyteProfile`), the
+start of the oblate branch below τ ≈ 0.88, where a relaxation from the convex oblate spheroid
+needs ≈ 25 τ_κ to form the dimples (docs/physics.md, "Phase-field relaxation and the oblate rim").
 
 Orientation: the semi-axes (a ≥ b ≥ c) lie along (x, y, z), then the shape is rotated about z by
 ``inclination`` (rad, from +x towards +y). A prolate spheroid has its long axis along x; an oblate
@@ -16,28 +16,42 @@ from __future__ import annotations
 
 import math
 
-import numba
 import numpy as np
 from scipy.integrate import quad
 from scipy.optimize import brentq, minimize_scalar
 from scipy.spatial import cKDTree
 from scipy.special import elliprg
 
-from vesiclecore._runtime import jit_parallel
-from vesiclecore.config import DEFAULT_DIMPLE_DEPTH, check_dimple_depth
-
 __all__ = [
+    "INITIAL_SHAPES",
+    "DEFAULT_DIMPLE_DEPTH",
+    "check_dimple_depth",
     "DiscocyteProfile",
     "discocyte_profile_for",
     "discocyte_reduced_volume_limit",
     "initial_extents",
-    "initial_phase_field",
     "ellipsoid_area",
     "ellipsoid_reduced_volume",
     "semi_axes_for",
-    "signed_distance_to_ellipsoid",
-    "ellipsoid_phase_field",
 ]
+
+
+#: The initial shapes a run can start from (``initial_shape``).
+INITIAL_SHAPES = ("prolate", "oblate", "sphere", "ellipsoid", "discocyte")
+#: Default relative depth of a discocyte initial shape's dimple, 1 − centre/rim thickness: a
+#: shallow dimple, so the relaxation only has to deepen it (docs/physics.md, "Initial shapes").
+DEFAULT_DIMPLE_DEPTH = 0.25
+
+
+def check_dimple_depth(dimple_depth) -> float:
+    """Return ``initial_dimple_depth`` as a float, refusing values outside (0, 1)."""
+    if (not isinstance(dimple_depth, int | float) or isinstance(dimple_depth, bool)
+            or not 0.0 < float(dimple_depth) < 1.0):
+        raise ValueError(
+            f"initial_dimple_depth = {dimple_depth!r}: must lie in (0, 1) (1 − centre/rim "
+            "thickness of a discocyte initial shape)"
+        )
+    return float(dimple_depth)
 
 
 def ellipsoid_area(a: float, b: float, c: float) -> float:
@@ -95,76 +109,6 @@ def semi_axes_for(initial_shape: str, reduced_volume: float, axis_ratios=None) -
             raise ValueError(f"reduced_volume = {reduced_volume}: no {initial_shape} shape found")
     s = brentq(mismatch, 0.0, s_hi, xtol=1e-14, rtol=1e-14)
     return _unit_volume_axes(direction, s)
-
-
-@jit_parallel
-def _signed_distance_kernel(px, py, pz, e0, e1, e2, out):
-    """Signed distance of the points (px, py, pz) to the ellipsoid x²/e0² + y²/e1² + z²/e2² = 1.
-
-    The closest point is x_i = e_i² y_i/(t + e_i²) with t the root of
-    G(t) = Σ (e_i y_i/(t + e_i²))² − 1 on t > −min e_i² (Eberly), bracketed and bisected in
-    s = t + e_min² so that points deep inside stay accurate.
-    """
-    e = (e0, e1, e2)
-    emin = min(e0, min(e1, e2))
-    emax = max(e0, max(e1, e2))
-    smallest = 0 if e0 == emin else (1 if e1 == emin else 2)
-    # e_m² − e_min², exactly 0 for the smallest axes (computed once: inside the bisection the
-    # reassociating fast-math could cancel it against s catastrophically)
-    shifted = (e0 * e0 - emin * emin, e1 * e1 - emin * emin, e2 * e2 - emin * emin)
-    for idx in numba.prange(px.size):
-        p0, p1, p2 = abs(px[idx]), abs(py[idx]), abs(pz[idx])
-        inside = (p0 / e0) ** 2 + (p1 / e1) ** 2 + (p2 / e2) ** 2 - 1.0
-        # a zero coordinate along the smallest axis is nudged so the bracket stays open
-        if smallest == 0:
-            p0 = max(p0, 1e-12 * emax)
-        elif smallest == 1:
-            p1 = max(p1, 1e-12 * emax)
-        else:
-            p2 = max(p2, 1e-12 * emax)
-        p = (p0, p1, p2)
-        norm = math.sqrt(p0 * p0 + p1 * p1 + p2 * p2)
-        lo = emin * p[smallest]
-        hi = emax * norm + emax * emax
-        for _ in range(200):
-            mid = 0.5 * (lo + hi)
-            g = -1.0
-            for m in range(3):
-                g += (e[m] * p[m] / (mid + shifted[m])) ** 2
-            if g > 0.0:
-                lo = mid
-            else:
-                hi = mid
-            if hi - lo <= 1e-15 * hi:
-                break
-        s = 0.5 * (lo + hi)
-        d2 = 0.0
-        for m in range(3):
-            closest = e[m] * e[m] * p[m] / (s + shifted[m])
-            d2 += (abs((px[idx], py[idx], pz[idx])[m]) - closest) ** 2
-        d = math.sqrt(d2)
-        out[idx] = d if inside > 0.0 else -d
-
-
-def signed_distance_to_ellipsoid(coordinates: np.ndarray, semi_axes, inclination: float = 0.0):
-    """Return the signed distance (R, positive outside) on the grid (z, y, x) to the ellipsoid.
-
-    ``coordinates`` are the 1-D cell centres; ``semi_axes`` along (x, y, z) before the rotation by
-    ``inclination`` about z (rad, from +x towards +y).
-    """
-    n = np.asarray(coordinates).size
-    body_x, body_y, z = _body_coordinates(coordinates, inclination)
-    out = np.empty(n**3)
-    _signed_distance_kernel(
-        body_x.ravel(), body_y.ravel(), z.ravel(), *(float(a) for a in semi_axes), out
-    )
-    return out.reshape(n, n, n)
-
-
-def ellipsoid_phase_field(coordinates, semi_axes, interface_width, inclination=0.0):
-    """Return φ = tanh(d/(√2 ε)) for the ellipsoid (φ = −1 inside, +1 outside)."""
-    d = signed_distance_to_ellipsoid(coordinates, semi_axes, inclination)
-    return np.tanh(d / (math.sqrt(2.0) * interface_width))
 
 
 # ------------------------------------------------------------------------------------------------
@@ -312,13 +256,6 @@ def discocyte_profile_for(reduced_volume: float,
     return DiscocyteProfile(radius, s, c)
 
 
-def _body_coordinates(coordinates, inclination):
-    c = np.asarray(coordinates, dtype=float)
-    z, y, x = np.meshgrid(c, c, c, indexing="ij")
-    cos_t, sin_t = math.cos(inclination), math.sin(inclination)
-    return cos_t * x + sin_t * y, -sin_t * x + cos_t * y, z
-
-
 def initial_extents(initial_shape: str, reduced_volume: float, axis_ratios=None,
                     dimple_depth: float = DEFAULT_DIMPLE_DEPTH) -> np.ndarray:
     """Half-extents along (x, y, z) of the initial shape before its rotation (R): the semi-axes
@@ -326,16 +263,3 @@ def initial_extents(initial_shape: str, reduced_volume: float, axis_ratios=None,
     if initial_shape == "discocyte":
         return discocyte_profile_for(reduced_volume, dimple_depth).extents()
     return semi_axes_for(initial_shape, reduced_volume, axis_ratios)
-
-
-def initial_phase_field(initial_shape: str, reduced_volume: float, coordinates,
-                        interface_width: float, inclination: float = 0.0, axis_ratios=None,
-                        dimple_depth: float = DEFAULT_DIMPLE_DEPTH) -> np.ndarray:
-    """Return φ = tanh(d/(√2 ε)) on the grid (z, y, x) of the named initial shape (V = 4π/3)."""
-    if initial_shape != "discocyte":
-        axes = semi_axes_for(initial_shape, reduced_volume, axis_ratios)
-        return ellipsoid_phase_field(coordinates, axes, interface_width, inclination)
-    profile = discocyte_profile_for(reduced_volume, dimple_depth)
-    body_x, body_y, z = _body_coordinates(coordinates, inclination)
-    d = profile.signed_distance(np.hypot(body_x, z), body_y)
-    return np.tanh(d / (math.sqrt(2.0) * interface_width))

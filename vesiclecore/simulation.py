@@ -29,6 +29,7 @@ from vesiclecore._runtime import get_threads, set_threads
 from vesiclecore.config import SimulationParameters
 from vesiclecore.diagnostics import Sample, measure
 from vesiclecore.grid import Grid
+from vesiclecore.initial_state import initial_phase_field_of
 from vesiclecore.integrator import RK4Stepper, RKC2Stepper
 from vesiclecore.io import (
     RunFileError,
@@ -115,7 +116,7 @@ class Simulation:
             self.phi, self.sigma = phi.copy(), sigma.copy()
             self.model.velocity[...] = u
         else:
-            self.phi = parameters.initial_phase_field(self.grid.coordinates)
+            self.phi = initial_phase_field_of(parameters, self.grid.coordinates)
             self.sigma = np.zeros(self.grid.shape)
         self.step_index = 0
         self.samples: list[Sample] = []

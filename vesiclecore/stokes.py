@@ -32,6 +32,7 @@ import pyfftw
 from scipy.sparse.linalg import LinearOperator, gmres
 
 from vesiclecore._runtime import jit_parallel, jit_point
+from vesiclecore.config import GMRES_RESTART
 from vesiclecore.fftw import make_plans
 from vesiclecore.grid import Grid
 from vesiclecore.operators import grad_at, lap_at, neighbour_tables
@@ -173,6 +174,8 @@ class StokesSolver:
         self._explicit = np.empty((3,) + shape)
         self.last_iterations = 0
         self.fft_count = 0
+        #: called after every GMRES iteration; the simulation sets one that raises on a signal
+        self.interrupt_check = lambda: None
 
     @property
     def uniform(self) -> bool:
@@ -255,22 +258,25 @@ class StokesSolver:
         def count(_residual):
             nonlocal iterations
             iterations += 1
+            self.interrupt_check()
 
         operator = LinearOperator((size, size), matvec=matvec, dtype=np.float64)
         x0 = None if initial_guess is None else np.asarray(initial_guess).reshape(-1)
-        solution, info = gmres(
-            operator,
-            rhs,
-            x0=x0,
-            rtol=self.tolerance,
-            atol=0.0,
-            restart=40,
-            maxiter=self.max_iterations,
-            callback=count,
-            callback_type="pr_norm",
-        )
-        self.last_iterations = iterations
-        self.force[...] = force
+        try:
+            solution, info = gmres(
+                operator,
+                rhs,
+                x0=x0,
+                rtol=self.tolerance,
+                atol=0.0,
+                restart=GMRES_RESTART,
+                maxiter=self.max_iterations,
+                callback=count,
+                callback_type="pr_norm",
+            )
+        finally:  # also when interrupt_check raised: the force buffer is the caller's input
+            self.last_iterations = iterations
+            self.force[...] = force
         if info != 0:
             raise StokesConvergenceError(
                 f"Stokes solve with viscosity_ratio = {self.viscosity_inside:g} did not converge "

@@ -61,7 +61,7 @@ def test_the_solvers_discocyte_start_is_a_discocyte_at_its_reduced_volume(tau, d
     """The solver's biconcave initial shape (vesiclecore.shapes) is what the classifier calls a
     discocyte, at the target τ."""
     from vesiclecore.grid import Grid
-    from vesiclecore.shapes import initial_phase_field
+    from vesiclecore.initial_state import initial_phase_field
 
     grid = Grid(40, 5.0)
     phi = initial_phase_field("discocyte", tau, grid.coordinates, 0.125, dimple_depth=depth)
@@ -75,7 +75,7 @@ def test_a_shallow_dimple_is_a_discocyte_though_nearly_convex():
     """A 5 % dimple keeps V/V_hull above the convexity threshold; the dimple measure sees it,
     and a convex oblate spheroid has none (its centre is its thickest point)."""
     from vesiclecore.grid import Grid
-    from vesiclecore.shapes import initial_phase_field
+    from vesiclecore.initial_state import initial_phase_field
 
     grid = Grid(48, 4.8)
     phi = initial_phase_field("discocyte", 0.7, grid.coordinates, 0.1, inclination=0.3,

@@ -24,7 +24,7 @@ from analysis.validation import (
     tumbling_verdict,
 )
 from vesiclecore.grid import Grid
-from vesiclecore.shapes import initial_phase_field
+from vesiclecore.initial_state import initial_phase_field
 
 TAU_EQ = 0.85
 

@@ -6,8 +6,8 @@ import pytest
 from vesiclecore import forces as fo
 from vesiclecore import geometry as ge
 from vesiclecore.config import SimulationParameters
+from vesiclecore.initial_state import ellipsoid_phase_field
 from vesiclecore.model import VesicleModel
-from vesiclecore.shapes import ellipsoid_phase_field
 
 from .conftest import sphere_phase_field
 

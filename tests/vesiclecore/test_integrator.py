@@ -3,8 +3,8 @@
 import numpy as np
 import pytest
 
-from vesiclecore.config import SimulationParameters
-from vesiclecore.integrator import RKC2Stepper, rkc2_coefficients, rkc2_stages_for
+from vesiclecore.config import SimulationParameters, rkc2_stages_for
+from vesiclecore.integrator import RKC2Stepper, rkc2_coefficients
 from vesiclecore.io import open_run_file
 from vesiclecore.simulation import Simulation
 

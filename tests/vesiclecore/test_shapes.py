@@ -6,6 +6,12 @@ import pytest
 
 from vesiclecore.config import SimulationParameters
 from vesiclecore.grid import Grid
+from vesiclecore.initial_state import (
+    _signed_distance_kernel,
+    ellipsoid_phase_field,
+    initial_phase_field,
+    signed_distance_to_ellipsoid,
+)
 from vesiclecore.shape_measures import (
     gyration_tensor,
     inclination_angle,
@@ -15,14 +21,10 @@ from vesiclecore.shape_measures import (
 )
 from vesiclecore.shapes import (
     DiscocyteProfile,
-    _signed_distance_kernel,
     discocyte_profile_for,
     discocyte_reduced_volume_limit,
-    ellipsoid_phase_field,
     ellipsoid_reduced_volume,
-    initial_phase_field,
     semi_axes_for,
-    signed_distance_to_ellipsoid,
 )
 
 # PHYSICS.md table: τ → (prolate a, c), (oblate a, c)

@@ -48,16 +48,29 @@ def _membrane_problem(ratio, n=24, shear=1.0):
 
 
 def test_relaxation_scheme_converges_to_the_direct_solution():
-    """Eq. C9 with a finite pseudo-step approaches the exact solution (λ = 1) geometrically."""
+    """Eq. C9 with a finite pseudo-step s approaches the exact solution (λ = 1) geometrically.
+
+    At λ = 1 the explicit part vanishes and each Fourier mode of the error contracts by
+    1/(1 + s η k²) per iteration, so the RMS error falls at least by q = 1/(1 + s η k_min²) per
+    iteration (k_min = 2π/L). The iteration counts keep every compared error far above round-off:
+    the outcome must not depend on which FFT algorithm the planner (or its wisdom) picked.
+    """
     grid, phi, grad_phi, force, solver = _membrane_problem(1.0)
     exact = solver.solve_uniform().copy()
+    pseudo_time_step = 2.0
+    contraction = 1.0 / (1.0 + pseudo_time_step * (2.0 * np.pi / grid.box_length) ** 2)
+    counts = (1, 2, 4, 8)
     errors = []
-    for iterations in (5, 20, 80):
+    for iterations in counts + (60,):
         solver.force[...] = force
-        relaxed = solver.relax(phi, grad_phi, pseudo_time_step=2.0, iterations=iterations)
-        errors.append(np.abs(relaxed - exact).max() / np.abs(exact).max())
-    assert errors[0] > errors[1] > errors[2]
-    assert errors[2] < 1e-6
+        relaxed = solver.relax(phi, grad_phi, pseudo_time_step=pseudo_time_step,
+                               iterations=iterations)
+        errors.append(np.sqrt(np.mean((relaxed - exact) ** 2) / np.mean(exact**2)))
+    assert min(errors[: len(counts)]) > 1e-9  # far from round-off
+    for i in range(len(counts) - 1):
+        bound = errors[i] * contraction ** (counts[i + 1] - counts[i])
+        assert errors[i + 1] <= bound * (1 + 1e-9), (counts[i], errors[i], errors[i + 1])
+    assert errors[-1] < 1e-12  # the fixed point is the direct solution
 
 
 def test_gmres_and_relaxation_agree_with_viscosity_contrast():
