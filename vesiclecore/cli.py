@@ -1,13 +1,16 @@
 """The ``vesicle`` command line.
 
     vesicle run [--config FILE.yaml] [--<parameter> VALUE ...] --output PATH.nc
+                [--no-resume] [--overwrite]
     vesicle warmup                  compile (and cache) every kernel on a tiny grid
     vesicle bench [--json]          performance figures (see docs/performance.md)
 
 Every parameter of :class:`vesiclecore.config.SimulationParameters` is an option
 (``--reduced-volume 0.9``); options override the YAML file. Exit status: 0 completed, 1 the run
-failed (the run file holds the reason), 2 bad input, 3 interrupted (a checkpoint was written).
-Failures print one line ``vesicle: error: <reason>`` on stderr.
+failed (the run file, or the fallback file the message names, holds the reason and the state),
+2 bad input (refused before the first step), 3 interrupted (a checkpoint was written, or nothing
+had been computed yet). Failures print one line ``vesicle: error: <reason>`` on stderr; the
+contract is in docs/interfaces.md, "Exit codes and limits".
 """
 
 from __future__ import annotations
@@ -16,6 +19,7 @@ import argparse
 import dataclasses
 import json
 import logging
+import signal
 import sys
 from pathlib import Path
 
@@ -45,25 +49,35 @@ def _parse_value(text: str):
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="vesicle", description=__doc__.split("\n")[0])
+    # allow_abbrev=False: an abbreviated option (--reduced-volum) is an error, never a guess
+    parser = argparse.ArgumentParser(prog="vesicle", description=__doc__.split("\n")[0],
+                                     allow_abbrev=False)
     parser.add_argument("-v", "--verbose", action="store_true", help="log at DEBUG level")
     commands = parser.add_subparsers(dest="command", required=True)
 
-    run = commands.add_parser("run", help="run one simulation and write its run file")
+    run = commands.add_parser("run", help="run one simulation and write its run file",
+                              allow_abbrev=False)
     run.add_argument("--config", type=Path, help="YAML file of parameters")
-    run.add_argument("--output", "-o", type=Path, required=True, help="run file to write (.nc)")
+    # type=str: an empty value stays "" (Path would make it ".") and is refused as such
+    run.add_argument("--output", "-o", type=str, required=True, help="run file to write (.nc)")
     run.add_argument("--no-resume", action="store_true",
                      help="ignore an existing checkpoint of this run")
+    run.add_argument("--overwrite", action="store_true",
+                     help="replace an existing file at --output even if it is not a run file of "
+                          "these parameters (one of these is recomputed over without it)")
     group = run.add_argument_group("parameters (override the YAML file)")
     for f in _parameter_fields():
         group.add_argument(
-            "--" + f.name.replace("_", "-"), dest=f.name, type=_parse_value, default=None,
-            metavar="VALUE", help=f"({f.type}; default {f.default!r})",
+            # SUPPRESS: an option given as null or "" reaches the validation as None (refused
+            # where the parameter is not nullable), instead of falling back to the default
+            "--" + f.name.replace("_", "-"), dest=f.name, type=_parse_value,
+            default=argparse.SUPPRESS, metavar="VALUE", help=f"({f.type}; default {f.default!r})",
         )
 
     commands.add_parser("warmup", help="compile and cache all kernels on a tiny grid")
 
-    bench = commands.add_parser("bench", help="measure the time step against the machine's floor")
+    bench = commands.add_parser("bench", help="measure the time step against the machine's floor",
+                                allow_abbrev=False)
     bench.add_argument("--json", action="store_true", help="print one JSON object")
     bench.add_argument("--sizes", type=lambda s: [int(v) for v in s.split(",")],
                        default=None, help="grid sizes, e.g. 32,48,64,96,128")
@@ -87,9 +101,13 @@ def _load_parameters(args):
     values = {}
     if args.config is not None:
         try:
-            text = args.config.read_text()
+            text = args.config.read_text(encoding="utf-8")
         except OSError as error:
             raise ValueError(f"--config {args.config}: cannot read ({error.strerror})") from None
+        except UnicodeDecodeError as error:
+            raise ValueError(f"--config {args.config}: not a YAML text file (byte "
+                             f"{error.object[error.start]:#04x} at offset {error.start} is not "
+                             "UTF-8)") from None
         try:
             loaded = yaml.safe_load(text) or {}
         except yaml.YAMLError as error:
@@ -98,27 +116,52 @@ def _load_parameters(args):
             raise ValueError(f"--config {args.config}: expected a mapping of parameter names")
         values.update(loaded)
     for f in _parameter_fields():
-        value = getattr(args, f.name)
-        if value is not None:
-            values[f.name] = value
+        if hasattr(args, f.name):  # given on the command line, possibly as null
+            values[f.name] = getattr(args, f.name)
     return SimulationParameters.from_mapping(values)
 
 
-def _run(args) -> int:
-    from vesiclecore.io import RunFileBusy
-    from vesiclecore.simulation import RunInterrupted, Simulation
+class _StartUpInterrupted(BaseException):
+    """SIGTERM/SIGINT before the time loop (BaseException: no library's ``except Exception``
+    may swallow it)."""
 
+
+def _run(args) -> int:
+    # From here on a signal is answered with status 3: during the start-up (imports, kernel
+    # compilation, FFT planning, the initial shape) by leaving at once, since nothing has been
+    # computed; inside Simulation.run by its own handler, which checkpoints.
+    starting = True
+
+    def on_signal(signum, _frame):
+        if starting:
+            raise _StartUpInterrupted(signum)
+
+    for sig in (signal.SIGTERM, signal.SIGINT):
+        signal.signal(sig, on_signal)
     try:
+        logging.getLogger("vesiclecore.cli").info("setting up the run for %s", args.output)
+        from vesiclecore.io import RunFileBusy, RunFileNotWritten, check_output_path
+        from vesiclecore.simulation import RunInterrupted, Simulation
+
+        check_output_path(args.output)  # the name and directory before the set-up; space in run()
         parameters = _load_parameters(args)
         simulation = Simulation(parameters, args.output)
     except ValueError as error:
         print(f"vesicle: error: {error}", file=sys.stderr)
         return EXIT_BAD_INPUT
+    except _StartUpInterrupted:
+        print("vesicle: error: interrupted during start-up, before the first step (nothing to "
+              "resume); run the same command again", file=sys.stderr)
+        return EXIT_INTERRUPTED
+    starting = False
     try:
-        result = simulation.run(resume=not args.no_resume)
-    except RunFileBusy as error:
+        result = simulation.run(resume=not args.no_resume, overwrite=args.overwrite)
+    except (RunFileBusy, ValueError) as error:  # refused before the first step
         print(f"vesicle: error: {error}", file=sys.stderr)
         return EXIT_BAD_INPUT
+    except RunFileNotWritten as error:  # the message names the file that kept the state
+        print(f"vesicle: error: {error}", file=sys.stderr)
+        return EXIT_FAILED
     except RunInterrupted as error:
         print(f"vesicle: error: {error}; resume by running the same command", file=sys.stderr)
         return EXIT_INTERRUPTED

@@ -133,8 +133,18 @@ def time_step_limits(
     )
 
 
+def _is_number(value) -> bool:
+    """True for a finite int or float; a bool (YAML's true/false) is not a number here."""
+    return isinstance(value, int | float) and not isinstance(value, bool) and math.isfinite(value)
+
+
+def _shown(value) -> str:
+    """A parameter value as a message shows it: lists as lists, everything else by repr."""
+    return repr(list(value)) if isinstance(value, tuple) else repr(value)
+
+
 def _check_positive(name, value, allow_zero=False):
-    if not isinstance(value, int | float) or isinstance(value, bool) or not math.isfinite(value):
+    if not _is_number(value):
         raise ValueError(f"{name} = {value!r}: must be a finite number")
     if value < 0 or (value == 0 and not allow_zero):
         bound = ">= 0" if allow_zero else "> 0"
@@ -230,14 +240,12 @@ class SimulationParameters:
             "max_memory_gb",
         ):
             _check_positive(name, getattr(self, name))
-        if not isinstance(self.spontaneous_curvature, int | float) or not math.isfinite(
-            self.spontaneous_curvature
-        ):
-            raise ValueError(f"spontaneous_curvature = {self.spontaneous_curvature!r}: must be a number")
-        if not isinstance(self.initial_inclination, int | float) or not math.isfinite(
-            self.initial_inclination
-        ):
-            raise ValueError(f"initial_inclination = {self.initial_inclination!r}: must be a number (rad)")
+        if not _is_number(self.spontaneous_curvature):
+            raise ValueError(f"spontaneous_curvature = {self.spontaneous_curvature!r}: must be a "
+                             "finite number (1/R)")
+        if not _is_number(self.initial_inclination):
+            raise ValueError(f"initial_inclination = {self.initial_inclination!r}: must be a finite "
+                             "number (rad)")
         if self.interface_width > 0.5:
             raise ValueError(
                 f"interface_width = {self.interface_width!r}: must be <= 0.5 R "
@@ -255,11 +263,16 @@ class SimulationParameters:
                 f"stokes_solver = 'direct' with viscosity_ratio = {self.viscosity_ratio!r}: the "
                 "direct solve needs viscosity_ratio = 1; use 'relaxation' or 'auto'"
             )
+        ratios = self.initial_axis_ratios
+        if ratios is not None and not (isinstance(ratios, tuple | list) and len(ratios) == 2
+                                       and all(_is_number(r) for r in ratios)):
+            raise ValueError(
+                f"initial_axis_ratios = {_shown(ratios)}: must be a pair of numbers [b/a, c/a]"
+            )
         if self.initial_shape == "ellipsoid":
-            ratios = self.initial_axis_ratios
-            if ratios is None or len(ratios) != 2:
+            if ratios is None:
                 raise ValueError(
-                    f"initial_axis_ratios = {ratios!r}: initial_shape = 'ellipsoid' needs [b/a, c/a]"
+                    "initial_axis_ratios = None: initial_shape = 'ellipsoid' needs [b/a, c/a]"
                 )
             b_a, c_a = ratios
             if not (0.0 < c_a <= b_a <= 1.0) or c_a == 1.0:
@@ -347,6 +360,16 @@ class SimulationParameters:
         """Number of φ snapshots a run to ``end_time`` stores (the first, every interval, the last)."""
         return int(math.floor(self.end_time / self.snapshot_interval + 1e-9)) + 2
 
+    def check_grid(self, grid_points: int, box_length: float) -> None:
+        """Check a run on a grid the parameters do not fix themselves (the grid of a ``seed_run``):
+        a given time step against the integrator's stable range, then the cost limits
+        (:meth:`check_cost`)."""
+        spacing = box_length / grid_points
+        if self.time_step is not None and self.check_time_step:
+            self.check_time_step_against(self.time_step_limits(spacing, box_length), spacing,
+                                         box_length)
+        self.check_cost(grid_points, box_length)
+
     def check_cost(self, grid_points: int, box_length: float) -> None:
         """Refuse a run beyond the limits of one run — memory (``max_memory_gb``), time steps,
         samples, RKC2 stages per step — before anything is computed; each message names the
@@ -370,6 +393,11 @@ class SimulationParameters:
             )
         spacing = box_length / grid_points
         dt = self.resolved_time_step(spacing, box_length)
+        if self.end_time < dt * (1.0 - 1e-9):
+            raise ValueError(
+                f"end_time = {self.end_time:g}: must be at least one time step (dt = {dt:.3g}; "
+                "a run ends at the whole step nearest end_time)"
+            )
         steps = self.end_time / dt
         if steps > MAX_TIME_STEPS:
             raise ValueError(
@@ -557,8 +585,9 @@ def _coerce(key, value):
             return float(value)
         except ValueError:
             return value  # refused with a clear message by the validation
-    if key == "initial_axis_ratios" and isinstance(value, list):
-        return tuple(float(v) for v in value)
+    if key == "initial_axis_ratios" and isinstance(value, list) and all(
+            isinstance(v, int | float) and not isinstance(v, bool) for v in value):
+        return tuple(float(v) for v in value)  # anything else is refused by the validation
     if key == "grid_points" and isinstance(value, float) and value.is_integer():
         return int(value)
     return value

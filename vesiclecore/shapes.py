@@ -14,6 +14,7 @@ spheroid its short (symmetry) axis along y, so that both have a well-defined in-
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
@@ -260,6 +261,15 @@ def initial_extents(initial_shape: str, reduced_volume: float, axis_ratios=None,
                     dimple_depth: float = DEFAULT_DIMPLE_DEPTH) -> np.ndarray:
     """Half-extents along (x, y, z) of the initial shape before its rotation (R): the semi-axes
     of an ellipsoid, (R, max |y|, R) of the discocyte."""
+    ratios = None if axis_ratios is None else tuple(float(r) for r in axis_ratios)
+    return np.array(_cached_extents(initial_shape, float(reduced_volume), ratios,
+                                    float(dimple_depth)))
+
+
+@functools.lru_cache(maxsize=4096)
+def _cached_extents(initial_shape, reduced_volume, axis_ratios, dimple_depth) -> tuple:
+    """The root finding behind :func:`initial_extents`, once per shape: a parameter set asks for
+    it several times while it derives its box and grid, and a sweep plan for every run."""
     if initial_shape == "discocyte":
-        return discocyte_profile_for(reduced_volume, dimple_depth).extents()
-    return semi_axes_for(initial_shape, reduced_volume, axis_ratios)
+        return tuple(discocyte_profile_for(reduced_volume, dimple_depth).extents())
+    return tuple(semi_axes_for(initial_shape, reduced_volume, axis_ratios))

@@ -33,10 +33,17 @@ from vesiclecore.initial_state import initial_phase_field_of
 from vesiclecore.integrator import RK4Stepper, RKC2Stepper
 from vesiclecore.io import (
     RunFileError,
+    check_existing_output,
+    check_output_path,
+    describe_write_error,
+    estimated_run_file_bytes,
+    fallback_paths,
     load_state,
     mismatched_parameters,
+    remove_stale_temporaries,
     run_file_lock,
     utc_now,
+    write_or_keep,
     write_run_file,
 )
 from vesiclecore.model import VesicleModel
@@ -61,6 +68,10 @@ class RunInterrupted(Exception):
 
 class _Failure(Exception):
     """The numerical state became unhealthy."""
+
+
+class _StepInterrupted(Exception):
+    """A signal arrived inside a step; the stepper restored the step's start state."""
 
 
 @dataclass(frozen=True)
@@ -93,11 +104,8 @@ class Simulation:
         else:
             self.grid = parameters.grid()
         self.time_step = parameters.resolved_time_step(self.grid.spacing, self.grid.box_length)
-        if parameters.seed_run is not None and parameters.time_step is not None:
-            if parameters.check_time_step:
-                parameters.check_time_step_against(
-                    parameters.time_step_limits(self.grid.spacing, self.grid.box_length),
-                    self.grid.spacing, self.grid.box_length)
+        if parameters.seed_run is not None:  # the seed's grid: checked here, not in the parameters
+            parameters.check_grid(self.grid.points, self.grid.box_length)
         self.steps_per_output = max(1, round(parameters.output_interval / self.time_step))
         self.steps_per_snapshot = max(
             self.steps_per_output,
@@ -124,7 +132,12 @@ class Simulation:
         self.snapshot_times: list[float] = []
         self.snapshots: list[np.ndarray] = []
         self.settled_at: float | None = None
+        #: wall seconds of the earlier segments of a resumed run
+        self._earlier_wall_seconds = 0.0
+        self._wall_start = _time.perf_counter()
         self._interrupt = False
+        self.stepper.interrupt_check = self._raise_if_interrupted
+        self.model.stokes.interrupt_check = self._raise_if_interrupted
 
     # ------------------------------------------------------------------ set-up helpers
     @staticmethod
@@ -173,11 +186,22 @@ class Simulation:
         mine = self._attributes_of_parameters()
         mismatched = mismatched_parameters(stored, mine, _RESUME_IGNORED)
         if mismatched or int(stored.get("grid_points", -1)) != self.grid.points:
-            log.warning("ignoring checkpoint %s: parameters differ (%s)", path, ", ".join(mismatched))
+            log.warning("ignoring checkpoint %s: parameters differ (%s); this run replaces it with "
+                        "its own checkpoints and removes it once the run file is written", path,
+                        ", ".join(mismatched))
             return False
+        steps_taken = int(stored["steps_taken"])
+        if steps_taken > self.total_steps:
+            raise ValueError(
+                f"end_time = {self.parameters.end_time:g}: the checkpoint {path} is already at "
+                f"t = {steps_taken * self.time_step:.6g}; give a later end_time to continue it, or "
+                "--no-resume to start afresh"
+            )
         self.phi, self.sigma = phi.copy(), sigma.copy()
         self.model.velocity[...] = u
-        self.step_index = int(stored["steps_taken"])
+        self.step_index = steps_taken
+        earlier = float(stored.get("wall_time_seconds", 0.0))
+        self._earlier_wall_seconds = earlier if math.isfinite(earlier) else 0.0
         times = dataset["time"].values
         axes = dataset["semi_axes"].values
         for index, t in enumerate(times):
@@ -191,20 +215,49 @@ class Simulation:
         return True
 
     # ------------------------------------------------------------------ the loop
-    def run(self, resume: bool = True) -> RunResult:
+    def run(self, resume: bool = True, overwrite: bool = False) -> RunResult:
         """Run to ``end_time`` (or until settled / failed) and write the run file.
 
         With an output path the run holds that file's lock (:func:`vesiclecore.io.run_file_lock`):
-        a second process started on the same output is refused with ``RunFileBusy``.
+        a second process started on the same output is refused with ``RunFileBusy``. Before the
+        first step the output is checked, and refused with ``OutputRefused`` (a ValueError): it
+        must name a file in a writable directory on a file system with room for the run file and
+        one checkpoint beside it (a checkpoint is written on SIGTERM and every
+        ``checkpoint_wall_seconds``, and stays until the run file is written), less what an
+        existing checkpoint already takes (:func:`vesiclecore.io.check_output_path`); an existing
+        file there must be a run file of the same parameters (``end_time`` and the parameters a
+        resume ignores aside) unless ``overwrite`` (:func:`vesiclecore.io.check_existing_output`).
+        Under the lock, temporaries of the output and its checkpoint left by killed writers are
+        removed. When the final write fails, ``RunFileNotWritten`` names the file that kept the
+        state instead (:meth:`_write_run_file`).
         """
         if self.output_path is None:
             return self._run(resume)
+        checkpoint = checkpoint_path(self.output_path)
+        run_file_bytes = estimated_run_file_bytes(
+            self.grid.points, self.total_steps // self.steps_per_snapshot + 2,
+            self.total_steps // self.steps_per_output + 2)
+        held = checkpoint.stat().st_size if checkpoint.is_file() else 0
+        check_output_path(self.output_path, max(run_file_bytes, 2 * run_file_bytes - held))
+        if overwrite:
+            if self.output_path.exists():
+                log.warning("overwrite: %s is replaced by this run's file", self.output_path)
+        else:  # before the lock, so that a refused run leaves nothing behind, not even a lock file
+            status = check_existing_output(self.output_path, self._attributes_of_parameters(),
+                                           _RESUME_IGNORED | {"end_time"})
+            if status is not None:
+                log.info("%s holds a run of the same parameters (status %s): recomputing it",
+                         self.output_path, status)
         with run_file_lock(self.output_path):
+            removed = remove_stale_temporaries(self.output_path, checkpoint)
+            if removed:
+                log.info("removed %d stale temporary file(s) of %s left by killed writers",
+                         removed, self.output_path)
             return self._run(resume)
 
     def _run(self, resume: bool) -> RunResult:
         p = self.parameters
-        wall_start = _time.perf_counter()
+        wall_start = self._wall_start = _time.perf_counter()
         resumed = resume and self._resume_from_checkpoint()
         previous = {sig: signal.getsignal(sig) for sig in (signal.SIGTERM, signal.SIGINT)}
         for sig in previous:
@@ -229,7 +282,7 @@ class Simulation:
                 if self._interrupt and step < self.total_steps:
                     # before this step's sample: the saved velocity is then the warm start the
                     # uninterrupted run uses next, so a resumed run repeats it bit for bit
-                    self._write_checkpoint()
+                    self._write_checkpoint(interrupted=True)
                     raise RunInterrupted(f"interrupted at t = {self.time:.6g} (step {step})")
                 on_sample = step % self.steps_per_output == 0 or step == self.total_steps
                 already_recorded = bool(self.samples) and math.isclose(
@@ -244,7 +297,12 @@ class Simulation:
                         break
                 if step >= self.total_steps:
                     break
-                self.stepper.step(self.phi, self.sigma, self.time_step)
+                try:
+                    self.stepper.step(self.phi, self.sigma, self.time_step)
+                except _StepInterrupted:  # (φ, σ) are back at this step's start
+                    self._write_checkpoint(interrupted=True)
+                    raise RunInterrupted(f"interrupted at t = {self.time:.6g} (step {step}, "
+                                         "within the step)") from None
                 self.step_index += 1
                 if not (math.isfinite(float(self.phi.sum())) and math.isfinite(float(self.sigma.sum()))):
                     raise _Failure(f"NaN or Inf in the fields at t = {self.time:.6g} "
@@ -269,7 +327,7 @@ class Simulation:
         finally:
             for sig, handler in previous.items():
                 signal.signal(sig, handler)
-        wall = _time.perf_counter() - wall_start
+        wall = self._wall_seconds()
         if status == "completed" and (not self.snapshot_times or
                                       not math.isclose(self.snapshot_times[-1], self.time)):
             self._record_snapshot()
@@ -282,8 +340,17 @@ class Simulation:
 
     # ------------------------------------------------------------------ pieces of the loop
     def _on_signal(self, signum, _frame):
-        log.warning("signal %d received: checkpointing at the next step boundary", signum)
+        log.warning("signal %d received: checkpointing before the next stage", signum)
         self._interrupt = True
+
+    def _raise_if_interrupted(self) -> None:
+        """The steppers' and the GMRES solve's ``interrupt_check``: a signal abandons the step."""
+        if self._interrupt:
+            raise _StepInterrupted
+
+    def _wall_seconds(self) -> float:
+        """Wall seconds of the whole run, the segments before a resume included."""
+        return self._earlier_wall_seconds + (_time.perf_counter() - self._wall_start)
 
     def _copy_state(self):
         return (self.step_index, self.phi.copy(), self.sigma.copy(), self.model.velocity.copy(),
@@ -413,13 +480,40 @@ class Simulation:
         )
 
     def _write_run_file(self, status, reason, wall):
-        return self._write(self.output_path, status, reason, wall)
+        """Write the run file; when that fails (a full disk, an I/O error, a permission), write the
+        state to the first fallback that works (``<output>.unsaved-<pid>.nc``, the checkpoint, the
+        system's temporary directory) and raise ``RunFileNotWritten`` naming the output, the
+        cause and that file (:func:`vesiclecore.io.write_or_keep`)."""
+        return write_or_keep(
+            lambda path: self._write(path, status, reason, wall), self.output_path,
+            fallback_paths(self.output_path, checkpoint_path(self.output_path)),
+            estimated_run_file_bytes(self.grid.points, len(self.snapshots), len(self.samples)))
 
-    def _write_checkpoint(self):
+    def _write_checkpoint(self, interrupted: bool = False):
+        """Write ``<output>.checkpoint.nc``. A periodic checkpoint that cannot be written (a full
+        disk) is skipped with a warning: the previous one stays and the run goes on. The one
+        written on a signal must keep the state: when the checkpoint cannot be written it goes to
+        a fallback file, and ``RunFileNotWritten`` names it (:func:`vesiclecore.io.write_or_keep`).
+        """
         if self.output_path is None:
             return
         path = checkpoint_path(self.output_path)
-        self._write(path, "running", None, float("nan"))
+
+        def write(target):
+            return self._write(target, "running", None, self._wall_seconds())
+
+        if interrupted:
+            fallbacks = [p for p in fallback_paths(self.output_path, path) if p != path]
+            write_or_keep(write, path, fallbacks,
+                          estimated_run_file_bytes(self.grid.points, len(self.snapshots),
+                                                   len(self.samples)))
+        else:
+            try:
+                write(path)
+            except (OSError, RuntimeError) as error:
+                log.warning("checkpoint %s not written (%s): the previous one is kept and the run "
+                            "goes on", path, describe_write_error(error, path))
+                return
         log.info("checkpoint written at t = %.6g (step %d): %s", self.time, self.step_index, path)
 
 

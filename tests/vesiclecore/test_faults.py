@@ -30,8 +30,8 @@ def _run_to_completion(output, end_time, extra=()):
 
 def test_sigkill_at_random_moments_never_loses_the_state(tmp_path):
     """Kill -9 a run with frequent checkpoints at random moments, rerun it each time: every
-    checkpoint left behind is a readable run file, and the finished run equals an
-    uninterrupted one bit for bit (λ = 1, one thread)."""
+    checkpoint left behind is a readable run file, the finished run equals an uninterrupted one
+    bit for bit (λ = 1, one thread), and no temporary of the killed writes is left."""
     end_time = "0.4"  # 80 steps of RKC2, a checkpoint after each
     code, err = _run_to_completion(tmp_path / "reference.nc", end_time)
     assert code == 0, err
@@ -57,12 +57,12 @@ def test_sigkill_at_random_moments_never_loses_the_state(tmp_path):
             state = open_run_file(checkpoint_path(target))  # never truncated
             assert state.attrs["status"] == "running"
             assert np.isfinite(state["phi_final"]).all()
-        leftovers = [p for p in tmp_path.iterdir() if p.name.endswith(".tmp")]
-        for leftover in leftovers:  # a kill during a write leaves at most a temporary
-            leftover.unlink()
+        # a kill during a write leaves a temporary: the next run on this output removes it
     code, err = _run_to_completion(target, end_time, ["--checkpoint-interval", "0.005"])
     assert code == 0, err
     assert kills >= 1
+    assert [p.name for p in tmp_path.iterdir()
+            if p.name.startswith(f".{target.name}.") and p.name.endswith(".tmp")] == []
     result = open_run_file(target)
     np.testing.assert_array_equal(result["time"], reference["time"])
     for name in ("phi_final", "sigma_final", "u_final", "bending_energy", "area", "phi"):
