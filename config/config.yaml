@@ -67,18 +67,19 @@ simulate:
   threads: 1                 # per run; 2 cores -> two runs side by side
   command: null              # null: the `vesicle` entry point of the running Python environment
   timeout_minutes: null      # null: no limit (set below a cluster's time limit, see the schema)
+  max_mem_mb: null           # largest mem_mb of one run; null: none (--resources mem_mb= also limits)
 
 # Numba's compiled-kernel cache shared by all jobs; null keeps the solver's default
 # (~/.cache/vesicle-sweeps/numba). NUMBA_CACHE_DIR in the environment takes precedence. Either
 # way the kernels land in a subdirectory keyed on the solver's sources (docs/performance.md).
 numba_cache_dir: null
 
-# Constants of the scheduler's resource estimate per simulation (mem_mb, runtime); measured on
-# the project's 2-core machine. Only the scheduler (cluster profiles) uses them.
+# Constants of the scheduler's resource estimate per simulation (mem_mb, runtime). The memory is
+# the solver's own estimate on the solver's grid (the one it refuses a run above max_memory_gb
+# with); the time constants are measured on the project's 2-core machine. Only the scheduler
+# (cluster profiles, --resources) uses them.
 resource_model:
-  default_box_length: 6.5        # L assumed when box_length is null (solver: shape + interface)
-  base_mem_mb: 400               # interpreter, Numba, FFTW (measured max RSS: 320-360 MB at 32-40³)
-  bytes_per_point: 1200          # all fields and buffers per grid point
+  memory_safety_factor: 1.2      # mem_mb = 1.2 x the solver's estimate of the peak memory
   startup_seconds: 10            # imports, cache load, FFT planning, output
   seconds_per_point_per_time: 1.0e-3  # per grid point and τ_κ at h = 1/6 (36³ under shear: 42 s/τ_κ)
   iterative_stokes_factor: 7     # λ ≠ 1: the iterative Stokes solve (36³: 250-300 s/τ_κ)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 import re
 import subprocess
 import sys
@@ -63,6 +64,48 @@ def test_default_config_plans_the_documented_sweep(workdir):
     seeded = planned_run_ids(done.stdout)
     assert jobs["simulate"] == len(seeded) == 6
     assert {"aggregate", "catalog", "figures"} <= set(jobs)
+
+
+def test_dry_run_shows_the_solvers_grid_and_memory_estimate(workdir):
+    """Each simulate job shows N and requests the solver's memory estimate (with the margin); a
+    seeded run is on its seed's grid."""
+    from vesiclecore.config import SimulationParameters
+
+    config = _validated(load_config_file(REPO / "config" / "config.yaml"))
+    done = snakemake(workdir, "-n", configfile=REPO / "config" / "config.yaml")
+    assert done.returncode == 0, done.stderr
+    shown = planned_resources(done.stdout)
+    table = runtable.build_run_table(config, check=False)
+    assert set(shown) == set(table.index)
+    factor = config["resource_model"]["memory_safety_factor"]
+    for run_id, row in table.iterrows():
+        grid_of = table.loc[row["seed_run_id"]] if row["seed_run_id"] else row
+        grid = SimulationParameters.from_mapping(grid_of["parameters"])
+        solver = SimulationParameters.from_mapping(row["parameters"])
+        assert shown[run_id]["grid_points"] == grid.resolved_grid_points, run_id
+        expected = math.ceil(solver.estimated_memory_bytes(grid.resolved_grid_points) * factor / 1e6)
+        assert shown[run_id]["mem_mb"] == expected, run_id
+
+
+def planned_resources(output: str) -> dict[str, dict[str, int]]:
+    """Return {run id: {resource: value}} of the simulate jobs of a dry run's job listing."""
+    found = {}
+    for block in re.split(r"\n(?=(?:local)?rule \w+:)", output):
+        if block.strip().startswith("rule simulate:"):
+            run_id = re.search(r"wildcards: run_id=(\S+)", block).group(1)
+            resources = re.search(r"resources: (.*)", block).group(1)
+            found[run_id] = {
+                key: int(value)
+                for key, value in (item.split("=", 1) for item in resources.split(", "))
+                if value.isdigit()
+            }
+    return found
+
+
+def load_config_file(path):
+    import yaml
+
+    return yaml.safe_load(Path(path).read_text())
 
 
 def test_bad_config_stops_before_any_job_naming_the_key(workdir):

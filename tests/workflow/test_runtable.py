@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import copy
+import math
 import re
 
 import numpy as np
@@ -213,6 +214,7 @@ def test_schema_knows_the_solver_parameters_and_axis_defaults():
     defaults = validated({"sweeps": {"s": {}}})["parameters"]
     solver = config_module.SimulationParameters()
     assert set(defaults) == set(runtable.SWEEP_AXES)
+    assert runtable.SWEEP_AXES is pytest.importorskip("vesiclecore.io").SWEEP_AXES  # one definition
     for name, value in defaults.items():
         assert getattr(solver, name) == value, name
     import yaml
@@ -223,18 +225,97 @@ def test_schema_knows_the_solver_parameters_and_axis_defaults():
     assert known == set(config_module.SimulationParameters.field_names()) - {"threads"}
 
 
-def test_resource_estimate_follows_the_grid():
+def test_resource_estimate_follows_the_solvers_grid_and_memory():
+    from vesiclecore.config import SimulationParameters
+
     model = validated({"sweeps": {"s": {}}})["resource_model"]
-    coarse = {"interface_width": 0.2, "viscosity_ratio": 1.0, "end_time": 1.0, "box_length": 8}
+    coarse = {"interface_width": 0.2, "viscosity_ratio": 1.0, "end_time": 1.0, "box_length": 8.0}
     fine = {**coarse, "interface_width": 0.1}
     contrast = {**coarse, "viscosity_ratio": 5.0}
-    small, large, slow = (runtable.estimate_resources(p, 1, model) for p in (coarse, fine, contrast))
+    derived = {**coarse, "box_length": None, "reduced_volume": 0.7}
+    plans = [runtable.plan_run(p) for p in (coarse, fine, contrast, derived)]
+    small, large, slow, long = (runtable.estimate_resources(p, 1, model) for p in plans)
     assert large["mem_mb"] > small["mem_mb"]
     assert large["runtime"] > 10 * small["runtime"]  # 8x the points, 2x the steps
-    assert slow["runtime"] > small["runtime"] and slow["mem_mb"] == small["mem_mb"]
-    assert runtable.estimate_resources(coarse, 2, model)["runtime"] < small["runtime"]
-    # the estimated grid is the solver's when the box is given
-    config_module = pytest.importorskip("vesiclecore.config")
-    for params in (coarse, fine, {**coarse, "width_to_spacing": 1.0, "box_length": 6.0}):
-        solver = config_module.SimulationParameters.from_mapping(params)
-        assert runtable.estimate_grid_points(params, 4.0) == solver.resolved_grid_points
+    assert slow["runtime"] > small["runtime"]
+    assert slow["mem_mb"] > small["mem_mb"]  # the GMRES basis of λ ≠ 1
+    assert runtable.estimate_resources(plans[0], 2, model)["runtime"] < small["runtime"]
+    # N, L and the memory are the solver's own, with the config's margin
+    for params, plan, estimate in zip(
+        (coarse, fine, contrast, derived), plans, (small, large, slow, long), strict=True
+    ):
+        solver = SimulationParameters.from_mapping(params)
+        assert plan.grid_points == solver.resolved_grid_points
+        assert plan.box_length == solver.resolved_box_length
+        expected = math.ceil(solver.estimated_memory_bytes() * model["memory_safety_factor"] / 1e6)
+        assert estimate["mem_mb"] == expected
+    # the box follows the shape: a longer prolate needs a larger one
+    assert plans[3].box_length > runtable.plan_run({**derived, "reduced_volume": 0.9}).box_length
+
+
+def test_seeded_run_is_planned_on_its_seeds_grid():
+    from vesiclecore.config import SimulationParameters
+
+    config = {
+        "sweeps": {
+            "eq": {"grid": {"reduced_volume": [0.7]}, "parameters": {"interface_width": 0.2}},
+            "sh": {
+                "grid": {"reduced_volume": [0.95]},
+                "parameters": {"interface_width": 0.2, "capillary_number": 1.0},
+                "seed_from": "eq",
+                "seed_match": ["interface_width"],
+            },
+        }
+    }
+    table = table_of(config)
+    seeded = table[table["seed_run_id"].notna()].iloc[0]
+    seed = table.loc[seeded["seed_run_id"]]
+    own = SimulationParameters.from_mapping({**seeded["parameters"], "seed_run": None})
+    assert own.resolved_grid_points != seed["plan"].grid_points  # a τ = 0.95 box would be smaller
+    assert seeded["plan"].grid_points == seed["plan"].grid_points
+    assert seeded["plan"].box_length == seed["plan"].box_length
+    assert seeded["plan"].memory_bytes == own.estimated_memory_bytes(seed["plan"].grid_points)
+    # the seed's grid is checked as the solver checks it when it reads the seed file
+    config["sweeps"]["sh"]["parameters"]["time_step"] = 0.05
+    with pytest.raises(runtable.RunTableError, match=r"sweeps\.sh\.parameters\.time_step: run shear-"):
+        table_of(config)
+
+
+def test_seed_of_another_interface_width_is_refused():
+    config = {
+        "sweeps": {
+            "eq": {"grid": {"interface_width": [0.2]}},
+            "sh": {
+                "grid": {"interface_width": [0.15]},
+                "parameters": {"capillary_number": 1.0},
+                "seed_from": "eq",
+                "seed_match": ["reduced_volume"],
+            },
+        }
+    }
+    with pytest.raises(runtable.RunTableError, match="interface_width = 0.15 differs from its seed"):
+        table_of(config)
+
+
+def test_cluster_job_plans_only_the_runs_it_needs():
+    config = validated(load_config("config_tiny.yaml"))
+    checked = runtable.build_run_table(config)
+    unchecked = runtable.build_run_table(config, check=False)
+    assert unchecked["plan"].isna().all()
+    rows = unchecked.to_dict("index")
+    seeded = checked.index[checked["seed_run_id"].notna()][0]
+    assert runtable.run_plan(rows, seeded) == checked.loc[seeded, "plan"]
+    assert rows[checked.loc[seeded, "seed_run_id"]]["plan"] is not None  # its seed, on the way
+    assert sum(row["plan"] is not None for row in rows.values()) == 2
+
+
+def test_planning_does_not_load_the_compiler():
+    import subprocess
+    import sys
+
+    code = (
+        f"import sys; sys.path.insert(0, {str(REPO / 'workflow' / 'scripts')!r}); import runtable; "
+        "runtable.plan_run({'interface_width': 0.2}); print('numba' in sys.modules)"
+    )
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert done.stdout.strip() == "False"

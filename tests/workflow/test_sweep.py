@@ -18,12 +18,13 @@ import pytest
 import runtable
 from conftest import HERE, REPO, load_config, planned_jobs, planned_run_ids, snakemake, write_config
 
+from vesiclecore.io import SWEEP_AXES
+
 xr = pytest.importorskip("xarray")
 for _module in ("analysis.summary", "analysis.sweep", "analysis.catalog", "analysis.phase_diagram"):
     pytest.importorskip(_module)
 
 TINY = HERE / "config_tiny.yaml"
-SWEEP_AXES = ("reduced_volume", "capillary_number", "viscosity_ratio", "interface_width")
 #: Variables of results/sweep.nc documented in DATA_MODEL.md.
 SWEEP_VARIABLES = (
     "regime",

@@ -1,6 +1,8 @@
 # Configuration, run table, wildcard constraints and the input/parameter functions of the rules.
 # Everything here is evaluated once when Snakemake parses the workflow (and again in each cluster
-# job, which re-parses it): keep it cheap, in particular never import the solver (Numba) here.
+# job, which re-parses it): keep it cheap. The run table uses the solver's parameter contract
+# (vesiclecore.config, which loads NumPy and SciPy only); never import the solver's kernels
+# (Numba) here.
 
 import os
 import sys
@@ -10,6 +12,12 @@ from snakemake.exceptions import WorkflowError
 from snakemake.utils import min_version, validate
 
 min_version("8.10")
+
+# One compiled-kernel cache for all jobs; a user's own NUMBA_CACHE_DIR wins. Set before the first
+# import of vesiclecore (by runtable below), which keys the cache directory on NUMBA_CACHE_DIR for
+# this process and every job it starts; a numba_cache_dir of the wrong type is reported below.
+if isinstance(config.get("numba_cache_dir"), str):
+    os.environ.setdefault("NUMBA_CACHE_DIR", os.path.abspath(config["numba_cache_dir"]))
 
 # The run-table helper is plain Python next to the adapters, so that the tests can import it.
 sys.path.insert(0, str(Path(workflow.basedir) / "workflow" / "scripts"))
@@ -31,17 +39,17 @@ if _errors:
     )
 validate(config, "../schemas/config.schema.yaml")
 
+# Every run is checked by the solver's own parameter validation while the table is built (one line
+# per refused run). A cluster job re-parses the workflow but runs one job of a plan the main
+# process has checked: it plans only the runs it needs (run_plan below).
 try:
-    RUNS = runtable.build_run_table(config)
+    RUNS = runtable.build_run_table(config, check=workflow.is_main_process)
 except runtable.RunTableError as error:
     raise WorkflowError(f"Invalid configuration: {error}") from None
 
 SIMULATE = config["simulate"]
 RESOURCE_MODEL = config["resource_model"]
 
-# One compiled-kernel cache for all jobs; a user's own NUMBA_CACHE_DIR wins.
-if config["numba_cache_dir"]:
-    os.environ.setdefault("NUMBA_CACHE_DIR", os.path.abspath(config["numba_cache_dir"]))
 # The post-deploy script of the conda environment installs the project from here.
 os.environ.setdefault("VESICLE_SWEEPS_ROOT", str(Path(workflow.basedir).resolve()))
 
@@ -83,6 +91,29 @@ def final_targets():
 _ROWS = RUNS.to_dict("index")
 
 
+def memory_limits():
+    """Return the limits on one simulation's mem_mb as (MB, where it is set): Snakemake's
+    ``--resources mem_mb`` (the memory of all jobs running at once, so also the most one job can
+    get) and the config's simulate.max_mem_mb."""
+    limits = []
+    given = workflow.global_resources.get("mem_mb")
+    given = getattr(given, "value", given)  # a Resource in Snakemake 9, a number in Snakemake 8
+    if isinstance(given, int | float) and not isinstance(given, bool):
+        limits.append((given, "--resources mem_mb"))
+    if SIMULATE["max_mem_mb"] is not None:
+        limits.append((SIMULATE["max_mem_mb"], "simulate.max_mem_mb"))
+    return limits
+
+
+# A run that cannot fit the memory limit stops the workflow before anything runs: given a smaller
+# --resources mem_mb, Snakemake would lower the job's request to it without a word.
+if workflow.is_main_process:
+    try:
+        runtable.check_memory_limits(_ROWS, RESOURCE_MODEL, memory_limits())
+    except runtable.RunTableError as error:
+        raise WorkflowError(f"Invalid configuration: {error}") from None
+
+
 def run_row(wildcards):
     try:
         return _ROWS[wildcards.run_id]
@@ -103,11 +134,24 @@ def seed_outcome(wildcards):
     return [] if seed is None else [OUTCOME.format(run_id=seed)]
 
 
+def run_plan(wildcards):
+    """Return the solver's plan of a run: its validated parameters and its grid (the seed's grid
+    for a seeded run)."""
+    run_row(wildcards)
+    return runtable.run_plan(_ROWS, wildcards.run_id)
+
+
+def simulate_grid_points(wildcards):
+    """Return N per side of the run's grid (shown with the job's resources in a dry run)."""
+    return run_plan(wildcards).grid_points
+
+
 def simulate_mem_mb(wildcards, threads):
+    """Return the job's memory in MB: the solver's estimate with the config's margin."""
     row = run_row(wildcards)
     if row["mem_mb"] is not None:
         return int(row["mem_mb"])
-    return runtable.estimate_resources(row["parameters"], threads, RESOURCE_MODEL)["mem_mb"]
+    return runtable.estimate_resources(run_plan(wildcards), threads, RESOURCE_MODEL)["mem_mb"]
 
 
 def simulate_runtime(wildcards, threads):
@@ -116,7 +160,7 @@ def simulate_runtime(wildcards, threads):
     if row["runtime"] is not None:
         minutes = int(row["runtime"])
     else:
-        minutes = runtable.estimate_resources(row["parameters"], threads, RESOURCE_MODEL)["runtime"]
+        minutes = runtable.estimate_resources(run_plan(wildcards), threads, RESOURCE_MODEL)["runtime"]
     if SIMULATE["timeout_minutes"] is not None:
         minutes = max(minutes, int(SIMULATE["timeout_minutes"]) + 5)
     return minutes

@@ -47,9 +47,13 @@ rule simulate:
     # How the solver is started (config simulate.command, simulate.timeout_minutes) is read by the
     # adapter from the config, not passed as params: changing it must not re-run finished runs.
     threads: SIMULATE["threads"]
+    # mem_mb is the solver's estimate of the run's peak memory on its grid (with the config's
+    # margin), runtime follows the solver's N and box; grid_points (N per side) is informational:
+    # a dry run shows it with the job's resources.
     resources:
         mem_mb=simulate_mem_mb,
         runtime=simulate_runtime,
+        grid_points=simulate_grid_points,
     log:
         "logs/simulate/{run_id}.log",
     benchmark:

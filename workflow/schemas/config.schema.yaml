@@ -63,6 +63,18 @@ properties:
         type: [number, "null"]
         exclusiveMinimum: 0
         default: null
+      max_mem_mb:
+        description: >
+          Largest mem_mb (MB) one simulation may request. A run whose mem_mb (the solver's
+          estimate of its peak memory times resource_model.memory_safety_factor, or its sweep's
+          resources.mem_mb) is larger stops the workflow when it is planned, with the run, its
+          grid and its memory named. Snakemake's `--resources mem_mb=...`, when given, is such a
+          limit too (both apply). null: no limit of the workflow's own; the solver still refuses a
+          run above its parameter max_memory_gb. On a cluster, set it to the memory of the
+          largest node a job can get.
+        type: [integer, "null"]
+        minimum: 1
+        default: null
 
   numba_cache_dir:
     description: >
@@ -76,27 +88,21 @@ properties:
   resource_model:
     description: >
       Constants of the per-simulation resource estimate (mem_mb, runtime in minutes) that the
-      scheduler sees; measured with the solver on the project's 2-core machine. A sweep's
+      scheduler sees. The memory is the solver's own estimate of the run's peak memory on the
+      solver's grid (vesiclecore.config.SimulationParameters.estimated_memory_bytes); the runtime
+      constants are measured with the solver on the project's 2-core machine. A sweep's
       `resources` overrides the estimate.
     type: object
     additionalProperties: false
     default: {}
     properties:
-      default_box_length:
-        description: Box side L in R assumed when box_length is null (the solver derives it).
+      memory_safety_factor:
+        description: >
+          Factor on the solver's estimate of the peak memory (measured peak RSS plus buffers):
+          a scheduler kills a job that exceeds its mem_mb, so the request keeps a margin.
         type: number
-        exclusiveMinimum: 0
-        default: 6.5
-      base_mem_mb:
-        description: Memory of the interpreter, Numba and FFTW before any field is allocated.
-        type: number
-        minimum: 0
-        default: 400
-      bytes_per_point:
-        description: Memory per grid point over all fields, scratch arrays and FFT buffers.
-        type: number
-        minimum: 0
-        default: 1200
+        minimum: 1
+        default: 1.2
       startup_seconds:
         description: Imports, cache loading, FFT planning and output, per run.
         type: number
@@ -374,5 +380,14 @@ $defs:
         exclusiveMinimum: 0
       checkpoint_wall_seconds:
         description: Wall-clock seconds between checkpoints of the run file.
+        type: number
+        exclusiveMinimum: 0
+      max_memory_gb:
+        description: >
+          Largest estimated peak memory of one run in GB (10⁹ bytes, default 16): the solver, and
+          the workflow when it plans the run, refuse a run whose estimate on its grid exceeds it.
+          Raise it (for the sweeps that need it: it is part of the run id like every parameter)
+          where the machine has the memory, together with simulate.max_mem_mb or
+          `--resources mem_mb` if those are set.
         type: number
         exclusiveMinimum: 0

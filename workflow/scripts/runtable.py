@@ -12,6 +12,14 @@ readable part uses 6 significant digits and the 8-hex hash covers *all* canonica
 (10 significant digits), so ``0.1``, ``0.10`` and ``0.1 + 1e-17`` (a linspace artefact) name the
 same run, and two runs that differ in any parameter (end time, seed, ...) never share an id. The id
 does not contain the sweep name: the same point requested by two sweeps is one run.
+
+The solver's check
+------------------
+Every run is validated while the table is built by the solver's own parameter contract,
+:class:`vesiclecore.config.SimulationParameters` (Numba-free: importing it loads NumPy and SciPy
+only), and its grid N³ and box L are the solver's own (:class:`RunPlan`); a config with bad runs is
+refused with one line per run. The scheduler's ``mem_mb`` is the solver's estimate of the peak
+memory, and the runtime model is fed the solver's N and L (:func:`estimate_resources`).
 """
 
 from __future__ import annotations
@@ -21,13 +29,15 @@ import json
 import math
 import re
 from collections.abc import Iterable, Mapping
+from dataclasses import dataclass
 from itertools import product
 from typing import Any
 
 import pandas as pd
 
-#: The four sweep axes, in the order of the run id and of the sweep dataset's dimensions.
-SWEEP_AXES = ("reduced_volume", "capillary_number", "viscosity_ratio", "interface_width")
+from vesiclecore.config import SimulationParameters
+from vesiclecore.io import SWEEP_AXES  # the four axes, in the order of the run id and dataset dims
+
 #: Short labels of the axes in the readable part of a run id.
 AXIS_LABELS = {
     "reduced_volume": "tau",
@@ -45,8 +55,10 @@ RUN_ID_PATTERN = r"(eq|shear)-tau[0-9.e+-]+-Ck[0-9.e+-]+-lam[0-9.e+-]+-eps[0-9.e
 SWEEP_NAME_PATTERN = r"[A-Za-z][A-Za-z0-9_]*"
 #: Where a run's solver output lives, relative to the working directory (DATA_MODEL.md).
 RUN_FILE = "results/runs/{run_id}.nc"
-#: Parameters that define the grid: a seed run must agree with the run it seeds on these.
-GRID_PARAMETERS = ("grid_points", "box_length", "width_to_spacing")
+#: Parameters a seed run must share with the run it seeds: those that define the grid (the seeded
+#: run is computed on the seed's grid) and the interface width (the solver refuses a seed of
+#: another width).
+SEED_PARAMETERS = ("grid_points", "box_length", "width_to_spacing", "interface_width")
 #: Integer-valued solver parameters; any other number is a float (``2`` and ``2.0`` are one value).
 INTEGER_PARAMETERS = ("grid_points",)
 #: Keys of the default ``seed_match``: the seed is the run of the seed sweep with these values.
@@ -60,11 +72,12 @@ class RunTableError(ValueError):
 # --------------------------------------------------------------------------------------------
 # Values
 # --------------------------------------------------------------------------------------------
-def canonical_value(value: Any) -> Any:
+def canonical_value(value: Any, name: str = "parameter") -> Any:
     """Return ``value`` in canonical form: floats rounded to CANONICAL_DIGITS significant digits.
 
     Booleans, strings, ints and None pass through; lists are canonicalised item-wise. Whether an
-    int is a float parameter's value is decided by :func:`canonical_parameters`.
+    int is a float parameter's value is decided by :func:`canonical_parameters`. ``name`` (the
+    parameter or config key) names the value in the error of a non-finite or unsupported value.
     """
     if value is None or isinstance(value, (bool, str)):
         return value
@@ -72,20 +85,20 @@ def canonical_value(value: Any) -> Any:
         return value
     if isinstance(value, float):
         if not math.isfinite(value):
-            raise RunTableError(f"parameter value {value!r} is not finite")
+            raise RunTableError(f"{name} = {value!r}: must be a finite number")
         return float(f"{value:.{CANONICAL_DIGITS}g}")
     if isinstance(value, (list, tuple)):
-        return [canonical_value(v) for v in value]
+        return [canonical_value(v, f"{name}[{i}]") for i, v in enumerate(value)]
     # numpy scalars from linspace/geomspace
     if hasattr(value, "item"):
-        return canonical_value(value.item())
-    raise RunTableError(f"parameter value {value!r} of type {type(value).__name__} is not supported")
+        return canonical_value(value.item(), name)
+    raise RunTableError(f"{name} = {value!r}: values of type {type(value).__name__} are not supported")
 
 
 def _float_parameter(name: str, value: Any) -> float:
     if isinstance(value, bool) or not isinstance(value, (int, float)) and not hasattr(value, "item"):
         raise RunTableError(f"{name} = {value!r}: must be a number")
-    return canonical_value(float(value))
+    return canonical_value(float(value), name)
 
 
 def format_label(value: float) -> str:
@@ -141,7 +154,7 @@ def canonical_parameters(parameters: Mapping[str, Any]) -> dict[str, Any]:
         elif isinstance(value, (int, float)) and not isinstance(value, bool) or hasattr(value, "item"):
             out[key] = _float_parameter(key, value)  # YAML's 2 and 2.0 are one end time
         else:
-            out[key] = canonical_value(value)
+            out[key] = canonical_value(value, key)
     return out
 
 
@@ -228,24 +241,28 @@ def _find_seed(name: str, sweep: Mapping, params: dict, seed_rows: list[dict]) -
             f"{where}; add the parameter that tells them apart to seed_match"
         )
     seed = candidates[0]
-    for key in GRID_PARAMETERS:
+    for key in SEED_PARAMETERS:
         if seed["parameters"].get(key) != params.get(key):
             raise RunTableError(
                 f"sweeps.{name}: {key} = {params.get(key)} differs from its seed sweep "
                 f"{sweep['seed_from']!r} ({seed['parameters'].get(key)}); "
-                "a seed must be on the same grid"
+                "a seed must be on the same grid with the same interface width"
             )
     return seed
 
 
-def build_run_table(config: Mapping[str, Any]) -> pd.DataFrame:
+def build_run_table(config: Mapping[str, Any], check: bool = True) -> pd.DataFrame:
     """Return the run table of a validated config, indexed by ``run_id``.
 
     Columns: the four sweep axes; ``parameters`` (the complete canonical solver parameters, a
     dict with sorted keys, ``seed_run`` included); ``seed_run_id`` (None unless seeded);
     ``sweeps`` (names of the sweeps requesting the run, sorted tuple); ``in_sweep_dataset``
     (whether the run is a point of ``results/sweep.nc``); ``mem_mb`` and ``runtime`` (minutes)
-    overrides or None.
+    overrides or None; ``plan`` (the run's :class:`RunPlan`: the solver's parameters, N and L).
+
+    With ``check`` (the default) every run is validated by the solver's contract
+    (:func:`plan_runs`) and a config with bad runs is refused; without it (a cluster job, whose
+    config the main process has checked) ``plan`` is None until :func:`run_plan` fills it in.
     """
     sweeps = config["sweeps"]
     fixed = dict(config.get("parameters") or {})
@@ -273,6 +290,7 @@ def build_run_table(config: Mapping[str, Any]) -> pd.DataFrame:
                     "in_sweep_dataset": False,
                     "mem_mb": None,
                     "runtime": None,
+                    "plan": None,
                 }
             row["sweeps"] = tuple(sorted({*row["sweeps"], name}))
             row["in_sweep_dataset"] |= bool(sweep.get("in_sweep_dataset", True))
@@ -292,6 +310,7 @@ def build_run_table(config: Mapping[str, Any]) -> pd.DataFrame:
         "in_sweep_dataset",
         "mem_mb",
         "runtime",
+        "plan",
     ]
     # Object columns keep None as None (pandas would turn it into NaN, or infer a string dtype).
     table = pd.DataFrame(
@@ -301,6 +320,8 @@ def build_run_table(config: Mapping[str, Any]) -> pd.DataFrame:
     table = table.set_index("run_id", drop=False).sort_index()
     table.index.name = None
     check_sweep_dataset_points(table)
+    if check:
+        table["plan"] = pd.Series(plan_runs(table, config), dtype=object)
     return table
 
 
@@ -320,60 +341,177 @@ def check_sweep_dataset_points(table: pd.DataFrame) -> None:
 
 
 # --------------------------------------------------------------------------------------------
+# The solver's check of every run
+# --------------------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class RunPlan:
+    """A run as the solver will compute it: its validated parameters, its grid and its memory.
+
+    ``grid_points`` (N per side) and ``box_length`` (L in R) are the solver's own
+    (``SimulationParameters.resolved_grid_points`` and ``resolved_box_length``); for a seeded run
+    they are the seed run's, since the solver takes the state and its grid from the seed's file.
+    """
+
+    parameters: SimulationParameters
+    grid_points: int
+    box_length: float
+
+    @property
+    def memory_bytes(self) -> float:
+        """The solver's estimate of the run's peak memory (bytes) on this grid."""
+        return self.parameters.estimated_memory_bytes(self.grid_points)
+
+
+def plan_run(parameters: Mapping[str, Any], seed: RunPlan | None = None) -> RunPlan:
+    """Validate one run's parameters with the solver's contract and return its plan.
+
+    Raises ValueError with the solver's one-line message. ``seed`` is the plan of the run a seeded
+    run starts from: SimulationParameters cannot check a seeded run's grid (it lies in the seed's
+    run file, which does not exist yet), so the seed's grid is checked here with the check the
+    solver applies once it has read the seed file (``SimulationParameters.check_grid``).
+    """
+    solver = SimulationParameters.from_mapping(parameters)
+    if seed is None:
+        return RunPlan(solver, solver.resolved_grid_points, solver.resolved_box_length)
+    solver.check_grid(seed.grid_points, seed.box_length)
+    return RunPlan(solver, seed.grid_points, seed.box_length)
+
+
+def run_plan(rows: Mapping[str, dict], run_id: str) -> RunPlan:
+    """Return the plan of one run of the table's rows (``to_dict("index")``), computing it (and
+    its seed's) where the table was built without ``check``; the plan is stored in the row."""
+    row = rows[run_id]
+    if row["plan"] is None:
+        seed = None if row["seed_run_id"] is None else run_plan(rows, row["seed_run_id"])
+        row["plan"] = plan_run(row["parameters"], seed)
+    return row["plan"]
+
+
+def plan_runs(table: pd.DataFrame, config: Mapping[str, Any]) -> dict[str, RunPlan]:
+    """Validate every run of the table with the solver's contract; return the plans by run id.
+
+    Collects the solver's refusals of all runs and raises one RunTableError with a line per bad
+    run: the config key that most likely sets the refused value (:func:`_refused_key`), the run
+    id and the solver's message. A run seeded from a refused run is listed as such.
+    """
+    plans: dict[str, RunPlan | None] = {}
+    errors: list[str] = []
+
+    def plan(run_id: str) -> RunPlan | None:
+        if run_id in plans:
+            return plans[run_id]
+        row = table.loc[run_id]
+        seed_id = row["seed_run_id"]
+        seed = None if seed_id is None else plan(seed_id)
+        try:
+            if seed_id is not None and seed is None:
+                SimulationParameters.from_mapping(row["parameters"])  # its own values, still
+                raise ValueError(f"its seed run {seed_id} is refused")
+            plans[run_id] = plan_run(row["parameters"], seed)
+        except ValueError as error:
+            plans[run_id] = None
+            message = str(error)
+            errors.append(f"{_refused_key(config, row, message)}: run {run_id}: {message}")
+        return plans[run_id]
+
+    for run_id in table.index:
+        plan(run_id)
+    if errors:
+        raise RunTableError(
+            f"the solver refuses {len(errors)} of {len(table)} runs:\n  " + "\n  ".join(errors)
+        )
+    return plans
+
+
+def _refused_key(config: Mapping[str, Any], row: Mapping[str, Any], message: str) -> str:
+    """Return the config key of the first parameter a solver message names (``name = value``)
+    that the run's sweeps set: ``sweeps.<s>.grid.<axis>[i]``, ``sweeps.<s>.parameters.<name>`` or
+    ``parameters.<name>``; ``sweeps.<s>`` when the value is a default or derived."""
+    sweeps = config["sweeps"]
+    names = re.findall(r"\b([a-z][a-z0-9_]*) = ", message)
+    for name in names:
+        for sweep_name in row["sweeps"]:
+            sweep = sweeps[sweep_name]
+            grid = sweep.get("grid") or {}
+            if name in grid:
+                key = f"sweeps.{sweep_name}.grid.{name}"
+                spec = grid[name]
+                if isinstance(spec, list):
+                    value = row["parameters"].get(name)
+                    for index, item in enumerate(spec):
+                        if _float_parameter(key, item) == value:
+                            return f"{key}[{index}]"
+                return key
+            if name in (sweep.get("parameters") or {}):
+                return f"sweeps.{sweep_name}.parameters.{name}"
+        if name in (config.get("parameters") or {}):
+            return f"parameters.{name}"
+    return f"sweeps.{row['sweeps'][0]}"
+
+
+# --------------------------------------------------------------------------------------------
 # Resources
 # --------------------------------------------------------------------------------------------
-def next_fft_size(n: int) -> int:
-    """Return the smallest even integer >= max(n, 8) whose prime factors are 2, 3 and 5.
-
-    The sizes the solver rounds a derived grid up to (vesiclecore.grid.fft_friendly_size).
-    """
-    n = max(int(n), 8)
-    while True:
-        m = n
-        for p in (2, 3, 5):
-            while m % p == 0:
-                m //= p
-        if m == 1 and n % 2 == 0:
-            return n
-        n += 1
-
-
-def estimate_grid_points(parameters: Mapping[str, Any], default_box_length: float) -> int:
-    """Estimate N per side: ``grid_points`` if set, else L / (ε / (ε/h)) rounded to an FFT size."""
-    if parameters.get("grid_points"):
-        return int(parameters["grid_points"])
-    box = parameters.get("box_length") or default_box_length
-    spacing = parameters["interface_width"] / parameters.get("width_to_spacing", 1.2)
-    return next_fft_size(math.ceil(box / spacing - 1e-9))
-
-
 #: Grid spacing (R) at which ``seconds_per_point_per_time`` is measured (ε = 0.2, ε/h = 1.2).
 REFERENCE_SPACING = 1.0 / 6.0
 
 
-def estimate_resources(
-    parameters: Mapping[str, Any], threads: int, model: Mapping[str, float]
-) -> dict[str, int]:
+def estimate_resources(plan: RunPlan, threads: int, model: Mapping[str, float]) -> dict[str, int]:
     """Estimate ``mem_mb`` and ``runtime`` (minutes) of one simulation for the scheduler.
 
-    Memory: a base plus bytes per grid point. Time: a start-up plus the simulated time times the
-    cost of one τ_κ per grid point, measured at the spacing REFERENCE_SPACING and scaled like 1/h
-    (the solver's time step falls like h), times a factor for the iterative Stokes solver that a
-    viscosity contrast needs, divided by the threads, times a safety factor. The constants are
-    the config's ``resource_model``; they describe the solver as measured, not its algorithm, so
-    a sweep far from the calibration should set its own ``resources``.
+    Memory: the solver's estimate of the run's peak memory on its grid (``RunPlan.memory_bytes``,
+    the model the solver refuses a run above ``max_memory_gb`` with) times the config's
+    ``memory_safety_factor``, in MB (10⁶ bytes, Snakemake's unit). Time: a start-up plus the
+    simulated time times the cost of one τ_κ per grid point, measured at the spacing
+    REFERENCE_SPACING and scaled like 1/h (the solver's time step falls like h), times a factor
+    for the iterative Stokes solver that a viscosity contrast needs, divided by the threads, times
+    a safety factor; N and h = L/N are the solver's. The time constants are the config's
+    ``resource_model``; they describe the solver as measured, not its algorithm, so a sweep far
+    from the calibration should set its own ``resources``.
     """
-    n = estimate_grid_points(parameters, model["default_box_length"])
-    box = parameters.get("box_length") or model["default_box_length"]
-    points = n**3
-    mem_mb = model["base_mem_mb"] + points * model["bytes_per_point"] / 1e6
-    cost = model["seconds_per_point_per_time"] * REFERENCE_SPACING / (box / n)
-    solver = parameters.get("stokes_solver", "auto")
-    if solver == "relaxation" or (solver == "auto" and parameters["viscosity_ratio"] != 1):
+    points = plan.grid_points**3
+    mem_mb = plan.memory_bytes * model["memory_safety_factor"] / 1e6
+    cost = model["seconds_per_point_per_time"] * REFERENCE_SPACING / (plan.box_length / plan.grid_points)
+    if not plan.parameters.uses_direct_stokes:
         cost *= model["iterative_stokes_factor"]
-    seconds = model["startup_seconds"] + parameters.get("end_time", 1.0) * points * cost / threads
+    seconds = model["startup_seconds"] + plan.parameters.end_time * points * cost / threads
     minutes = seconds * model["runtime_safety_factor"] / 60
     return {"mem_mb": int(math.ceil(mem_mb)), "runtime": max(1, int(math.ceil(minutes)))}
+
+
+def check_memory_limits(
+    rows: Mapping[str, dict], model: Mapping[str, float], limits: Iterable[tuple[float, str]]
+) -> None:
+    """Refuse the runs whose ``mem_mb`` exceeds any of ``limits``, each (MB, where it is set).
+
+    ``rows`` are the run table's rows by run id (``to_dict("index")``). A run's ``mem_mb`` is its
+    sweep's ``resources.mem_mb`` if set, else the estimate of :func:`estimate_resources`. Raises
+    one RunTableError with a line per run: the sweep, the run, its N, the solver's memory
+    estimate and the limits exceeded.
+    """
+    limits = sorted(limits)
+    lines = []
+    for run_id in sorted(rows):
+        row = rows[run_id]
+        plan = run_plan(rows, run_id)
+        sweep = row["sweeps"][0]
+        if row["mem_mb"] is not None:
+            mem_mb, source = int(row["mem_mb"]), f"sweeps.{sweep}.resources.mem_mb"
+        else:
+            mem_mb = estimate_resources(plan, 1, model)["mem_mb"]
+            source = f"with resource_model.memory_safety_factor = {model['memory_safety_factor']:g}"
+        exceeded = [f"{where} = {limit:g}" for limit, where in limits if mem_mb > limit]
+        if exceeded:
+            lines.append(
+                f"sweeps.{sweep}: run {run_id}: N = {plan.grid_points} per side, estimated peak "
+                f"memory {plan.memory_bytes / 1e9:.3g} GB: mem_mb = {mem_mb} ({source}) exceeds "
+                f"{' and '.join(exceeded)}; coarsen the grid (interface_width, width_to_spacing, "
+                "grid_points) or raise the limit"
+            )
+    if lines:
+        raise RunTableError(
+            f"{len(lines)} of {len(rows)} runs do not fit the memory limit:\n  " + "\n  ".join(lines)
+        )
 
 
 # --------------------------------------------------------------------------------------------
@@ -385,6 +523,8 @@ def config_errors(config: Mapping[str, Any], schema_path: str) -> list[str]:
     Snakemake's own ``validate`` reports the same violations with the whole sub-schema printed;
     these lines name the offending key first (``sweeps.shear.grid.reduced_volume[1]: 1.2 is
     greater than the maximum of 1``), and for a ``oneOf`` the branch that fits the value's type.
+    A NaN or infinity (YAML ``.nan``, ``.inf``) passes every bound of a JSON schema, so these are
+    listed first by their key (``parameters.end_time: nan is not a finite number``).
     """
     import jsonschema
     import yaml
@@ -392,11 +532,23 @@ def config_errors(config: Mapping[str, Any], schema_path: str) -> list[str]:
     with open(schema_path) as handle:
         schema = yaml.safe_load(handle)
     validator = jsonschema.Draft202012Validator(schema)
-    lines = []
+    lines = [f"{_key_path(path)}: {value!r} is not a finite number" for path, value in _non_finite(config)]
     for error in sorted(validator.iter_errors(config), key=lambda e: list(map(str, e.path))):
         best = jsonschema.exceptions.best_match([error])
         lines.append(f"{_key_path(best.absolute_path) or '(top level)'}: {best.message}")
     return lines
+
+
+def _non_finite(value: Any, path: tuple = ()) -> Iterable[tuple[tuple, float]]:
+    """Yield (key path, value) of every NaN or infinite float in a nested config."""
+    if isinstance(value, float) and not math.isfinite(value):
+        yield path, value
+    elif isinstance(value, Mapping):
+        for key, item in value.items():
+            yield from _non_finite(item, (*path, key))
+    elif isinstance(value, (list, tuple)):
+        for index, item in enumerate(value):
+            yield from _non_finite(item, (*path, index))
 
 
 def _key_path(path: Iterable[Any]) -> str:

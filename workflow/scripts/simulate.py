@@ -133,6 +133,11 @@ def main(smk) -> None:
         str(smk.threads),
     ]
     log.info("run %s: %s", run_id, shlex.join(command))
+    log.info(
+        "run %s: N = %s per side, mem_mb = %s (the solver's estimate of the peak memory with the "
+        "config's margin, or the sweep's resources.mem_mb)",
+        run_id, smk.resources.grid_points, smk.resources.mem_mb,
+    )
     timeout = simulate["timeout_minutes"]
     result = run_solver(command, sys.stderr, timeout * 60 if timeout else None)
     if result["exit_code"] == EXIT_INTERRUPTED and not result["timed_out"]:

@@ -21,8 +21,9 @@ default-resources:
   # Placeholders: replace with your partition and account (sinfo -s, sacctmgr show assoc user=$USER).
   slurm_partition: "CHANGE_ME_partition"
   slurm_account: "CHANGE_ME_account"
-  # Fallbacks for rules without their own estimate; simulate computes mem_mb and runtime (minutes)
-  # per run from its grid size and end time (config.yaml: resource_model).
+  # Fallbacks for rules without their own estimate; simulate requests the solver's memory
+  # estimate as mem_mb and a runtime (minutes) from its grid and end time (config.yaml:
+  # resource_model; simulate.max_mem_mb refuses runs no node can hold, docs/workflow.md).
   mem_mb: 2000
   runtime: 30
 
