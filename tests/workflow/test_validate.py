@@ -157,7 +157,7 @@ def test_bad_validation_config_stops_before_planning(workdir, tmp_path):
 
 def test_ruff_is_clean_on_the_validation_code():
     ruff = Path(sys.executable).with_name("ruff")
-    paths = ["analysis/validation.py", "tests/analysis/test_validation_report.py",
+    paths = ["analysis/validation", "tests/analysis/test_validation_report.py",
              "tests/workflow/test_validate.py",
              *sorted(str(p.relative_to(REPO))
                      for p in (REPO / "workflow" / "scripts").glob("validation_*.py"))]
