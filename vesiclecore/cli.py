@@ -21,11 +21,12 @@ import json
 import logging
 import signal
 import sys
+from collections.abc import Callable
 from pathlib import Path
 
 import yaml
 
-__all__ = ["main", "build_parser"]
+__all__ = ["main", "build_parser", "dispatch", "configure_logging"]
 
 EXIT_FAILED, EXIT_BAD_INPUT, EXIT_INTERRUPTED = 1, 2, 3
 
@@ -48,7 +49,10 @@ def _parse_value(text: str):
     return value
 
 
-def build_parser() -> argparse.ArgumentParser:
+def build_parser(add_commands: Callable[..., None] | None = None) -> argparse.ArgumentParser:
+    """Return the parser of the ``vesicle`` command; ``add_commands(subparsers)``, when given,
+    adds further commands after the solver's own (the entry point, analysis.cli, adds the
+    commands that need the analysis library this way)."""
     # allow_abbrev=False: an abbreviated option (--reduced-volum) is an error, never a guess
     parser = argparse.ArgumentParser(prog="vesicle", description=__doc__.split("\n")[0],
                                      allow_abbrev=False)
@@ -65,13 +69,16 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--overwrite", action="store_true",
                      help="replace an existing file at --output even if it is not a run file of "
                           "these parameters (one of these is recomputed over without it)")
-    group = run.add_argument_group("parameters (override the YAML file)")
+    from vesiclecore.contract import GROUPS, option_help, spec_of
+
+    groups = {name: run.add_argument_group(f"{name} parameters (override the YAML file)")
+              for name in GROUPS}
     for f in _parameter_fields():
-        group.add_argument(
+        groups[spec_of(f).group].add_argument(
             # SUPPRESS: an option given as null or "" reaches the validation as None (refused
             # where the parameter is not nullable), instead of falling back to the default
             "--" + f.name.replace("_", "-"), dest=f.name, type=_parse_value,
-            default=argparse.SUPPRESS, metavar="VALUE", help=f"({f.type}; default {f.default!r})",
+            default=argparse.SUPPRESS, metavar="VALUE", help=option_help(f),
         )
 
     commands.add_parser("warmup", help="compile and cache all kernels on a tiny grid")
@@ -92,6 +99,8 @@ def build_parser() -> argparse.ArgumentParser:
                        help="--time-to-solution: RKC2's settle tolerance on θ (rad)")
     bench.add_argument("--accuracy", type=float, default=0.2,
                        help="--time-to-solution: the accuracy band around θ_ref (degrees)")
+    if add_commands is not None:
+        add_commands(commands)
     return parser
 
 
@@ -223,13 +232,19 @@ def _bench(args) -> int:
     return 0
 
 
-def main(argv=None) -> int:
-    args = build_parser().parse_args(argv)
+def configure_logging(verbose: bool) -> None:
+    """Log to stderr at INFO level (DEBUG with ``--verbose``)."""
     logging.basicConfig(
-        level=logging.DEBUG if args.verbose else logging.INFO,
+        level=logging.DEBUG if verbose else logging.INFO,
         format="%(asctime)s %(levelname)s %(name)s: %(message)s",
         stream=sys.stderr,
     )
+
+
+def dispatch(args: argparse.Namespace) -> int:
+    """Run the solver command that ``args`` (parsed by :func:`build_parser`) names; return the
+    exit status."""
+    configure_logging(args.verbose)
     if args.command == "run":
         return _run(args)
     if args.command == "warmup":
@@ -237,6 +252,10 @@ def main(argv=None) -> int:
     if args.command == "bench":
         return _bench(args)
     return EXIT_BAD_INPUT
+
+
+def main(argv=None) -> int:
+    return dispatch(build_parser().parse_args(argv))
 
 
 if __name__ == "__main__":

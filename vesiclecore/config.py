@@ -1,6 +1,6 @@
 """Simulation parameters: one frozen dataclass, validated at construction.
 
-Units (PHYSICS.md): lengths in R (radius of the sphere of equal volume), viscosities in η_out,
+Units (docs/physics.md): lengths in R (radius of the sphere of equal volume), viscosities in η_out,
 energies in κ, times in τ_κ = η_out R³/κ. Every error names the parameter, its value and what is
 allowed. The library never reads YAML itself: :meth:`SimulationParameters.from_mapping` takes a
 plain mapping (from a YAML file, a workflow's ``params:`` or a notebook) and rejects unknown keys.
@@ -11,16 +11,25 @@ from __future__ import annotations
 import dataclasses
 import difflib
 import math
+import sys
 from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
+from vesiclecore.contract import check_field, is_number, parameter, parameter_schema, parameter_table
 from vesiclecore.grid import Grid, fft_friendly_size
 from vesiclecore.shapes import (
     DEFAULT_DIMPLE_DEPTH,
     INITIAL_SHAPES,
-    check_dimple_depth,
     initial_extents,
+)
+from vesiclecore.stability import (  # noqa: F401  (TimeStepLimits, rkc2_stages_for: re-exported)
+    RKC_ADVECTION_NUMBER,
+    RKC_MAX_ADVECTION_NUMBER,
+    TIME_STEP_SAFETY,
+    TimeStepLimits,
+    rkc2_stages_for,
+    time_step_limits,
 )
 
 __all__ = ["SimulationParameters", "TimeStepLimits", "time_step_limits", "interface_half_width"]
@@ -33,17 +42,6 @@ TIME_INTEGRATORS = ("rk4", "rkc2")
 DEFAULT_TENSION_STIFFNESS = 500.0
 #: smallest accepted ε/h: below it the tanh profile is not resolved and the curvature is wrong
 MIN_WIDTH_TO_SPACING = 0.8
-#: RK4's stability limit on the negative real axis is ≈ 2.785/rate
-RK4_REAL_STABILITY = 2.785
-#: automatic dt is this fraction of the tightest stability estimate
-TIME_STEP_SAFETY = 0.5
-#: RKC2's automatic dt keeps dt |v|/h below this (near-neutral advection, see integrator.RKC2Stepper)
-RKC_ADVECTION_NUMBER = 0.1
-#: a user's RKC2 step beyond dt |v|/h = 0.5 is refused (|R(iy)| − 1 ≈ 3e-3 per step there)
-RKC_MAX_ADVECTION_NUMBER = 0.5
-#: real stability interval of damped RKC2 with s stages ≈ RKC_BETA s² (damping 2/13)
-RKC_BETA = 0.653
-
 # ---- what one run may cost: refused before any computation (docs/interfaces.md, "Limits")
 #: largest N per side, given or derived (512³ needs ≈ 150 GB with every buffer, see below)
 MAX_GRID_POINTS = 512
@@ -66,11 +64,6 @@ KRYLOV_BYTES_PER_POINT = (GMRES_RESTART + 4) * 3 * 8
 SNAPSHOT_BYTES_PER_POINT = 2 * 4
 
 
-def rkc2_stages_for(time_step: float, spectral_radius: float) -> int:
-    """Return the number of stages that makes RKC2 stable for dt·ρ (with one stage of margin)."""
-    return max(2, int(math.ceil(math.sqrt(time_step * spectral_radius / RKC_BETA))) + 1)
-
-
 def interface_half_width(interface_width: float) -> float:
     """Return the half-thickness 3.5 √2 ε of the interface zone (|φ| < 0.998, δ_shape > 2e-3 of
     its maximum): a box must hold the shape plus this zone on both sides, or the periodic images
@@ -78,82 +71,9 @@ def interface_half_width(interface_width: float) -> float:
     return 3.5 * math.sqrt(2.0) * interface_width
 
 
-@dataclass(frozen=True)
-class TimeStepLimits:
-    """Explicit-stability estimates of RK4 for the stiff processes (PHYSICS.md, item 5), in τ_κ."""
-
-    tension: float
-    bending: float
-    advection: float
-    phase_field: float
-
-    @property
-    def tightest(self) -> float:
-        return min(self.tension, self.bending, self.advection, self.phase_field)
-
-    @property
-    def stiff_spectral_radius(self) -> float:
-        """ρ of the stiff real-axis processes, with the factor-2 margin of the RK4 step (1/τ_κ)."""
-        return RK4_REAL_STABILITY / (TIME_STEP_SAFETY * min(self.tension, self.bending,
-                                                            self.phase_field))
-
-    @property
-    def limiting_process(self) -> str:
-        values = dataclasses.asdict(self)
-        return min(values, key=values.get)
-
-
-def time_step_limits(
-    spacing: float,
-    tension_stiffness: float,
-    viscosity_ratio: float,
-    interface_width: float,
-    phase_field_relaxation_time: float,
-    box_length: float,
-    capillary_number: float,
-) -> TimeStepLimits:
-    """Return the RK4 stability estimates for a grid of spacing h.
-
-    Central differences resolve wavenumbers up to q ≈ 1/h. A membrane mode relaxes at
-    ≈ T q/(η_in + η_out) under tension and ≈ κ q³/(2(η_in + η_out)) under bending; the phase
-    field diffuses at ε_φ ε² λ_max with λ_max = 16/(3h²) the largest eigenvalue of the 19-point
-    Laplacian; advection by |v| ≲ γ L/2 + 1 has the RK4 imaginary-axis limit 2√2 h/|v|.
-    """
-    q = 1.0 / spacing
-    viscosity_sum = 1.0 + viscosity_ratio
-    tension_rate = tension_stiffness * q / viscosity_sum
-    bending_rate = q**3 / (2.0 * viscosity_sum)
-    diffusion_rate = interface_width**2 * (16.0 / 3.0) * q * q / phase_field_relaxation_time
-    speed = capillary_number * box_length / 2.0 + 1.0
-    return TimeStepLimits(
-        tension=RK4_REAL_STABILITY / tension_rate,
-        bending=RK4_REAL_STABILITY / bending_rate,
-        advection=2.0 * math.sqrt(2.0) * spacing / speed,
-        phase_field=RK4_REAL_STABILITY / diffusion_rate,
-    )
-
-
-def _is_number(value) -> bool:
-    """True for a finite int or float; a bool (YAML's true/false) is not a number here."""
-    return isinstance(value, int | float) and not isinstance(value, bool) and math.isfinite(value)
-
-
 def _shown(value) -> str:
     """A parameter value as a message shows it: lists as lists, everything else by repr."""
     return repr(list(value)) if isinstance(value, tuple) else repr(value)
-
-
-def _check_positive(name, value, allow_zero=False):
-    if not _is_number(value):
-        raise ValueError(f"{name} = {value!r}: must be a finite number")
-    if value < 0 or (value == 0 and not allow_zero):
-        bound = ">= 0" if allow_zero else "> 0"
-        raise ValueError(f"{name} = {value!r}: must be {bound}")
-
-
-def _check_choice(name, value, choices):
-    if value not in choices:
-        raise ValueError(f"{name} = {value!r}: must be one of {', '.join(choices)}")
 
 
 @dataclass(frozen=True)
@@ -166,98 +86,122 @@ class SimulationParameters:
     flow is solved in the quasi-static limit Su → 0 (docs/physics.md).
     """
 
-    reduced_volume: float = 0.9
-    capillary_number: float = 0.0
-    viscosity_ratio: float = 1.0
-    interface_width: float = 0.1
-    grid_points: int | None = None
-    width_to_spacing: float = 1.2
-    box_length: float | None = None
-    time_step: float | None = None
-    end_time: float = 1.0
-    tension_stiffness: float | None = None
-    tension_capillary_number: float = 1e-3
-    spontaneous_curvature: float = 0.0
-    suratman_number: float = 0.01
-    phase_field_relaxation_time: float = 0.2
-    tension_diffusion_time: float = 400.0
-    initial_shape: str = "prolate"
-    initial_axis_ratios: tuple[float, float] | None = None
-    initial_dimple_depth: float = DEFAULT_DIMPLE_DEPTH
-    initial_inclination: float = 0.0
-    seed_run: str | None = None
-    stokes_solver: str = "auto"
-    conserve_volume: bool = False
-    stokes_tolerance: float = 1e-8
-    bending_force: str = "helfrich"
-    time_integrator: str = "rkc2"
-    rkc_max_time_step: float = 5e-3
-    output_interval: float = 0.01
-    snapshot_interval: float = 0.25
-    threads: int = 1
-    fftw_planning: str = "measure"
-    check_time_step: bool = True
-    max_area_drift: float = 0.05
-    max_volume_drift: float = 0.05
-    max_local_stretch_limit: float = 1e3
-    stop_when_settled: bool = False
-    settle_tolerance: float = 1e-3
-    settle_window: float = 2.0
-    checkpoint_interval: float | None = None
-    checkpoint_wall_seconds: float = 600.0
-    max_memory_gb: float = 16.0
+    # ---- shape
+    reduced_volume: float = parameter(
+        0.9, "1", "shape", "target reduced volume τ of the initial shape", exclusive_minimum=0,
+        maximum=1, hint="1 is a sphere; no closed surface has a larger reduced volume")
+    initial_shape: str = parameter(
+        "prolate", "", "shape", "initial shape with V = 4π/3 and the target τ (docs/physics.md, "
+        "\"Initial shapes\")", choices=INITIAL_SHAPES)
+    initial_axis_ratios: tuple[float, float] | None = parameter(
+        None, "1", "shape", "b/a and c/a of an `ellipsoid` initial shape")
+    initial_dimple_depth: float = parameter(
+        DEFAULT_DIMPLE_DEPTH, "1", "shape", "1 − centre/rim thickness of a `discocyte`",
+        exclusive_minimum=0, exclusive_maximum=1)
+    initial_inclination: float = parameter(
+        0.0, "rad", "shape", "rotation of the initial shape about z, from +x towards +y")
+    seed_run: str | None = parameter(
+        None, "", "shape", "start from this run file's final state (its grid too)")
+    # ---- membrane
+    tension_stiffness: float | None = parameter(
+        None, "κ/R²", "membrane", "T, the penalty rate of local area change; null: "
+        "max(500, C_κ/C_T)", exclusive_minimum=0)
+    tension_capillary_number: float = parameter(
+        1e-3, "1", "membrane", "C_T = η_out γ R/T, used when tension_stiffness is null",
+        exclusive_minimum=0)
+    tension_diffusion_time: float = parameter(
+        400.0, "τ_κ", "membrane", "R²/D_σ; about 1 is needed for C_κ ≳ 2 (docs/physics.md, "
+        "\"Tension regularisation at high C_κ\")", exclusive_minimum=0)
+    spontaneous_curvature: float = parameter(0.0, "1/R", "membrane", "spontaneous curvature c0")
+    phase_field_relaxation_time: float = parameter(
+        0.2, "τ_κ", "membrane", "τ_φ = 1/ε_φ of the phase-field relaxation (Eq. C11)",
+        exclusive_minimum=0)
+    conserve_volume: bool = parameter(
+        False, "", "membrane", "add the volume Lagrange multiplier to the φ equation")
+    bending_force: str = parameter(
+        "helfrich", "", "membrane", "Helfrich form (Eq. 8) or variational form (Eq. A13)",
+        choices=BENDING_FORCES)
+    # ---- flow
+    capillary_number: float = parameter(
+        0.0, "1", "flow", "C_κ = η_out γ R³/κ; the shear rate γ in code units", minimum=0)
+    viscosity_ratio: float = parameter(
+        1.0, "1", "flow", "λ = η_in/η_out", exclusive_minimum=0)
+    suratman_number: float = parameter(
+        0.01, "1", "flow", "Su = ε_v κ/(η_out² R), the paper's inertia; recorded only (the flow "
+        "is solved at Su → 0)", exclusive_minimum=0)
+    stokes_solver: str = parameter(
+        "auto", "", "flow", "direct (λ = 1 only), relaxation (GMRES) or auto",
+        choices=STOKES_SOLVERS)
+    stokes_tolerance: float = parameter(
+        1e-8, "1", "flow", "relative residual of the GMRES (viscosity-contrast) solve",
+        exclusive_minimum=0, exclusive_maximum=1e-2)
+    # ---- discretisation
+    interface_width: float = parameter(
+        0.1, "R", "discretisation", "interface width ε", exclusive_minimum=0, maximum=0.5,
+        hint="wider interfaces do not describe a membrane")
+    grid_points: int | None = parameter(
+        None, "1", "discretisation", "N per side; null: from box_length and width_to_spacing, "
+        "rounded up to an FFT-friendly size", minimum=8, maximum=MAX_GRID_POINTS, even=True)
+    width_to_spacing: float = parameter(
+        1.2, "1", "discretisation", "ε/h when the grid is derived", minimum=MIN_WIDTH_TO_SPACING,
+        maximum=10)
+    box_length: float | None = parameter(
+        None, "R", "discretisation", "box side L; null: fitted to the initial shape",
+        exclusive_minimum=0)
+    fftw_planning: str = parameter(
+        "measure", "", "discretisation", "FFTW planner effort (wisdom is cached)",
+        choices=FFTW_PLANNING)
+    # ---- integrator
+    time_integrator: str = parameter(
+        "rkc2", "", "integrator", "RKC2 (stages from the stiffness) or the paper's RK4 "
+        "(docs/physics.md, \"Time integration\")", choices=TIME_INTEGRATORS)
+    time_step: float | None = parameter(
+        None, "τ_κ", "integrator", "dt; null: chosen from the stability limits",
+        exclusive_minimum=0)
+    rkc_max_time_step: float = parameter(
+        5e-3, "τ_κ", "integrator", "upper bound of RKC2's automatic dt", exclusive_minimum=0)
+    check_time_step: bool = parameter(
+        True, "", "integrator", "refuse a time_step beyond the integrator's stable range")
+    # ---- run control
+    end_time: float = parameter(1.0, "τ_κ", "run control", "simulated time",
+                                exclusive_minimum=0)
+    output_interval: float = parameter(
+        0.01, "τ_κ", "run control", "time between time-series samples", exclusive_minimum=0)
+    snapshot_interval: float = parameter(
+        0.25, "τ_κ", "run control", "time between φ snapshots", exclusive_minimum=0)
+    stop_when_settled: bool = parameter(
+        False, "", "run control", "stop once θ (shear) or E_b (relaxation) has settled")
+    settle_tolerance: float = parameter(
+        1e-3, "1", "run control", "variation allowed over settle_window (rad of θ, or relative "
+        "E_b)", exclusive_minimum=0)
+    settle_window: float = parameter(
+        2.0, "τ_κ", "run control", "window of the settle test", exclusive_minimum=0)
+    max_area_drift: float = parameter(
+        0.05, "1", "run control", "relative drift of the φ = 0 area that fails the run",
+        exclusive_minimum=0)
+    max_volume_drift: float = parameter(
+        0.05, "1", "run control", "relative drift of the φ = 0 volume that fails the run",
+        exclusive_minimum=0)
+    max_local_stretch_limit: float = parameter(
+        1e3, "1/τ_κ", "run control", "max local stretch |∇_s·v| that fails the run",
+        exclusive_minimum=0)
+    checkpoint_interval: float | None = parameter(
+        None, "τ_κ", "run control", "simulated time between checkpoints "
+        "(`<output>.checkpoint.nc`); null: none but the wall-time ones", exclusive_minimum=0)
+    checkpoint_wall_seconds: float = parameter(
+        600.0, "s", "run control", "wall seconds between checkpoints", exclusive_minimum=0)
+    threads: int = parameter(1, "1", "run control", "Numba and FFTW threads (in a sweep: "
+                             "simulate.threads)", minimum=1, in_sweep_config=False)
+    max_memory_gb: float = parameter(
+        16.0, "GB", "run control", "refuse a run whose estimated peak memory exceeds this "
+        "(docs/interfaces.md, \"Exit codes and limits\")", exclusive_minimum=0)
 
     # ------------------------------------------------------------------ validation
     def __post_init__(self):
-        tau = self.reduced_volume
-        if not isinstance(tau, int | float) or isinstance(tau, bool) or not math.isfinite(tau):
-            raise ValueError(f"reduced_volume = {tau!r}: must be a number in (0, 1]")
-        if not 0.0 < tau <= 1.0:
-            raise ValueError(
-                f"reduced_volume = {tau!r}: must be in (0, 1] (1 is a sphere; "
-                "no closed surface has a larger reduced volume)"
-            )
-        _check_positive("capillary_number", self.capillary_number, allow_zero=True)
-        for name in (
-            "viscosity_ratio",
-            "interface_width",
-            "width_to_spacing",
-            "end_time",
-            "tension_capillary_number",
-            "suratman_number",
-            "phase_field_relaxation_time",
-            "tension_diffusion_time",
-            "output_interval",
-            "snapshot_interval",
-            "stokes_tolerance",
-            "max_area_drift",
-            "max_volume_drift",
-            "max_local_stretch_limit",
-            "settle_tolerance",
-            "settle_window",
-            "checkpoint_wall_seconds",
-            "rkc_max_time_step",
-            "max_memory_gb",
-        ):
-            _check_positive(name, getattr(self, name))
-        if not _is_number(self.spontaneous_curvature):
-            raise ValueError(f"spontaneous_curvature = {self.spontaneous_curvature!r}: must be a "
-                             "finite number (1/R)")
-        if not _is_number(self.initial_inclination):
-            raise ValueError(f"initial_inclination = {self.initial_inclination!r}: must be a finite "
-                             "number (rad)")
-        if self.interface_width > 0.5:
-            raise ValueError(
-                f"interface_width = {self.interface_width!r}: must be <= 0.5 R "
-                "(wider interfaces do not describe a membrane)"
-            )
-        if self.stokes_tolerance >= 1e-2:
-            raise ValueError(f"stokes_tolerance = {self.stokes_tolerance!r}: must be < 1e-2")
-        _check_choice("initial_shape", self.initial_shape, INITIAL_SHAPES)
-        _check_choice("stokes_solver", self.stokes_solver, STOKES_SOLVERS)
-        _check_choice("bending_force", self.bending_force, BENDING_FORCES)
-        _check_choice("fftw_planning", self.fftw_planning, FFTW_PLANNING)
-        _check_choice("time_integrator", self.time_integrator, TIME_INTEGRATORS)
+        """Check every field against its declaration (:mod:`vesiclecore.contract`), then the
+        rules that join several fields and the grid the parameters derive."""
+        for field in dataclasses.fields(self):
+            check_field(field, getattr(self, field.name))
         if self.stokes_solver == "direct" and self.viscosity_ratio != 1.0:
             raise ValueError(
                 f"stokes_solver = 'direct' with viscosity_ratio = {self.viscosity_ratio!r}: the "
@@ -265,7 +209,7 @@ class SimulationParameters:
             )
         ratios = self.initial_axis_ratios
         if ratios is not None and not (isinstance(ratios, tuple | list) and len(ratios) == 2
-                                       and all(_is_number(r) for r in ratios)):
+                                       and all(is_number(r) for r in ratios)):
             raise ValueError(
                 f"initial_axis_ratios = {_shown(ratios)}: must be a pair of numbers [b/a, c/a]"
             )
@@ -279,35 +223,16 @@ class SimulationParameters:
                 raise ValueError(
                     f"initial_axis_ratios = {list(ratios)!r}: need 0 < c/a <= b/a <= 1, not both 1"
                 )
-        check_dimple_depth(self.initial_dimple_depth)
         if self.initial_shape == "discocyte" and self.reduced_volume >= 1.0:
             raise ValueError(
                 f"reduced_volume = {self.reduced_volume!r}: initial_shape = 'discocyte' needs a "
                 "reduced volume below 1"
             )
-        for name in ("check_time_step", "stop_when_settled", "conserve_volume"):
-            if not isinstance(getattr(self, name), bool):
-                raise ValueError(f"{name} = {getattr(self, name)!r}: must be true or false")
-        if not isinstance(self.threads, int) or isinstance(self.threads, bool) or self.threads < 1:
-            raise ValueError(f"threads = {self.threads!r}: must be an integer >= 1")
-        if self.grid_points is not None:
-            n = self.grid_points
-            if not isinstance(n, int) or isinstance(n, bool) or n < 8 or n % 2 or n > 512:
-                raise ValueError(f"grid_points = {n!r}: must be an even integer in [8, 512]")
-        if self.box_length is not None:
-            _check_positive("box_length", self.box_length)
-        if self.tension_stiffness is not None:
-            _check_positive("tension_stiffness", self.tension_stiffness)
         if self.time_step is not None:
-            _check_positive("time_step", self.time_step)
             if self.time_step > self.end_time:
                 raise ValueError(
                     f"time_step = {self.time_step!r}: must not exceed end_time = {self.end_time!r}"
                 )
-        if self.checkpoint_interval is not None:
-            _check_positive("checkpoint_interval", self.checkpoint_interval)
-        if self.seed_run is not None and not isinstance(self.seed_run, str):
-            raise ValueError(f"seed_run = {self.seed_run!r}: must be a path to a run file")
         if self.seed_run is None:
             self._check_grid()
 
@@ -591,3 +516,23 @@ def _coerce(key, value):
     if key == "grid_points" and isinstance(value, float) and value.is_integer():
         return int(value)
     return value
+
+
+def _main(argv: list[str]) -> int:
+    """``python -m vesiclecore.config schema|table``: print the generated schema section (YAML,
+    for workflow/schemas/config.schema.yaml) or the parameter table (for docs/interfaces.md)."""
+    import yaml
+
+    if argv == ["schema"]:
+        print(yaml.safe_dump({"parameters": parameter_schema(SimulationParameters)},
+                             sort_keys=False, allow_unicode=True, width=100), end="")
+        return 0
+    if argv == ["table"]:
+        print(parameter_table(SimulationParameters), end="")
+        return 0
+    print("usage: python -m vesiclecore.config schema|table", file=sys.stderr)
+    return 2
+
+
+if __name__ == "__main__":
+    sys.exit(_main(sys.argv[1:]))

@@ -49,7 +49,7 @@ def check_dimple_depth(dimple_depth) -> float:
     if (not isinstance(dimple_depth, int | float) or isinstance(dimple_depth, bool)
             or not 0.0 < float(dimple_depth) < 1.0):
         raise ValueError(
-            f"initial_dimple_depth = {dimple_depth!r}: must lie in (0, 1) (1 − centre/rim "
+            f"initial_dimple_depth = {dimple_depth!r}: must be in (0, 1) (1 − centre/rim "
             "thickness of a discocyte initial shape)"
         )
     return float(dimple_depth)

@@ -48,7 +48,8 @@ def _refusal(tmp_path, options, expected_code, fragment, timeout=120):
 # ---- unbounded grids, costs and hangs: refused at validation, in seconds, without allocating
 @pytest.mark.parametrize(("options", "fragment"), [
     (["--interface-width", "0.001"], "grid_points = 4800 (derived from interface_width = 0.001"),
-    (["--width-to-spacing", "100"], "grid_points = 4800 (derived from"),
+    (["--width-to-spacing", "100"], "width_to_spacing = 100.0: must be in [0.8, 10]"),
+    (["--width-to-spacing", "10", "--interface-width", "0.05"], "grid_points = 864 (derived from"),
     (["--reduced-volume", "0.05", "--interface-width", "0.2"], "grid_points = 1080 (derived"),
     (["--box-length", "1e6"], "must be <= 512 per side"),
     (["--grid-points", "512", "--interface-width", "0.05", "--max-memory-gb", "8"],

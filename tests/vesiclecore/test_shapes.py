@@ -160,7 +160,7 @@ def test_discocyte_limits_and_errors():
     with pytest.raises(ValueError, match=r"reduced_volume = 0.9: a discocyte with "
                                          r"initial_dimple_depth = 0.25 has reduced volume in"):
         discocyte_profile_for(0.9, 0.25)
-    with pytest.raises(ValueError, match=r"initial_dimple_depth = 1.5: must lie in \(0, 1\)"):
+    with pytest.raises(ValueError, match=r"initial_dimple_depth = 1.5: must be in \(0, 1\)"):
         SimulationParameters(initial_shape="discocyte", reduced_volume=0.7,
                              initial_dimple_depth=1.5)
     with pytest.raises(ValueError, match=r"reduced_volume = 0.95: a discocyte"):
