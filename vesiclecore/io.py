@@ -14,10 +14,14 @@ import contextlib
 import datetime as _dt
 import errno
 import fcntl
+import functools
+import hashlib
+import json
 import math
 import os
 import re
 import shutil
+import subprocess
 import tempfile
 import uuid
 from collections.abc import Callable, Mapping, Sequence
@@ -26,6 +30,7 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
+from vesiclecore import __version__
 from vesiclecore.grid import Grid
 
 __all__ = [
@@ -45,8 +50,15 @@ __all__ = [
     "run_file_lock",
     "wait_for_run_file",
     "SERIES_VARIABLES",
+    "SCALES",
+    "REFERENCES",
+    "unit_attributes",
+    "scale_attributes",
+    "provenance_attributes",
+    "config_hash",
     "write_run_file",
     "open_run_file",
+    "index_snapshot_time",
     "load_state",
     "atomic_path",
     "atomic_write_dataset",
@@ -56,20 +68,131 @@ __all__ = [
 RUN_FILE_VERSION = 1
 SWEEP_AXES = ("reduced_volume", "capillary_number", "viscosity_ratio", "interface_width")
 
-#: name → (long_name, units) of the time series (dim ``time``)
+# ------------------------------------------------------------------ units and provenance
+#: The scales of the nondimensionalisation (docs/physics.md): global attribute → (symbol, what the
+#: scale is). Every stored quantity is a number in a product of powers of these symbols.
+SCALES = {
+    "length_scale": ("R", "radius of the sphere of equal volume, (3 V / (4 pi))^(1/3)"),
+    "energy_scale": ("kappa", "bending rigidity of the membrane"),
+    "viscosity_scale": ("eta_out", "dynamic viscosity of the outer fluid"),
+    "time_scale": ("tau_kappa", "bending time eta_out R^3 / kappa"),
+}
+#: The units convention of every file of the project (global attribute ``units_convention``).
+UNITS_CONVENTION = (
+    'nondimensional: every quantity has units "1" (angles "rad"); its attribute '
+    "nondimensional_unit names the product of scales it is measured in (R^2, kappa/R^2, "
+    "1/tau_kappa, ...), so that the dimensional value is the stored value times that product; "
+    "the scales are the global attributes " + ", ".join(SCALES)
+)
+#: The paper whose model the solver implements (global attribute ``references``).
+REFERENCES = (
+    'T. Biben, K. Kassner and C. Misbah, "Phase-field approach to three-dimensional vesicle '
+    'dynamics", Phys. Rev. E 71, 041921 (2005), doi:10.1103/PhysRevE.71.041921'
+)
+#: The program that writes run files (global attribute ``source``).
+RUN_FILE_SOURCE = f"vesiclecore phase-field solver (vesicle run), vesicle-sweeps {__version__}"
+_SCALE_SYMBOLS = sorted(symbol for symbol, _ in SCALES.values())
+#: a product of powers of the scale symbols ("R^2", "kappa", "eta_out R"), optionally over one
+#: such product ("kappa/R^2", "1/tau_kappa", "R/(eta_out tau_kappa)")
+_FACTOR = rf"(?:{'|'.join(_SCALE_SYMBOLS)})(?:\^[0-9]+)?"
+_PRODUCT = rf"{_FACTOR}(?: {_FACTOR})*"
+_SCALE_UNIT = re.compile(rf"(?:1|{_PRODUCT})(?:/(?:{_FACTOR}|\({_PRODUCT}\)))?")
+
+
+def unit_attributes(unit: str) -> dict[str, str]:
+    """The unit attributes of a variable measured in ``unit``.
+
+    ``unit`` is ``"1"`` (a pure number), ``"rad"`` (an angle; UDUNITS knows radians), or a product
+    of powers of the scale symbols of :data:`SCALES` (``"R"``, ``"R^3"``, ``"kappa/R^2"``,
+    ``"1/tau_kappa"``). A scale becomes ``units = "1"`` and ``nondimensional_unit = unit``, since
+    no UDUNITS unit means R or τ_κ (it reads "R" as roentgen). An unknown symbol is a ValueError.
+    """
+    if unit in ("1", "rad"):
+        return {"units": unit}
+    if not _SCALE_UNIT.fullmatch(unit):
+        raise ValueError(f"unit {unit!r}: not 1, rad or a product of the scales "
+                         f"{', '.join(_SCALE_SYMBOLS)}")
+    return {"units": "1", "nondimensional_unit": unit}
+
+
+def scale_attributes() -> dict[str, str]:
+    """The global attributes that state the units convention and the scales (:data:`SCALES`),
+    e.g. ``length_scale = "R: radius of the sphere of equal volume, (3 V / (4 pi))^(1/3)"``."""
+    attrs = {"units_convention": UNITS_CONVENTION}
+    attrs.update({name: f"{symbol}: {meaning}" for name, (symbol, meaning) in SCALES.items()})
+    return attrs
+
+
+@functools.lru_cache(maxsize=1)
+def _git_state() -> tuple[str, bool] | None:
+    """(commit, tracked files modified) of the git checkout this package is imported from, or
+    None: not a checkout (an installed copy), no git, or git failing in any way."""
+    package = Path(__file__).resolve().parent
+    environment = {key: value for key, value in os.environ.items() if not key.startswith("GIT_")}
+
+    def git(*arguments: str) -> str:
+        return subprocess.run(["git", "-C", str(package), *arguments], capture_output=True,
+                              text=True, check=True, timeout=10, env=environment).stdout.strip()
+
+    try:
+        # the package's own files must be tracked: a copy installed into a virtual environment
+        # that lies inside some other checkout is not that checkout's commit
+        git("ls-files", "--error-unmatch", "__init__.py")
+        commit = git("rev-parse", "HEAD")
+        modified = bool(git("status", "--porcelain", "--untracked-files=no"))
+    except (OSError, subprocess.SubprocessError):
+        return None
+    return (commit, modified) if re.fullmatch(r"[0-9a-f]{40,64}", commit) else None
+
+
+def provenance_attributes(source: str) -> dict[str, object]:
+    """The global attributes that say what made a file: ``source`` (the program, in words),
+    ``references`` (:data:`REFERENCES`), ``software_version`` (of vesicle-sweeps) and, when the
+    package is imported from a git checkout, ``git_commit`` (``git rev-parse HEAD``) and
+    ``git_tree_modified`` (1 when tracked files differ from that commit, else 0). Never fails:
+    without a checkout or git the two git attributes are left out."""
+    attrs: dict[str, object] = {"source": source, "references": REFERENCES,
+                                "software_version": __version__}
+    state = _git_state()
+    if state is not None:
+        attrs["git_commit"], modified = state
+        attrs["git_tree_modified"] = np.int8(modified)
+    return attrs
+
+
+def _plain_number(value):
+    """A NumPy scalar as the Python number JSON can write (:func:`config_hash`)."""
+    if isinstance(value, np.generic):
+        return value.item()
+    raise TypeError(f"{value!r}: not a parameter value (number, string, boolean or list)")
+
+
+def config_hash(parameters: Mapping[str, object]) -> str:
+    """The sha256 (64 hex digits) of the canonical text of a parameter mapping: JSON with the keys
+    sorted, None values left out, tuples as lists and floats in their shortest round-trip form,
+    so that the same parameters always give the same hash."""
+    canonical = {key: list(value) if isinstance(value, tuple) else value
+                 for key, value in parameters.items() if value is not None}
+    text = json.dumps(canonical, sort_keys=True, separators=(",", ":"), allow_nan=True,
+                      default=_plain_number)
+    return hashlib.sha256(text.encode()).hexdigest()
+
+
+#: name → (long_name, unit as for :func:`unit_attributes`) of the time series (dim ``time``)
 SERIES_VARIABLES = {
-    "volume": ("volume enclosed by the phi = 0 surface", "R3"),
-    "area": ("area of the phi = 0 surface", "R2"),
+    "volume": ("volume enclosed by the phi = 0 surface", "R^3"),
+    "area": ("area of the phi = 0 surface", "R^2"),
     "reduced_volume_measured": ("reduced volume of the phi = 0 surface", "1"),
-    "diffuse_volume": ("diffuse volume integral of (1 - phi)/2", "R3"),
-    "diffuse_area": ("diffuse area integral of |grad phi|/2", "R2"),
+    "diffuse_volume": ("diffuse volume integral of (1 - phi)/2", "R^3"),
+    "diffuse_area": ("diffuse area integral of |grad phi|/2", "R^2"),
     "bending_energy": ("Helfrich bending energy", "kappa"),
     "inclination_angle": ("inclination angle of the long axis in the flow-gradient plane", "rad"),
     "inclination_angle_unwrapped": ("inclination angle unwrapped in time", "rad"),
     "max_local_stretch": ("largest |surface divergence of v| on the membrane", "1/tau_kappa"),
-    "tension_mean": ("membrane-averaged tension sigma", "kappa/R2"),
+    "tension_mean": ("membrane-averaged tension sigma", "kappa/R^2"),
     "velocity_max": ("largest disturbance velocity |u|", "R/tau_kappa"),
 }
+#: name → (long_name, unit) of the sweep axes (scalar coordinates of a run file)
 SWEEP_AXIS_ATTRS = {
     "reduced_volume": ("reduced volume tau", "1"),
     "capillary_number": ("capillary number C_kappa", "1"),
@@ -215,62 +338,66 @@ def write_run_file(
     u_final: np.ndarray,
     attributes: Mapping[str, object],
 ) -> Path:
-    """Write one run file atomically; see docs/interfaces.md for the layout."""
+    """Write one run file atomically; see docs/interfaces.md for the layout.
+
+    Every variable carries ``long_name`` and the unit attributes of :func:`unit_attributes`; the
+    global attributes are ``Conventions``, ``title``, ``run_file_version``, the units convention
+    and the scales (:func:`scale_attributes`), the provenance of :func:`provenance_attributes`
+    (``source`` the solver), then ``parameters`` and ``attributes`` (None values left out), which
+    may override any of them.
+    """
     coords = grid.coordinates
+
+    def described(long_name: str, unit: str) -> dict[str, str]:
+        return {"long_name": long_name, **unit_attributes(unit)}
+
     data_vars = {}
-    for name, (long_name, units) in SERIES_VARIABLES.items():
+    for name, (long_name, unit) in SERIES_VARIABLES.items():
         if name in series:
             values = np.asarray(series[name], dtype=np.float64)
         else:  # a quantity not measured in this run
             values = np.full(len(times), np.nan)
-        data_vars[name] = ("time", values, {"long_name": long_name, "units": units})
+        data_vars[name] = ("time", values, described(long_name, unit))
     data_vars["semi_axes"] = (
         ("time", "axis"),
         np.asarray(semi_axes, dtype=np.float64).reshape(len(times), 3),
-        {"long_name": "principal semi-axes of the gyration ellipsoid, descending", "units": "R"},
+        described("principal semi-axes of the gyration ellipsoid, descending", "R"),
     )
     stacked = (
         np.stack([np.asarray(s, dtype=np.float32) for s in snapshots])
         if len(snapshots)
         else np.zeros((0,) + grid.shape, dtype=np.float32)
     )
-    data_vars["phi"] = (
-        ("snapshot", "z", "y", "x"),
-        stacked,
-        {"long_name": "phase field (-1 inside, +1 outside)", "units": "1"},
-    )
-    data_vars["phi_final"] = (
-        ("z", "y", "x"),
-        np.asarray(phi_final, dtype=np.float64),
-        {"long_name": "phase field of the final state", "units": "1"},
-    )
-    data_vars["sigma_final"] = (
-        ("z", "y", "x"),
-        np.asarray(sigma_final, dtype=np.float64),
-        {"long_name": "membrane tension field of the final state", "units": "kappa/R2"},
-    )
+    data_vars["phi"] = (("snapshot", "z", "y", "x"), stacked,
+                        described("phase field (-1 inside, +1 outside)", "1"))
+    data_vars["phi_final"] = (("z", "y", "x"), np.asarray(phi_final, dtype=np.float64),
+                              described("phase field of the final state", "1"))
+    data_vars["sigma_final"] = (("z", "y", "x"), np.asarray(sigma_final, dtype=np.float64),
+                                described("membrane tension field of the final state", "kappa/R^2"))
     data_vars["u_final"] = (
         ("component", "z", "y", "x"),
         np.asarray(u_final, dtype=np.float64),
-        {"long_name": "periodic disturbance velocity of the final state", "units": "R/tau_kappa"},
+        described("periodic disturbance velocity of the final state", "R/tau_kappa"),
     )
+    # No ``axis`` attributes: X/Y/Z/T tell CF tools that x, y are longitude, latitude, z a height
+    # and time a calendar time, none of which they are; ``long_name`` says what each axis is.
     coordinates = {
-        "time": ("time", np.asarray(times, dtype=np.float64),
-                 {"long_name": "time", "units": "tau_kappa", "axis": "T"}),
+        "time": ("time", np.asarray(times, dtype=np.float64), described("time", "tau_kappa")),
         "axis": ("axis", np.arange(3), {"long_name": "principal axis index (descending semi-axis)"}),
         "snapshot_time": ("snapshot", np.asarray(snapshot_times, dtype=np.float64),
-                          {"long_name": "time of the phase-field snapshot", "units": "tau_kappa"}),
+                          described("time of the phase-field snapshot", "tau_kappa")),
         "component": ("component", np.array(["x", "y", "z"]),
                       {"long_name": "velocity component"}),
-        "x": ("x", coords, {"long_name": "flow direction", "units": "R", "axis": "X"}),
-        "y": ("y", coords, {"long_name": "shear-gradient direction", "units": "R", "axis": "Y"}),
-        "z": ("z", coords, {"long_name": "vorticity direction", "units": "R", "axis": "Z"}),
+        "x": ("x", coords, described("flow direction", "R")),
+        "y": ("y", coords, described("shear-gradient direction", "R")),
+        "z": ("z", coords, described("vorticity direction", "R")),
     }
     for name in SWEEP_AXES:
-        long_name, units = SWEEP_AXIS_ATTRS[name]
-        coordinates[name] = ((), float(parameters[name]), {"long_name": long_name, "units": units})
+        long_name, unit = SWEEP_AXIS_ATTRS[name]
+        coordinates[name] = ((), float(parameters[name]), described(long_name, unit))
     attrs = {"Conventions": "CF-1.10", "title": "vesicle phase-field run",
-             "run_file_version": RUN_FILE_VERSION}
+             "run_file_version": RUN_FILE_VERSION, **scale_attributes(),
+             **provenance_attributes(RUN_FILE_SOURCE)}
     for source in (parameters, attributes):
         for key, value in source.items():
             if value is not None:
@@ -291,12 +418,22 @@ def write_run_file(
     return atomic_write_dataset(dataset, path, encoding=encoding)
 
 
+def index_snapshot_time(dataset: xr.Dataset) -> xr.Dataset:
+    """``dataset`` with an index on its ``snapshot_time`` coordinate (dim ``snapshot``), so that
+    ``dataset.sel(snapshot_time=0.25)`` picks a snapshot by time (``method="nearest"`` for a time
+    that is not stored exactly); unchanged when it has no such coordinate or already an index."""
+    if "snapshot_time" not in dataset.coords or "snapshot_time" in dataset.indexes:
+        return dataset
+    return dataset.set_xindex("snapshot_time")
+
+
 def open_run_file(path: str | os.PathLike) -> xr.Dataset:
     """Open a run file (loaded into memory) after checking that it is one, naming it in errors.
 
     Every variable is read here, so that a damaged chunk (its fletcher32 checksum, written by
     :func:`write_run_file`, or its zlib stream does not verify) raises :class:`RunFileError`
-    "corrupt" naming the variable, instead of handing out garbage later.
+    "corrupt" naming the variable, instead of handing out garbage later. ``snapshot_time`` is
+    indexed (:func:`index_snapshot_time`), so that snapshots can be selected by time.
     """
     path = Path(path)
     if not path.exists():
@@ -329,7 +466,7 @@ def open_run_file(path: str | os.PathLike) -> xr.Dataset:
     missing = [name for name in ("phi_final", "sigma_final", "u_final") if name not in dataset]
     if missing:
         raise RunFileError(f"{path}: run file lacks {', '.join(missing)}")
-    return dataset
+    return index_snapshot_time(dataset)
 
 
 def load_state(path: str | os.PathLike):

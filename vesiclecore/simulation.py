@@ -17,7 +17,6 @@ import dataclasses
 import logging
 import math
 import signal
-import sys
 import time as _time
 from dataclasses import dataclass
 from pathlib import Path
@@ -35,6 +34,7 @@ from vesiclecore.io import (
     RunFileError,
     check_existing_output,
     check_output_path,
+    config_hash,
     describe_write_error,
     estimated_run_file_bytes,
     fallback_paths,
@@ -47,6 +47,15 @@ from vesiclecore.io import (
     write_run_file,
 )
 from vesiclecore.model import VesicleModel
+from vesiclecore.observers import (
+    Checkpointer,
+    FiniteFields,
+    HealthCheck,
+    OnSample,
+    ProgressReporter,
+    SettleTest,
+    UnhealthyState,
+)
 from vesiclecore.stokes import StokesConvergenceError
 
 __all__ = ["Simulation", "RunResult", "checkpoint_path", "RunInterrupted"]
@@ -64,10 +73,6 @@ SCALAR_SAMPLE_FIELDS = tuple(
 
 class RunInterrupted(Exception):
     """SIGTERM/SIGINT arrived; a checkpoint was written."""
-
-
-class _Failure(Exception):
-    """The numerical state became unhealthy."""
 
 
 class _StepInterrupted(Exception):
@@ -136,6 +141,8 @@ class Simulation:
         self._earlier_wall_seconds = 0.0
         self._wall_start = _time.perf_counter()
         self._interrupt = False
+        #: observers (vesiclecore.observers) run besides the built-in ones, on their schedules
+        self.extra_observers: list = []
         self.stepper.interrupt_check = self._raise_if_interrupted
         self.model.stokes.interrupt_check = self._raise_if_interrupted
 
@@ -255,21 +262,30 @@ class Simulation:
                          removed, self.output_path)
             return self._run(resume)
 
+    def _observers(self, first_step: int) -> tuple[list, list]:
+        """The observers of this run segment (:mod:`vesiclecore.observers`): those of every
+        sample (health, then the settle test) and those of every step (finite fields,
+        checkpoints, progress). :attr:`extra_observers` are appended to the ones they fit."""
+        p = self.parameters
+        checkpoint_steps = (max(1, round(p.checkpoint_interval / self.time_step))
+                            if p.checkpoint_interval is not None else None)
+        on_sample = [HealthCheck()] + ([SettleTest()] if p.stop_when_settled else [])
+        on_step = [FiniteFields(), Checkpointer(checkpoint_steps, p.checkpoint_wall_seconds),
+                   ProgressReporter(_PROGRESS_SECONDS, first_step)]
+        for observer in self.extra_observers:
+            (on_sample if isinstance(observer.schedule, OnSample) else on_step).append(observer)
+        return on_sample, on_step
+
     def _run(self, resume: bool) -> RunResult:
         p = self.parameters
-        wall_start = self._wall_start = _time.perf_counter()
+        self._wall_start = _time.perf_counter()
         resumed = resume and self._resume_from_checkpoint()
+        sample_observers, step_observers = self._observers(first_step=self.step_index)
         previous = {sig: signal.getsignal(sig) for sig in (signal.SIGTERM, signal.SIGINT)}
         for sig in previous:
             signal.signal(sig, self._on_signal)
         status, reason = "completed", None
         good = self._copy_state()
-        last_checkpoint_wall = _time.perf_counter()
-        last_progress = _time.perf_counter()
-        checkpoint_steps = (
-            max(1, round(p.checkpoint_interval / self.time_step))
-            if p.checkpoint_interval is not None else None
-        )
         log.info(
             "run: tau=%g C_kappa=%g lambda=%g eps=%g N=%d L=%.4g h=%.4g dt=%.3g steps=%d%s",
             p.reduced_volume, p.capillary_number, p.viscosity_ratio, p.interface_width,
@@ -282,7 +298,7 @@ class Simulation:
                 if self._interrupt and step < self.total_steps:
                     # before this step's sample: the saved velocity is then the warm start the
                     # uninterrupted run uses next, so a resumed run repeats it bit for bit
-                    self._write_checkpoint(interrupted=True)
+                    self.write_checkpoint(interrupted=True)
                     raise RunInterrupted(f"interrupted at t = {self.time:.6g} (step {step})")
                 on_sample = step % self.steps_per_output == 0 or step == self.total_steps
                 already_recorded = bool(self.samples) and math.isclose(
@@ -290,8 +306,9 @@ class Simulation:
                 if on_sample and not already_recorded:
                     self.stepper.prepare(self.phi, self.sigma)
                     self._record_sample(step)
+                    stop = [why for observer in sample_observers if (why := observer(self))]
                     good = self._copy_state()
-                    if self._settled():
+                    if "settled" in stop:
                         self.settled_at = self.time
                         log.info("settled at t = %.6g: stopping", self.time)
                         break
@@ -300,23 +317,15 @@ class Simulation:
                 try:
                     self.stepper.step(self.phi, self.sigma, self.time_step)
                 except _StepInterrupted:  # (φ, σ) are back at this step's start
-                    self._write_checkpoint(interrupted=True)
+                    self.write_checkpoint(interrupted=True)
                     raise RunInterrupted(f"interrupted at t = {self.time:.6g} (step {step}, "
                                          "within the step)") from None
                 self.step_index += 1
-                if not (math.isfinite(float(self.phi.sum())) and math.isfinite(float(self.sigma.sum()))):
-                    raise _Failure(f"NaN or Inf in the fields at t = {self.time:.6g} "
-                                   f"(step {self.step_index})")
                 now = _time.perf_counter()
-                if (checkpoint_steps is not None and self.step_index % checkpoint_steps == 0) or (
-                    now - last_checkpoint_wall > p.checkpoint_wall_seconds
-                ):
-                    self._write_checkpoint()
-                    last_checkpoint_wall = now
-                if now - last_progress > _PROGRESS_SECONDS:
-                    self._progress(wall_start)
-                    last_progress = now
-        except (_Failure, StokesConvergenceError) as error:
+                for observer in step_observers:
+                    if observer.schedule.due(self.step_index, now):
+                        observer(self)
+        except (UnhealthyState, StokesConvergenceError) as error:
             status, reason = "failed", str(error)
             if isinstance(error, StokesConvergenceError):
                 reason = f"{error} at t = {self.time:.6g} (step {self.step_index})"
@@ -365,28 +374,17 @@ class Simulation:
         del self.snapshots[n_snapshots:], self.snapshot_times[n_snapshots:]
 
     def _record_sample(self, step: int) -> None:
-        p = self.parameters
+        """Measure the state (:func:`vesiclecore.diagnostics.measure`) and append the sample, the
+        unwrapped angle and, on the snapshot schedule, a φ snapshot. A phase field that left
+        [−1.5, 1.5] or cannot be measured fails the run (the health observers check the rest)."""
         if np.abs(self.phi).max() > 1.5:
-            raise _Failure(f"phase field left [-1.5, 1.5] (max |phi| = {np.abs(self.phi).max():.3g}) "
-                           f"at t = {self.time:.6g} (step {step})")
+            raise UnhealthyState(f"phase field left [-1.5, 1.5] (max |phi| = "
+                                 f"{np.abs(self.phi).max():.3g}) at t = {self.time:.6g} "
+                                 f"(step {step})")
         try:
             sample = measure(self.time, self.phi, self.sigma, self.model)
         except ValueError as error:
-            raise _Failure(f"{error} at t = {self.time:.6g} (step {step})") from None
-        if self.samples:
-            first = self.samples[0]
-            area_drift = abs(sample.area / first.area - 1.0)
-            volume_drift = abs(sample.volume / first.volume - 1.0)
-            if not (area_drift <= p.max_area_drift):
-                raise _Failure(f"area drift {area_drift:.3g} beyond max_area_drift = "
-                               f"{p.max_area_drift:g} at t = {self.time:.6g} (step {step})")
-            if not (volume_drift <= p.max_volume_drift):
-                raise _Failure(f"volume drift {volume_drift:.3g} beyond max_volume_drift = "
-                               f"{p.max_volume_drift:g} at t = {self.time:.6g} (step {step})")
-        if not sample.max_local_stretch <= p.max_local_stretch_limit:
-            raise _Failure(f"max local stretch {sample.max_local_stretch:.3g} beyond "
-                           f"max_local_stretch_limit = {p.max_local_stretch_limit:g} at "
-                           f"t = {self.time:.6g} (step {step})")
+            raise UnhealthyState(f"{error} at t = {self.time:.6g} (step {step})") from None
         theta = sample.inclination_angle
         if self.unwrapped:
             previous = self.unwrapped[-1]
@@ -400,38 +398,6 @@ class Simulation:
     def _record_snapshot(self):
         self.snapshot_times.append(self.time)
         self.snapshots.append(self.phi.astype(np.float32))
-
-    def _settled(self) -> bool:
-        """True when ``stop_when_settled`` and the run has reached its steady regime.
-
-        Shear: the unwrapped angle varies by less than ``settle_tolerance`` (rad) over the last
-        ``settle_window``. Relaxation: the bending energy varies by less than ``settle_tolerance``
-        (relative) over that window.
-        """
-        p = self.parameters
-        if not p.stop_when_settled or not self.samples:
-            return False
-        if self.samples[-1].time - self.samples[0].time < 2.0 * p.settle_window:
-            return False
-        t_now = self.samples[-1].time
-        window = [i for i, s in enumerate(self.samples) if s.time >= t_now - p.settle_window]
-        if p.capillary_number > 0:
-            values = np.array([self.unwrapped[i] for i in window])
-            return float(values.max() - values.min()) < p.settle_tolerance
-        energies = np.array([self.samples[i].bending_energy for i in window])
-        return float((energies.max() - energies.min()) / abs(energies[-1])) < p.settle_tolerance
-
-    def _progress(self, wall_start):
-        s = self.samples[-1] if self.samples else None
-        elapsed = _time.perf_counter() - wall_start
-        fraction = self.step_index / self.total_steps
-        message = f"t = {self.time:.4g}/{self.parameters.end_time:g} ({100 * fraction:.1f} %)"
-        if s is not None:
-            message += (f"  E_b/8pi = {s.bending_energy / (8 * math.pi):.5f}"
-                        f"  theta = {math.degrees(s.inclination_angle):.2f} deg"
-                        f"  area drift = {s.area / self.samples[0].area - 1:+.2e}")
-        message += f"  {elapsed:.0f} s elapsed"
-        print(message, file=sys.stderr, flush=True)
 
     # ------------------------------------------------------------------ output
     def _attributes_of_parameters(self):
@@ -453,7 +419,11 @@ class Simulation:
             "settled_time": self.settled_at,
             "grid_spacing": self.grid.spacing,
             "wall_time_seconds": wall,
-            "software_version": __version__,
+            # the run file's name is the run's id (results/runs/<run_id>.nc in the workflow)
+            "run_id": self.output_path.stem if self.output_path is not None else None,
+            # the thread count is given on the command line and changes no result
+            "config_hash": config_hash({key: value for key, value in self.parameters.to_dict().items()
+                                        if key != "threads"}),
             "threads": get_threads(),
             "fftw_planning": self.model.stokes.planning,
             "stokes_method": "direct" if self.model._direct else "gmres-relaxation",
@@ -462,7 +432,7 @@ class Simulation:
                 f"RKC2 with {self.stepper.stages_for(self.time_step)} stages"
             ) + ", quasi-static Stokes flow per stage",
             "created": utc_now(),
-            "history": f"{utc_now()} vesicle run (vesicle-sweeps {__version__})",
+            "history": f"{utc_now()}: vesicle run (vesicle-sweeps {__version__})",
         }
         return write_run_file(
             path,
@@ -489,7 +459,7 @@ class Simulation:
             fallback_paths(self.output_path, checkpoint_path(self.output_path)),
             estimated_run_file_bytes(self.grid.points, len(self.snapshots), len(self.samples)))
 
-    def _write_checkpoint(self, interrupted: bool = False):
+    def write_checkpoint(self, interrupted: bool = False):
         """Write ``<output>.checkpoint.nc``. A periodic checkpoint that cannot be written (a full
         disk) is skipped with a warning: the previous one stays and the run goes on. The one
         written on a signal must keep the state: when the checkpoint cannot be written it goes to
