@@ -7,13 +7,22 @@
 
 Each compiled kernel writes into ``out`` and has a NumPy reference twin (``*_reference``, built on
 ``np.roll``) used by the tests. Arrays are (z, y, x); vector fields are (3, z, y, x) with components
-in (x, y, z) order. Periodic neighbours in z and y are taken from precomputed index tables per axis instead
-of a modulo (3× faster, PERFORMANCE_NOTES.md); along each x row the interior uses k ± 1 directly
-and only the two periodic ends go through the tables, so the row loop vectorises
-(``_runtime.jit_point``). Every stencil kernel of the package follows this loop nest.
+in (x, y, z) order. Periodic neighbours in z and y are taken from precomputed index tables per
+axis instead of a modulo (3× faster, docs/performance.md, "Machine facts behind the design");
+along each x row the interior uses k ± 1 directly and only the two periodic ends go through the
+tables, so the row loop vectorises (``_runtime.jit_point``).
+
+Every stencil kernel of the package writes this loop nest out itself rather than having it
+generated from one template: Numba's on-disk cache (``cache=True``) keys a kernel on its source
+file and qualified name. A function made by ``exec`` of a template has no source file it can key
+on, so it would be compiled anew in every process of a sweep (tens of seconds per job), and the
+closures one factory makes share one qualified name, so their cache entries would collide (the
+trap of numba issue #6845 that ``_runtime.jit_parallel`` avoids by renaming its copy).
 """
 
 from __future__ import annotations
+
+import functools
 
 import numba
 import numpy as np
@@ -31,8 +40,13 @@ __all__ = [
 ]
 
 
+@functools.lru_cache(maxsize=16)
 def neighbour_tables(n: int) -> tuple[np.ndarray, np.ndarray]:
-    """Return the periodic index tables (i + 1) mod n and (i − 1) mod n."""
+    """Return the periodic index tables (i + 1) mod n and (i − 1) mod n.
+
+    Built once per grid size and shared by every kernel call on that grid (the kernels only read
+    them); they stay writeable arrays, since a read-only array is another Numba type and would
+    compile every kernel a second time."""
     idx = np.arange(n, dtype=np.int64)
     return (idx + 1) % n, (idx - 1) % n
 
