@@ -1,6 +1,6 @@
 """Equilibrium-shape catalog from the runs without flow (``capillary_number`` = 0).
 
-For each such run (DATA_MODEL.md, "Equilibrium shape catalog"): the initial branch (the run's
+For each such run (docs/analysis.md, the equilibrium-shape catalog): the initial branch (the run's
 ``initial_shape``), the shape class of the final state (analysis.shapes), E_b/(8πκ) (final
 ``bending_energy`` over 8π), the semi-axes, asphericity, convexity, the measured reduced volume of
 the φ = 0 surface, the regime check (equilibrium = settled energy) and the reference energy of the
@@ -144,7 +144,7 @@ _DESCRIPTIONS = {
     "reduced_bending_energy": attributes("reduced_bending_energy"),
     "reference_reduced_bending_energy": {
         "long_name": "reference E_b/(8 pi kappa) of the branch at the measured reduced volume "
-                     "(literature.md section 2)", "units": "1"},
+                     "(docs/references.md, section 2)", "units": "1"},
     "semi_axes": attributes("semi_axes"),
     "asphericity": attributes("asphericity"),
     "triaxiality": {"long_name": "triaxiality (a1^2 - a2^2)/(a1^2 - a3^2)", "units": "1"},
@@ -179,7 +179,7 @@ def _dataset(frame: pd.DataFrame) -> xr.Dataset:
     ds.attrs.update({
         "Conventions": "CF-1.10",
         "title": "vesicle-sweeps: equilibrium shape catalog (capillary_number = 0)",
-        "reference": "analysis/data/equilibrium_shapes_c0.csv (literature.md section 2)",
+        "reference": "analysis/data/equilibrium_shapes_c0.csv (docs/references.md, section 2)",
     })
     return ds
 
@@ -293,7 +293,7 @@ def plot_energy(frame: pd.DataFrame, path_stem) -> list:
         ax.plot(v_fine, reference_reduced_energy(v_fine, branch), "-", color=color, lw=1,
                 alpha=0.6)
         ax.plot(table["reduced_volume"], table[f"{branch}_reduced_energy"], marker, color=color,
-                ms=3, alpha=0.6, label=f"{branch}, reference (literature.md §2)")
+                ms=3, alpha=0.6, label=f"{branch}, reference (axisymmetric minimisation)")
     ok = frame[np.isfinite(frame["reduced_bending_energy"].to_numpy(dtype=float))]
     for branch, group in ok.groupby("branch"):
         color, marker = styles.get(branch, ("#2ca02c", "^"))

@@ -1,7 +1,7 @@
 """Sharp-interface limit ε → 0 by low-order polynomial fits (Sec. V of Biben, Kassner & Misbah 2005).
 
 The phase-field model reproduces the sharp-interface equations up to corrections of order ε to ε²
-(literature.md, section 2), so a measured quantity q(ε) is fitted by a polynomial of low degree in ε
+(docs/references.md, section 2), so a measured quantity q(ε) is fitted by a polynomial of low degree in ε
 and the intercept q(0) is reported.
 
 Degree selection (``degree=None``): linear when there are 3 or 4 distinct ε (a straight line with at
@@ -31,6 +31,8 @@ from itertools import product
 import numpy as np
 import xarray as xr
 from scipy import stats
+
+from analysis.sweep import gridded
 
 __all__ = [
     "ExtrapolationResult",
@@ -246,7 +248,8 @@ def extrapolate_sweep(
 
     Parameters
     ----------
-    sweep_ds : sweep dataset (DATA_MODEL.md) with ``interface_width`` as a dimension of ≥ 2 values.
+    sweep_ds : the sweep dataset along ``run`` (analysis.sweep; fitted on its grid,
+        :func:`analysis.sweep.gridded`), or a grid, with ≥ 2 values of ``interface_width``.
     variables : names of the variables to extrapolate. Points where a variable is NaN (e.g. the
         inclination angle of a tumbling run) are left out of that fit.
     degree : polynomial degree, None for the automatic choice of :func:`fit_sharp_interface_limit`.
@@ -257,6 +260,7 @@ def extrapolate_sweep(
     ``v_error``, ``v_residual``, ``v_degree``, ``v_points``, ``v_ill_conditioned`` (bool) and
     ``v_fit_reason`` (string).
     """
+    sweep_ds = gridded(sweep_ds)
     if EXTRAPOLATION_AXIS not in sweep_ds.dims:
         raise ValueError(f"sweep dataset: no '{EXTRAPOLATION_AXIS}' dimension to extrapolate along")
     n_eps = sweep_ds.sizes[EXTRAPOLATION_AXIS]
@@ -329,10 +333,12 @@ def plot_extrapolation(
 
     One panel per variable, one curve per point of the other sweep axes that has ≥ 2 finite values
     (at most ``max_curves``, the rest are noted in the log). Angles are shown in degrees.
-    Writes ``path_stem.png`` and ``path_stem.svg``; returns their paths.
+    Writes ``path_stem.png`` and ``path_stem.svg``; returns their paths. ``sweep_ds``: the sweep
+    dataset along ``run`` (drawn on its grid) or a grid.
     """
     from analysis import plotting
 
+    sweep_ds = gridded(sweep_ds)
     present = [v for v in variables if v in sweep_ds]
     if not present:
         raise ValueError(f"variables: none of {list(variables)} is in the sweep dataset")

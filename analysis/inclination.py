@@ -1,6 +1,6 @@
 """Inclination angle θ(t) of a vesicle in shear, unwrapped in time, and its steady value.
 
-Convention (PHYSICS.md, "Inclination angle and regimes"): θ is the angle in the flow–gradient
+Convention (docs/analysis.md, "Conventions"): θ is the angle in the flow–gradient
 (x–y) plane between the flow direction x̂ and the long principal axis of the gyration tensor of the
 interior (weight (1 − φ)/2), measured from +x towards +y, θ ∈ (−π/2, π/2]. The long axis is a
 director (head and tail are equivalent), so θ is defined modulo π and is unwrapped by removing

@@ -1,4 +1,4 @@
-"""Every file the analysis writes goes through here, atomically (STYLE.md, habit 8).
+"""Every file the analysis writes goes through here, atomically (docs/contributing.md, habit 7).
 
 Each writer goes through :func:`vesiclecore.io.atomic_path`: a temporary file in the destination
 directory renamed into place, so a reader (or a Snakemake rule that dies half-way) never sees a
@@ -50,13 +50,13 @@ def save_figure(fig, path_stem, formats=("png", "svg"), dpi: int = 150) -> list:
 def netcdf_encoding(ds) -> dict:
     """Return the netCDF encoding of a summary or sweep dataset (one place for all of it).
 
-    ``regime`` is stored as int8 with _FillValue −1 (grid points never run read back as NaN);
-    floats as float64 with NaN fill; strings as variable-length strings.
+    ``regime`` is stored as int8 codes without a fill value (every run has a regime, so it reads
+    back as int8); floats as float64 with NaN fill; strings as variable-length strings.
     """
     encoding = {}
     for name, var in ds.data_vars.items():
         if name == "regime":
-            encoding[name] = {"dtype": "int8", "_FillValue": np.int8(-1)}
+            encoding[name] = {"dtype": "int8", "_FillValue": None}
         elif var.dtype.kind == "f":
             encoding[name] = {"dtype": "float64", "_FillValue": np.nan}
         elif var.dtype.kind in "OUS":

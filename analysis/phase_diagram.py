@@ -4,17 +4,20 @@ Figures (each as PNG and SVG, headless):
 
 * :func:`plot_regime_map` — regimes over two sweep axes (e.g. λ vs C_κ at fixed τ, λ vs τ at
   fixed C_κ), with the Keller–Skalak and small-deformation tumbling thresholds λ_c where λ is an
-  axis (literature.md, section 3; analysis.theory).
+  axis (docs/references.md, section 4; analysis.theory).
 * :func:`plot_angle` — the steady inclination angle (or another per-point quantity, e.g. the
   tumbling period) against one axis, one curve per value of the other axes, with the theory
   curves θ(λ) / θ(τ) of the prolate spheroid of the same reduced volume.
 * :func:`make_all_figures` — every figure the swept axes allow, plus an overview that is always
   written.
 
+Every function takes the sweep dataset along ``run`` (analysis.sweep) and draws on its grid
+(:func:`analysis.sweep.gridded`); a dataset already on a grid (an extrapolated one) is used as is.
+
 Selection rule: axes that are not plotted must have one value after applying ``fixed``
 (``name=value``, nearest grid value within 1e-6 relative); ``interface_width`` defaults to its
 finest (smallest) value, any other multi-valued axis left unfixed is an error naming the axis and
-its values. Points that were never run (NaN regime) are drawn as small grey dots.
+its values. A cell of the grid without a run is left empty: the figures draw and count runs only.
 """
 
 from __future__ import annotations
@@ -29,7 +32,7 @@ import xarray as xr
 
 from analysis import plotting, theory
 from analysis.extrapolation import EXTRAPOLATION_AXIS, extrapolate_sweep, plot_extrapolation
-from analysis.sweep import regime_names
+from analysis.sweep import gridded, regime_names, sweep_axes
 from analysis.variables import REGIMES, SWEEP_AXES
 
 __all__ = ["plot_regime_map", "plot_angle", "plot_overview", "make_all_figures", "select_slice"]
@@ -65,6 +68,7 @@ def select_slice(ds: xr.Dataset, keep, fixed: dict, series_ok: bool = False):
     neither kept nor fixed become series axes instead of an error.
     """
     keep = list(keep)
+    ds = gridded(ds)
     axes = _axes_of(ds)
     for name in keep:
         if name not in axes:
@@ -126,11 +130,11 @@ def _critical_lines(ax, reduced_volume: float, orientation: str):
 
 
 def plot_regime_map(sweep_ds: xr.Dataset, x: str, y: str, path_stem, **fixed) -> list:
-    """Plot the regime of every grid point over two sweep axes; return the written paths.
+    """Plot the regime of every run over two sweep axes (its grid cell); return the written paths.
 
     Parameters
     ----------
-    sweep_ds : the sweep dataset (analysis.sweep).
+    sweep_ds : the sweep dataset (analysis.sweep), or its grid.
     x, y : the two sweep axes to plot (e.g. ``x="capillary_number", y="viscosity_ratio"``).
     path_stem : output path without extension (``.png`` and ``.svg`` are written).
     **fixed : values of the other multi-valued sweep axes, e.g. ``reduced_volume=0.9``.
@@ -149,10 +153,6 @@ def plot_regime_map(sweep_ds: xr.Dataset, x: str, y: str, path_stem, **fixed) ->
             color, marker = plotting.REGIME_STYLE[regime]
             ax.scatter(xx[mask], yy[mask], c=color, marker=marker, s=90,
                        label=regime.replace("_", "-"), zorder=3)
-    missing = names == ""
-    if missing.any():
-        ax.scatter(xx[missing], yy[missing], c="#cccccc", marker=".", s=20, label="not run",
-                   zorder=2)
     if names.size <= 100:
         _annotate(ax, sub.transpose(y, x), names, xx, yy)
     ax.margins(0.12)
@@ -339,23 +339,32 @@ def plot_angle(sweep_ds: xr.Dataset, against: str, path_stem, variable: str = "i
 
 
 def plot_overview(sweep_ds: xr.Dataset, path_stem) -> list:
-    """Bar chart of the number of grid points per regime, with the sweep axes listed."""
+    """Bar chart of the number of runs per regime, with the values of the sweep axes listed.
+
+    Counts the runs of the sweep (cells of a grid without a run are not counted).
+    """
     names = regime_names(sweep_ds).values.ravel()
+    names = names[names != ""]
     counts = [int(np.sum(names == r)) for r in REGIMES]
-    not_run = int(np.sum(names == ""))
-    labels = [r.replace("_", "-") for r in REGIMES] + ["not run"]
-    colors = [plotting.REGIME_STYLE[r][0] for r in REGIMES] + ["#dddddd"]
+    labels = [r.replace("_", "-") for r in REGIMES]
+    colors = [plotting.REGIME_STYLE[r][0] for r in REGIMES]
     fig, (ax,) = plotting.new_figure(width_per_panel=6.4, height_per_panel=3.6)
-    bars = ax.bar(labels, counts + [not_run], color=colors)
+    bars = ax.bar(labels, counts, color=colors)
     ax.bar_label(bars, fontsize="small")
-    ax.set_ylabel("number of grid points")
+    ax.set_ylabel("number of runs")
     ax.tick_params(axis="x", labelrotation=30, labelsize="small")
     lines = []
-    for name in _axes_of(sweep_ds):
-        values = np.asarray(sweep_ds[name].values, dtype=float)
+    for name in sweep_axes(sweep_ds):
+        values = np.unique(np.asarray(sweep_ds[name].values, dtype=float))
         lines.append(f"{plotting.symbol(sweep_ds[name])}: {', '.join(f'{v:g}' for v in values)}")
-    ax.set_title("Sweep: " + "; ".join(lines), fontsize="x-small", wrap=True)
+    ax.set_title(f"Sweep of {names.size} runs: " + "; ".join(lines), fontsize="x-small", wrap=True)
     return plotting.save_figure(fig, path_stem)
+
+
+def _has_runs(grid: xr.Dataset, keep, fixed: dict) -> bool:
+    """Whether the slice of a regime map (:func:`select_slice`) holds any run."""
+    sub, _, _ = select_slice(grid, keep, fixed)
+    return bool((regime_names(sub) != "").any())
 
 
 def _slug(chosen: dict) -> str:
@@ -367,16 +376,17 @@ def _slug(chosen: dict) -> str:
 def make_all_figures(sweep_ds: xr.Dataset, out_dir) -> list:
     """Write every figure the sweep's axes allow into ``out_dir``; return the paths.
 
-    Always: ``sweep_overview``. Regime maps for every pair of multi-valued axes (other than
-    ``interface_width``) at each combination of the remaining ones (finest ε); θ against λ and
-    against τ when those axes have several values; the tumbling period against λ when any point
-    tumbles; with several ε, the extrapolation figure and θ(ε = 0) against λ / τ. A figure that
-    cannot be made is skipped with the reason logged.
+    Always: ``sweep_overview`` (the runs by regime). Regime maps for every pair of multi-valued axes
+    (other than ``interface_width``) at each combination of the remaining ones that holds a run
+    (finest ε); θ against λ and against τ when those axes have several values; the tumbling
+    period against λ when any run tumbles; with several ε, the extrapolation figure and θ(ε = 0)
+    against λ / τ. A figure that cannot be made is skipped with the reason logged.
     """
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    ds = sweep_ds.load()
-    paths = list(plot_overview(ds, out / "sweep_overview"))
+    runs = sweep_ds.load()
+    paths = list(plot_overview(runs, out / "sweep_overview"))
+    ds = gridded(runs)
     axes = _axes_of(ds)
     multi = [a for a in axes if ds.sizes[a] > 1 and a != EXTRAPOLATION_AXIS]
     single = [a for a in axes if ds.sizes[a] == 1]
@@ -393,6 +403,9 @@ def make_all_figures(sweep_ds: xr.Dataset, out_dir) -> list:
                 log.info("more than %d regime maps: the rest skipped", _MAX_MAPS)
                 break
             fixed = {a: float(v) for a, v in zip(rest, combo, strict=True)}
+            if not _has_runs(ds, pair, fixed):
+                log.info("no regime map at %s: no run there", fixed)
+                continue
             stem = out / "_".join(filter(None, ["regime_map", y, "vs", x, _slug(fixed)]))
             paths += plot_regime_map(ds, x, y, stem, **fixed)
             made += 1

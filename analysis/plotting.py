@@ -74,6 +74,8 @@ def save_figure(fig, path_stem, dpi: int = 150) -> list:
 
 
 def _attr(da, key: str, name: str) -> str:
+    if key == "units" and "nondimensional_unit" in da.attrs:  # units "1": the scale is shown
+        return str(da.attrs["nondimensional_unit"])
     if key in da.attrs:
         return str(da.attrs[key])
     entry = METADATA.get(name)

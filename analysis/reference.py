@@ -2,7 +2,7 @@
 
 The table ``analysis/data/equilibrium_shapes_c0.csv`` holds the reduced bending energy
 E/(8πκ) and aspect ratios of the prolate and oblate branches of the spontaneous-curvature model at
-c0 = 0, from ``shared/reference/literature.md`` section 2 (axisymmetric Helfrich minimisation,
+c0 = 0, from docs/references.md, section 2 (axisymmetric Helfrich minimisation,
 consistent with Seifert, Berndl & Lipowsky, PRA 44, 1182 (1991)); the file header gives the source.
 """
 

@@ -1,6 +1,6 @@
-"""Classification of a run into a dynamical regime (DATA_MODEL.md ``regime``).
+"""Classification of a run into a dynamical regime (``regime`` of the sweep dataset, docs/analysis.md).
 
-Regimes and how each is decided (PHYSICS.md, "Inclination angle and regimes"), in this order:
+Regimes and how each is decided (docs/analysis.md, "Conventions"), in this order:
 
 ``failed``
     The run's ``status`` is ``failed`` (or the file could not be read: see analysis.summary).
@@ -30,7 +30,7 @@ Regimes and how each is decided (PHYSICS.md, "Inclination angle and regimes"), i
     with the window standard deviation.
 
 All angle tolerances are in rad, times in τ_κ. In code units the shear rate is γ = C_κ, so the
-dimensionless tumbling period of literature.md is γT = C_κ · T.
+dimensionless tumbling period of docs/references.md is γT = C_κ · T.
 """
 
 from __future__ import annotations

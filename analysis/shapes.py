@@ -15,10 +15,10 @@ Measures (all from :mod:`vesiclecore.shape_measures` plus a convex hull):
 * asymmetry: the largest |skewness| ⟨ξ³⟩/⟨ξ²⟩^{3/2} of the interior (weight (1 − φ)/2) along a
   principal axis ξ: 0 for shapes with three mirror planes (ellipsoids, discocytes), large for a
   cup-shaped stomatocyte whose invagination opens on one side;
-* area, volume and reduced volume τ = 6√π V/A^{3/2} of the φ = 0 mesh (PHYSICS.md: what users are
-  told, not the diffuse integrals).
+* area, volume and reduced volume τ = 6√π V/A^{3/2} of the φ = 0 mesh (docs/physics.md,
+  "Measured quantities": what users are told, not the diffuse integrals).
 
-Classes (``shape_class``, DATA_MODEL.md) and the finer ``variant``:
+Classes (``shape_class``, docs/analysis.md) and the finer ``variant``:
 
 * ``sphere``: convex and (a1 − a3)/a1 below ``sphere_tolerance``;
 * concave (convexity < ``convex_threshold``) and asymmetric (> ``asymmetry_threshold``):

@@ -1,4 +1,4 @@
-"""One run file → one point of the sweep dataset (DATA_MODEL.md, "Sweep dataset").
+"""One run file → one point of the sweep dataset (docs/analysis.md, "Sweep dataset variables").
 
 :func:`summarize_run` returns a dataset whose four sweep axes are length-1 dimensions, so that
 ``xarray.combine_by_coords`` (analysis.sweep) assembles any set of points into a sweep. A run that
@@ -26,7 +26,9 @@ from analysis.variables import (
     SUMMARY_VARIABLES,
     SWEEP_AXES,
     attributes,
+    coordinate_encoding,
     regime_attributes,
+    summary_global_attributes,
 )
 
 __all__ = ["summarize_run", "write_summary", "SUMMARY_VARIABLES", "STRING_VARIABLES"]
@@ -37,7 +39,8 @@ _PARAMETER_RTOL = 1e-9
 
 
 def _point(coords: dict, regime: str, values: dict, strings: dict, attrs: dict) -> xr.Dataset:
-    """Assemble the one-point dataset (all variables on the four length-1 sweep dimensions)."""
+    """Assemble the one-point dataset (all variables on the four length-1 sweep dimensions);
+    ``attrs`` are its global attributes (:func:`_run_attributes`) besides status and regime."""
     dims = SWEEP_AXES
     shape = (1,) * len(dims)
     coordinates = {
@@ -60,16 +63,17 @@ def _point(coords: dict, regime: str, values: dict, strings: dict, attrs: dict) 
             attrs=attributes(name)
         )
     ds = xr.Dataset(data, coords=coordinates)
-    ds.attrs.update(
-        {
-            "Conventions": "CF-1.10",
-            "title": "vesicle-sweeps: summary of one run",
-            "status": str(strings.get("status", "")),
-            "regime": regime,
-            **attrs,
-        }
-    )
+    ds.attrs.update({**attrs, "status": str(strings.get("status", "")), "regime": regime})
     return ds
+
+
+def _run_attributes(run_attributes: dict, path: Path) -> dict:
+    """The summary's global attributes (analysis.variables.summary_global_attributes) and the
+    run's ``initial_shape``, from the run file's global attributes (empty when unreadable)."""
+    attrs = summary_global_attributes(run_attributes, path)
+    if "initial_shape" in run_attributes:
+        attrs["initial_shape"] = str(run_attributes["initial_shape"])
+    return attrs
 
 
 def _coordinates_from(parameters: dict | None, path: Path) -> dict:
@@ -82,14 +86,18 @@ def _coordinates_from(parameters: dict | None, path: Path) -> dict:
 
 
 def _failed_point(path: Path, parameters: dict | None, reason: str, status: str = "failed",
-                  extra_attrs: dict | None = None) -> xr.Dataset:
+                  run_attributes: dict | None = None) -> xr.Dataset:
+    """The failed point of a run at the coordinates of ``parameters``; ``run_attributes`` are the
+    run file's global attributes when it could be read."""
     coords = _coordinates_from(parameters, path)
-    run_id = str(parameters.get("run_id", path.stem))
+    run_attributes = run_attributes or {}
+    run_id = str(parameters.get("run_id", run_attributes.get("run_id", path.stem)))
     log.warning("run %s: failed point (%s)", run_id, reason)
-    attrs = {"failure_reason": reason, "source_file": str(path)}
-    attrs.update(extra_attrs or {})
+    attrs = {**_run_attributes(run_attributes, path), "run_id": run_id, "failure_reason": reason}
     return _point(coords, "failed", {}, {"status": status, "regime_reason": reason,
-                                         "run_id": run_id, "shape_class": ""}, attrs)
+                                         "run_id": run_id, "shape_class": "",
+                                         "config_hash": str(run_attributes.get("config_hash", ""))},
+                  attrs)
 
 
 def _last_finite(ds: xr.Dataset, name: str) -> float:
@@ -152,9 +160,10 @@ def summarize_run(path, parameters: dict | None = None,
     Returns
     -------
     Dataset with dims (reduced_volume, capillary_number, viscosity_ratio, interface_width), each of
-    length 1, and the variables of DATA_MODEL.md's sweep dataset plus ``regime_reason``,
-    ``run_id`` and a few diagnostics (analysis.variables.METADATA). Global attributes ``status``,
-    ``regime`` and, for failed points, ``failure_reason``.
+    length 1, and the variables of the sweep dataset (docs/analysis.md) plus ``regime_reason``,
+    ``run_id``, ``config_hash`` and a few diagnostics (analysis.variables.METADATA). Global
+    attributes: ``status``, ``regime``, ``run_id``, for failed points ``failure_reason``, and the
+    units convention, scales and provenance of analysis.variables.summary_global_attributes.
 
     Raises
     ------
@@ -184,14 +193,11 @@ def _summarize_open(ds, path, parameters, settings) -> xr.Dataset:
     coords = _check_parameters(ds, parameters, path)
     run_id = str((parameters or {}).get("run_id") or ds.attrs.get("run_id") or path.stem)
     status = str(ds.attrs["status"])
-    attrs = {"source_file": str(path)}
-    for key in ("initial_shape", "software_version"):
-        if key in ds.attrs:
-            attrs[key] = str(ds.attrs[key])
     if status == "failed":
         reason = str(ds.attrs.get("failure_reason") or "run status is 'failed' (no reason given)")
         return _failed_point(path, parameters or {**coords, "run_id": run_id}, reason,
-                             extra_attrs=attrs)
+                             run_attributes=dict(ds.attrs))
+    attrs = {**_run_attributes(dict(ds.attrs), path), "run_id": run_id}
 
     result: RegimeResult = classify(ds, settings)
     shape, note = _shape(ds)
@@ -217,6 +223,7 @@ def _summarize_open(ds, path, parameters, settings) -> xr.Dataset:
         "status": status,
         "regime_reason": reason,
         "run_id": run_id,
+        "config_hash": str(ds.attrs.get("config_hash", "")),
     }
     if result.regime == "failed":
         attrs["failure_reason"] = result.reason
@@ -224,5 +231,6 @@ def _summarize_open(ds, path, parameters, settings) -> xr.Dataset:
 
 
 def write_summary(ds: xr.Dataset, path) -> Path:
-    """Write a summary point atomically (temporary name in the same directory, then os.replace)."""
-    return io.write_netcdf(ds, path, encoding=io.netcdf_encoding(ds))
+    """Write a summary point atomically (temporary name in the same directory, then os.replace);
+    its coordinates without ``_FillValue`` (CF)."""
+    return io.write_netcdf(ds, path, encoding={**io.netcdf_encoding(ds), **coordinate_encoding(ds)})

@@ -1,6 +1,6 @@
 """Closed-form theories of vesicles in simple shear, for comparison with the simulations.
 
-Two approximations are implemented (``shared/reference/literature.md``, section 3); the spread
+Two approximations are implemented (docs/references.md, section 4); the spread
 between them measures the theoretical uncertainty.
 
 * Small-deformation (quasi-spherical) theory at leading order (Misbah, PRL 96, 028104 (2006);
@@ -13,8 +13,8 @@ between them measures the theoretical uncertainty.
   Tank-treading iff B ≥ 1 with cos 2θ = 1/B, otherwise tumbling with γT = 2π/√(1 − B²) (T: the
   time of one half-turn, θ → θ − π). λ_c = 1 + 1/(r f2).
 
-Conventions: v is the reduced volume τ (PHYSICS.md), Δ = 4π(v^{-2/3} − 1) the excess area, λ the
-viscosity ratio, angles in rad (the tables of literature.md are in degrees), times in units of
+Conventions: v is the reduced volume τ (docs/physics.md), Δ = 4π(v^{-2/3} − 1) the excess area, λ the
+viscosity ratio, angles in rad (the tables of docs/references.md are in degrees), times in units of
 1/γ unless a function says otherwise. In code units (R = η_out = κ = 1) the shear rate is γ = C_κ,
 so a period T in τ_κ is (γT)/C_κ.
 """
@@ -90,8 +90,8 @@ def spheroid_reduced_volume(aspect_ratio: float) -> float:
 def spheroid_semi_axes(reduced_volume: float, branch: str = "prolate") -> tuple[float, float]:
     """Return (a, c): equatorial and polar semi-axes (R) of the spheroid with V = 4π/3 and v.
 
-    ``branch`` is ``"prolate"`` (c ≥ a) or ``"oblate"`` (c ≤ a). Reproduces the table of PHYSICS.md
-    ("Initial condition"), e.g. v = 0.9 prolate: a = 0.7988, c = 1.5673.
+    ``branch`` is ``"prolate"`` (c ≥ a) or ``"oblate"`` (c ≤ a). Reproduces the table of
+    docs/references.md, section 3, e.g. v = 0.9 prolate: a = 0.7988, c = 1.5673.
     """
     v = _check_reduced_volume(reduced_volume)
     if v == 1.0:
@@ -114,7 +114,7 @@ def spheroid_semi_axes(reduced_volume: float, branch: str = "prolate") -> tuple[
 # --------------------------------------------------------------------------- small deformation
 
 #: Below this reduced volume Λ(λ = 1) ≥ 1: the leading-order small-deformation theory predicts no
-#: tank-treading at all and its formulas lose meaning (literature.md marks v = 0.80 "invalid").
+#: tank-treading at all and its formulas lose meaning (docs/references.md: outside its validity at v = 0.80).
 SMALL_DEFORMATION_MIN_REDUCED_VOLUME = 0.8018
 
 
@@ -222,7 +222,7 @@ def _prolate_axes(reduced_volume: float) -> tuple[float, float, float]:
 def keller_skalak_prolate_angle(reduced_volume: float, viscosity_ratio: float) -> float:
     """Return the Keller–Skalak θ (rad) of the prolate spheroid of reduced volume v (axis in plane).
 
-    literature.md table 3.2: v = 0.9, λ = 1 gives 27.0°.
+    docs/references.md, section 4: v = 0.9, λ = 1 gives 27.0°.
     """
     if reduced_volume >= 1.0:
         return math.pi / 4.0

@@ -2,7 +2,8 @@
 
 Kernels are compiled once per machine into Numba's on-disk cache (``cache=True``), so later test
 sessions and the workflow's subprocesses reuse them. Tests run single-threaded: on a shared 2-core
-machine a 2-thread run can collapse when another process holds a core (PERFORMANCE_NOTES.md).
+machine a 2-thread run can collapse when another process holds a core (docs/performance.md,
+"Machine facts behind the design").
 """
 
 import os

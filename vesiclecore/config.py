@@ -78,7 +78,7 @@ def _shown(value) -> str:
 
 @dataclass(frozen=True)
 class SimulationParameters:
-    """All inputs of one simulation (names as in DATA_MODEL.md and docs/interfaces.md).
+    """All inputs of one simulation (names as in docs/interfaces.md).
 
     Sweep axes: ``reduced_volume`` τ ∈ (0, 1], ``capillary_number`` C_κ ≥ 0 (shear rate γ = C_κ),
     ``viscosity_ratio`` λ = η_in/η_out > 0, ``interface_width`` ε > 0 (R). ``suratman_number`` is
@@ -440,7 +440,7 @@ class SimulationParameters:
     @property
     def resolved_tension_stiffness(self) -> float:
         """T in κ/R²: given, or from C_T = η_out γ R/T (``tension_capillary_number``), never below
-        the relaxation default 500 (PHYSICS.md: T = 500 is what C_T = 1e-3 gives at C_κ = 0.5)."""
+        the relaxation default 500 (docs/physics.md: T = 500 is what C_T = 1e-3 gives at C_κ = 0.5)."""
         if self.tension_stiffness is not None:
             return float(self.tension_stiffness)
         return max(DEFAULT_TENSION_STIFFNESS, self.capillary_number / self.tension_capillary_number)

@@ -1,4 +1,4 @@
-"""Diagnostics of one state: what the run file records as time series (DATA_MODEL.md).
+"""Diagnostics of one state: what the run file records as time series (docs/interfaces.md).
 
 Area, volume and reduced volume are those of the φ = 0 surface (marching cubes); the diffuse
 integrals V_d = ∫(1 − φ)/2 dV and A_d = ∫|∇φ|/2 dV, which carry O(ε²) biases but are what the

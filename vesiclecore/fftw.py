@@ -1,7 +1,7 @@
 """pyFFTW plans for the Stokes solver, with FFTW wisdom reused across runs.
 
 FFTW_MEASURE planning costs 0.1–0.6 s per plan cold but ≈ 0.2 ms with imported wisdom
-(PERFORMANCE_NOTES.md), and every job of a sweep is a new process: wisdom is stored in one file per
+(docs/performance.md), and every job of a sweep is a new process: wisdom is stored in one file per
 machine under ``$VESICLE_CACHE_DIR`` (default ``~/.cache/vesicle-sweeps``), written atomically so
 concurrent jobs never read a half-written file.
 """

@@ -1,6 +1,6 @@
 """Geometry of the level sets of φ: normals, curvatures, surface operators, gate and surface delta.
 
-Definitions (Appendix C and PHYSICS.md):
+Definitions (Appendix C and docs/physics.md):
 - n̂ = ∇φ / max(|∇φ|, ε_n) (C14), outward since φ = −1 inside and +1 outside; ε_n = 1e-4/(2√2 ε).
 - Mean curvature ĉ = −∇·n̂ (Eq. 2): a sphere of radius R has ĉ = −2/R. When evaluating the
   divergence at site i, a neighbour's normal with n̂_i·n̂_j < 0 enters as −n̂_j (the paper's

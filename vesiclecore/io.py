@@ -1,4 +1,4 @@
-"""Run files: one CF-style netCDF file per simulation (DATA_MODEL.md, docs/interfaces.md).
+"""Run files: one CF-style netCDF file per simulation (docs/interfaces.md).
 
 The only module that opens files. Every write goes to a temporary name in the target directory and
 is renamed over the target (``os.replace``), so a kill at any moment leaves either the previous

@@ -1,6 +1,6 @@
 """Global shape measures of a vesicle given by its phase field.
 
-The gyration tensor of the interior (weight (1 − φ)/2, PHYSICS.md) gives the orientation and the
+The gyration tensor of the interior (weight (1 − φ)/2, docs/physics.md) gives the orientation and the
 semi-axes of the equivalent ellipsoid; the φ = 0 isosurface (marching cubes) gives the area and volume
 of the sharp membrane, which are what users are told (the diffuse integrals carry O(ε²) biases).
 
@@ -84,7 +84,7 @@ def inclination_angle(gyration: np.ndarray) -> float:
     """Return the inclination angle θ in rad, in (−π/2, π/2].
 
     θ is the angle between the flow direction x̂ and the long axis of the gyration tensor restricted
-    to the flow–gradient (x–y) plane, measured from +x towards +y (PHYSICS.md). Using the in-plane
+    to the flow–gradient (x–y) plane, measured from +x towards +y (docs/analysis.md). Using the in-plane
     2×2 block avoids the sign ambiguity of eigenvectors: θ = ½ atan2(2 G_xy, G_xx − G_yy).
     """
     g = np.asarray(gyration, dtype=np.float64)

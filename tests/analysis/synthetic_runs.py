@@ -252,7 +252,7 @@ def keller_skalak_tumbling(t, b=0.6, gamma=1.0, theta0=0.3):
 # ----------------------------------------------------------------------------- sweeps
 
 
-def synthetic_sweep(
+def synthetic_grid(
     reduced_volume=(0.8, 0.9),
     capillary_number=(0.0, 1.0),
     viscosity_ratio=(1.0, 3.0, 8.0),
@@ -261,10 +261,10 @@ def synthetic_sweep(
     missing=(),
     failed=(),
 ) -> xr.Dataset:
-    """A sweep dataset with the variables of analysis.summary, filled from Keller–Skalak theory.
+    """A grid of the four sweep axes with the variables of analysis.summary, from Keller–Skalak theory.
 
     θ(ε) = θ_KS + ``angle_slope``·ε (rad), E_b(ε) = 8π·1.2·(1 + ε). ``missing``/``failed``: index
-    tuples (τ, C_κ, λ, ε) of grid points left empty or marked failed.
+    tuples (τ, C_κ, λ, ε) of grid points left empty (no run: NaN, "" strings) or marked failed.
     """
     from analysis import theory
     from analysis.variables import (
@@ -321,8 +321,21 @@ def synthetic_sweep(
     return xr.Dataset(data, coords=coords, attrs={"Conventions": "CF-1.10"})
 
 
+def synthetic_sweep(**grid_kwargs) -> xr.Dataset:
+    """The sweep dataset along ``run`` of the runs of :func:`synthetic_grid` (same arguments).
+
+    Built as the workflow builds it, from a table with one row per run
+    (analysis.sweep.sweep_from_table): the ``missing`` grid points are simply not there.
+    """
+    from analysis.sweep import sweep_from_table
+
+    table = synthetic_grid(**grid_kwargs).to_dataframe().reset_index()
+    table = table[table["run_id"] != ""]
+    return sweep_from_table(table.astype({"regime": "int8"}))
+
+
 def write_summary_files(directory, **sweep_kwargs) -> Path:
-    """Write every run point of :func:`synthetic_sweep` as its own summary file; return the dir.
+    """Write every run point of :func:`synthetic_grid` as its own summary file; return the dir.
 
     Default grid: τ = 0.9, C_κ = 1, λ ∈ {1, 3, 8}, ε ∈ {0.1, 0.2}: 4 tank-treading points, 2
     tumbling ones, minus the ``missing`` ones.
@@ -335,11 +348,12 @@ def write_summary_files(directory, **sweep_kwargs) -> Path:
     kwargs = dict(reduced_volume=(0.9,), capillary_number=(1.0,), viscosity_ratio=(1.0, 3.0, 8.0),
                   interface_width=(0.1, 0.2))
     kwargs.update(sweep_kwargs)
-    sweep = synthetic_sweep(**kwargs)
+    sweep = synthetic_grid(**kwargs)
     shape = tuple(sweep.sizes[a] for a in SWEEP_AXES)
     for index in np.ndindex(shape):
         point = sweep.isel({a: [i] for a, i in zip(SWEEP_AXES, index, strict=True)})
         run_id = str(point["run_id"].values.ravel()[0])
         if run_id:
+            point = point.assign(regime=point["regime"].astype("int8"))  # a run has a regime
             write_summary(point, directory / f"{run_id}.nc")
     return directory

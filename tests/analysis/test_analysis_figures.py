@@ -26,9 +26,8 @@ def assert_figures(paths):
     assert paths, "no figure written"
     for path in paths:
         assert path.exists() and path.stat().st_size > 2000, path
-    stems = {p.with_suffix("") for p in paths}
-    for stem in stems:
-        assert stem.with_suffix(".png").exists() and stem.with_suffix(".svg").exists()
+    for path in paths:  # the stem may hold a dot of its own ("..._tau0.9")
+        assert all((path.parent / f"{path.stem}.{fmt}").exists() for fmt in ("png", "svg"))
 
 
 def test_make_all_figures_from_a_small_sweep(tmp_path):
@@ -48,6 +47,26 @@ def test_make_all_figures_from_a_small_sweep(tmp_path):
     assert not any("vs_reduced_volume" in n for n in names)
     svg = (tmp_path / "regime_map_viscosity_ratio_vs_capillary_number.svg").read_text()
     assert "Keller" in svg  # the theory threshold is drawn and labelled
+    assert "not run" not in svg  # a cell without a run is just empty
+    overview = (tmp_path / "sweep_overview.svg").read_text()
+    assert "Sweep of 11 runs" in overview and "not run" not in overview  # 12 cells, 1 missing
+
+
+def test_figures_on_a_sweep_with_missing_cells_skip_the_empty_maps(tmp_path):
+    # λ = 8 was run at ε = 0.2 only: the maps at the finest ε = 0.1 have nothing at λ = 8
+    missing = [(i, j, 1, 0) for i in range(2) for j in range(2)]
+    sweep = synthetic_sweep(reduced_volume=(0.8, 0.9), capillary_number=(0.0, 1.0),
+                            viscosity_ratio=(1.0, 8.0), interface_width=(0.1, 0.2),
+                            missing=missing)
+    assert sweep.sizes["run"] == 12
+    paths = make_all_figures(sweep, tmp_path)
+    assert_figures(paths)
+    names = {p.stem for p in paths}
+    assert "regime_map_reduced_volume_vs_capillary_number_lambda1" in names
+    assert "regime_map_reduced_volume_vs_capillary_number_lambda8" not in names
+    assert "regime_map_viscosity_ratio_vs_capillary_number_tau0.8" in names
+    assert "extrapolation_interface_width" in names
+    assert "Sweep of 12 runs" in (tmp_path / "sweep_overview.svg").read_text()
 
 
 def test_a_one_point_sweep_from_a_sweep_file_still_gets_an_overview(tmp_path):

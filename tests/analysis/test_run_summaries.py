@@ -9,7 +9,7 @@ from synthetic_runs import keller_skalak_tumbling, tank_treading_series, write_r
 
 from analysis.runfile import RunFileError, open_run
 from analysis.summary import summarize_run, write_summary
-from analysis.sweep import combine_summaries, open_sweep, regime_names, write_sweep
+from analysis.sweep import combine_summaries, gridded, open_sweep, regime_names, write_sweep
 from analysis.variables import REGIMES, SWEEP_AXES
 
 T = np.arange(0.0, 12.0, 0.02)
@@ -129,46 +129,59 @@ def summary_files(tmp_path_factory):
     return paths
 
 
+def _by_id(sweep):
+    """The sweep (or one of its variables) indexed by run_id."""
+    return sweep.swap_dims(run="run_id")
+
+
 def test_combine_and_write_sweep_round_trip(summary_files, tmp_path):
-    paths = summary_files
-    sweep = combine_summaries(paths)
-    assert sweep["inclination_angle"].chunks is not None  # lazy, dask-backed
-    assert dict(sweep.sizes) == {"reduced_volume": 1, "capillary_number": 3,
-                                 "viscosity_ratio": 2, "interface_width": 1}
-    names = regime_names(sweep).squeeze()
-    assert names.sel(viscosity_ratio=1.0, capillary_number=1.0).item() == "tank_treading"
-    assert names.sel(viscosity_ratio=10.0, capillary_number=2.0).item() == "tumbling"
-    assert names.sel(viscosity_ratio=10.0, capillary_number=0.0).item() == "failed"
-    assert names.sel(viscosity_ratio=1.0, capillary_number=0.0).item() == "equilibrium"
-    period = sweep["tumbling_period"].squeeze().sel(viscosity_ratio=10.0).compute()
-    assert period.sel(capillary_number=2.0).item() == pytest.approx(
+    sweep = combine_summaries(summary_files)
+    assert dict(sweep.sizes) == {"run": 6}  # one entry per summary, nothing padded
+    assert sorted(sweep["run_id"].values) == sorted(
+        ["l1.0c1.0", "l1.0c2.0", "l10.0c1.0", "l10.0c2.0", "l1.0c0.0", "corrupt"])
+    for name in SWEEP_AXES:
+        assert sweep[name].dims == ("run",) and name in sweep.coords
+    names = _by_id(regime_names(sweep))
+    assert names.sel(run_id="l1.0c1.0").item() == "tank_treading"
+    assert names.sel(run_id="l10.0c2.0").item() == "tumbling"
+    assert names.sel(run_id="corrupt").item() == "failed"
+    assert names.sel(run_id="l1.0c0.0").item() == "equilibrium"
+    assert _by_id(sweep)["tumbling_period"].sel(run_id="l10.0c2.0").item() == pytest.approx(
         2 * math.pi / (2.0 * math.sqrt(1 - 0.16)), rel=0.02)
 
     out = write_sweep(sweep, tmp_path / "sweep.nc")
     assert [p.name for p in tmp_path.iterdir()] == ["sweep.nc"]  # no temporary left behind
     back = open_sweep(out).load()
-    point = back.squeeze().sel(viscosity_ratio=10.0, capillary_number=0.0)
+    assert back.attrs["sweep_format_version"] == 2
+    point = _by_id(back).sel(run_id="corrupt")
     assert point["status"].item() == "failed"
     assert "corrupt.nc" in point["regime_reason"].item()
-    assert back["run_id"].squeeze().sel(viscosity_ratio=1.0, capillary_number=2.0).item() == \
-        "l1.0c2.0"
+    assert float(point["viscosity_ratio"]) == 10.0 and float(point["capillary_number"]) == 0.0
+    assert back["regime"].dtype == np.int8  # every run has a regime: no fill value, no floats
     assert back["regime"].attrs["flag_meanings"].split() == list(REGIMES)
-    xr.testing.assert_equal(back["inclination_angle"], sweep["inclination_angle"].load())
+    xr.testing.assert_equal(back["inclination_angle"], sweep["inclination_angle"])
     for name in ("shape_class", "status", "regime_reason", "run_id"):
         assert all(isinstance(v, str) for v in back[name].values.ravel())
         assert back[name].values.tolist() == sweep[name].values.tolist()
 
 
-def test_missing_grid_point_is_nan(summary_files, tmp_path):
+def test_a_run_not_given_is_absent_and_nan_on_the_grid(summary_files, tmp_path):
     # drop the (λ = 10, C_κ = 1) summary: that grid point was never run
     paths = [p for p in summary_files if p.name != "summary_10.0_1.0.nc"]
     sweep = combine_summaries(paths)
-    regime = sweep["regime"].squeeze().sel(viscosity_ratio=10.0, capillary_number=1.0)
-    assert np.isnan(float(regime))
+    assert sweep.sizes["run"] == 5 and "l10.0c1.0" not in sweep["run_id"].values
     write_sweep(sweep, tmp_path / "sweep.nc")
-    back = open_sweep(tmp_path / "sweep.nc").load().squeeze()
-    assert np.isnan(float(back["regime"].sel(viscosity_ratio=10.0, capillary_number=1.0)))
-    assert back["status"].sel(viscosity_ratio=10.0, capillary_number=1.0).item() == ""
+    grid = gridded(open_sweep(tmp_path / "sweep.nc").load()).squeeze()
+    assert dict(grid.sizes) == {"capillary_number": 3, "viscosity_ratio": 2}
+    cell = grid.sel(viscosity_ratio=10.0, capillary_number=1.0)
+    assert np.isnan(float(cell["regime"])) and np.isnan(float(cell["inclination_angle"]))
+    assert cell["status"].item() == "" and cell["run_id"].item() == ""
+    for run in range(sweep.sizes["run"]):  # every run in its own cell
+        one = sweep.isel(run=run)
+        here = grid.sel(viscosity_ratio=float(one["viscosity_ratio"]),
+                        capillary_number=float(one["capillary_number"]))
+        assert here["run_id"].item() == one["run_id"].item()
+        assert int(here["regime"]) == int(one["regime"])
 
 
 def test_combine_needs_files():

@@ -1,4 +1,4 @@
-"""Closed-form theories against the tables of literature.md (section 3) and PHYSICS.md."""
+"""Closed-form theories against the tables of docs/references.md (sections 3 and 4)."""
 
 import math
 
@@ -8,7 +8,7 @@ from scipy.integrate import solve_ivp
 
 from analysis import theory
 
-# literature.md table 3.2: v, θ(λ=1) small deformation, θ(λ=1) KS, λ_c SD, λ_c KS
+# docs/references.md, section 4: v, θ(λ=1) small deformation, θ(λ=1) KS, λ_c SD, λ_c KS
 TABLE = [
     (0.95, 31.0, 32.3, 3.72, 6.95),
     (0.90, 23.7, 27.0, 2.14, 5.27),

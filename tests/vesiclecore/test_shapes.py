@@ -27,7 +27,7 @@ from vesiclecore.shapes import (
     semi_axes_for,
 )
 
-# PHYSICS.md table: τ → (prolate a, c), (oblate a, c)
+# docs/references.md, section 3: τ → (prolate a, c), (oblate a, c)
 TABLE = {
     0.95: ((0.8583, 1.3575), (1.1532, 0.7520)),
     0.90: ((0.7988, 1.5673), (1.2252, 0.6662)),

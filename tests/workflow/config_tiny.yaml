@@ -1,7 +1,7 @@
 # A tiny real sweep for the end-to-end test: 4 simulations on a 20³ grid, ~30 time steps each.
 # Physically meaningless resolution (ε = 0.3 R, h = 0.375 R); it exercises every rule, seeding,
-# both kinds of failed point, and a sweep dataset with holes (the four axes as dims, not every
-# combination simulated).
+# both kinds of failed point, and a sweep dataset of exactly its runs (not every combination of
+# the four axes simulated: the grid view has holes).
 sweeps:
   equilibrium:
     grid:

@@ -45,6 +45,7 @@ def test_dry_run_plans_one_simulation_per_grid_point(workdir):
         "warm_cache": 1,
         "simulate": 16,
         "summarize": 16,
+        "run_view": 16,
         "aggregate": 1,
         "catalog": 1,
         "figures": 1,
@@ -64,6 +65,7 @@ def test_default_config_plans_the_documented_sweep(workdir):
     seeded = planned_run_ids(done.stdout)
     assert jobs["simulate"] == len(seeded) == 6
     assert {"aggregate", "catalog", "figures"} <= set(jobs)
+    assert jobs["run_view"] == len(seeded)  # one figure of each run, for the report
 
 
 def test_dry_run_shows_the_solvers_grid_and_memory_estimate(workdir):
@@ -144,6 +146,7 @@ def test_editing_one_value_replans_only_its_runs(workdir):
     assert jobs == {
         "simulate": 8,
         "summarize": 8,
+        "run_view": 8,
         "aggregate": 1,
         "catalog": 1,
         "figures": 1,

@@ -25,7 +25,7 @@ for _module in ("analysis.summary", "analysis.sweep", "analysis.catalog", "analy
     pytest.importorskip(_module)
 
 TINY = HERE / "config_tiny.yaml"
-#: Variables of results/sweep.nc documented in DATA_MODEL.md.
+#: Variables of results/sweep.nc documented in docs/analysis.md.
 SWEEP_VARIABLES = (
     "regime",
     "inclination_angle",
@@ -83,22 +83,34 @@ def test_every_job_is_an_independent_batch_submission(tiny_sweep):
         assert match, out.read_text()[-2000:]
         rules.append(match.group(1))
     runs = len(tiny_sweep.table)
-    assert len(submitted) == len(outputs) == 2 * runs + 4
+    assert len(submitted) == len(outputs) == 3 * runs + 4
     assert sorted(rules) == sorted(
-        ["warm_cache", "aggregate", "catalog", "figures"] + ["simulate", "summarize"] * runs
+        ["warm_cache", "aggregate", "catalog", "figures"]
+        + ["simulate", "summarize", "run_view"] * runs
     )
 
 
-def test_sweep_dataset_has_the_four_axes_and_the_documented_variables(tiny_sweep):
-    with xr.open_dataset(tiny_sweep.workdir / "results" / "sweep.nc") as sweep:
-        assert tuple(sweep["regime"].dims) == SWEEP_AXES
-        assert set(SWEEP_VARIABLES) <= set(sweep.data_vars)
-        meanings = sweep["regime"].attrs["flag_meanings"].split()
-        assert meanings[:2] == ["failed", "equilibrium"]
-        for run_id, row in tiny_sweep.table.iterrows():
-            point = sweep.sel({a: row[a] for a in SWEEP_AXES})
-            assert str(point["run_id"].item()) == run_id
-            assert str(point["status"].item()) in ("completed", "failed")
+def open_runs(workdir):
+    """The sweep file, indexed by run_id."""
+    from analysis.sweep import open_sweep
+
+    return open_sweep(workdir / "results" / "sweep.nc").load().swap_dims(run="run_id")
+
+
+def test_sweep_dataset_holds_the_runs_with_the_documented_variables(tiny_sweep):
+    sweep = open_runs(tiny_sweep.workdir)
+    assert tuple(sweep["regime"].dims) == ("run_id",)
+    assert set(SWEEP_VARIABLES) <= set(sweep.data_vars)
+    assert set(SWEEP_AXES) <= set(sweep.coords)
+    meanings = sweep["regime"].attrs["flag_meanings"].split()
+    assert meanings[:2] == ["failed", "equilibrium"]
+    # exactly the runs of the table: no cell that nobody asked for
+    runs = tiny_sweep.table[tiny_sweep.table["in_sweep_dataset"]]
+    assert sorted(sweep["run_id"].values) == sorted(runs.index)
+    for run_id, row in runs.iterrows():
+        point = sweep.sel(run_id=run_id)
+        assert all(float(point[a]) == row[a] for a in SWEEP_AXES)
+        assert str(point["status"].item()) in ("completed", "failed")
 
 
 def test_failed_runs_stay_in_the_sweep_with_their_reason(tiny_sweep):
@@ -110,16 +122,15 @@ def test_failed_runs_stay_in_the_sweep_with_their_reason(tiny_sweep):
     # The solver failed and wrote its run file: kept. The seeded run could not start: no file.
     assert (workdir / "results" / "runs" / f"{fragile}.nc").exists()
     assert not (workdir / "results" / "runs" / f"{after}.nc").exists()
-    with xr.open_dataset(workdir / "results" / "sweep.nc") as sweep:
-        for run_id, reason in ((fragile, "max_area_drift"), (after, "a seed must be a completed")):
-            point = sweep.sel({a: table.loc[run_id, a] for a in SWEEP_AXES})
-            assert str(point["status"].item()) == "failed"
-            assert meanings_of(sweep)[int(point["regime"].item())] == "failed"
-            assert reason in str(point["regime_reason"].item())
-        completed = [i for i in table.index if i not in (fragile, after)]
-        for run_id in completed:
-            point = sweep.sel({a: table.loc[run_id, a] for a in SWEEP_AXES})
-            assert str(point["status"].item()) == "completed"
+    sweep = open_runs(workdir)
+    for run_id, reason in ((fragile, "max_area_drift"), (after, "a seed must be a completed")):
+        point = sweep.sel(run_id=run_id)
+        assert str(point["status"].item()) == "failed"
+        assert meanings_of(sweep)[int(point["regime"].item())] == "failed"
+        assert reason in str(point["regime_reason"].item())
+    completed = [i for i in table.index if i not in (fragile, after)]
+    for run_id in completed:
+        assert str(sweep.sel(run_id=run_id)["status"].item()) == "completed"
 
 
 def meanings_of(sweep):
@@ -130,6 +141,9 @@ def test_catalog_figures_and_report(tiny_sweep):
     workdir = tiny_sweep.workdir
     assert list((workdir / "results" / "catalog").glob("*.png"))
     assert list((workdir / "results" / "figures").glob("*.png"))
+    # one view per run, also for the run that left no run file (it says so)
+    views = {p.stem for p in (workdir / "results" / "run_views").glob("*.png")}
+    assert views == set(tiny_sweep.table.index)
     done = snakemake(workdir, "--report", "report.html", configfile=TINY)
     assert done.returncode == 0, done.stderr[-3000:]
     assert (workdir / "report.html").stat().st_size > 10_000
@@ -145,6 +159,7 @@ def test_a_finished_sweep_replans_nothing_and_an_edit_only_its_runs(tiny_sweep):
     assert planned_jobs(done.stdout) == {
         "simulate": 1,
         "summarize": 1,
+        "run_view": 1,
         "aggregate": 1,
         "figures": 1,
         "all": 1,

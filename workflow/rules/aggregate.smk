@@ -2,7 +2,7 @@
 
 
 rule aggregate:
-    """Combine the per-run summaries into results/sweep.nc (dims: the four sweep axes)."""
+    """Combine the per-run summaries into results/sweep.nc (one entry per run along `run`)."""
     input:
         expand(SUMMARY, run_id=SWEEP_RUNS),
     output:

@@ -59,13 +59,15 @@ wildcard_constraints:
 
 
 # ---------------------------------------------------------------------------------------------
-# Paths (DATA_MODEL.md). The run file is written by the solver and is not a declared output: a
+# Paths (docs/workflow.md). The run file is written by the solver and is not a declared output: a
 # solver that dies without writing one must not stop the sweep (see docs/workflow.md).
 # ---------------------------------------------------------------------------------------------
 RUN_FILE = runtable.RUN_FILE
 RUN_CONFIG = "results/configs/{run_id}.yaml"
 OUTCOME = "results/outcomes/{run_id}.json"
 SUMMARY = "results/summaries/{run_id}.nc"
+# per-run figure of the report (not under results/figures/, the directory of rule figures)
+RUN_VIEW = "results/run_views/{run_id}.png"
 WARM_CACHE_FLAG = "results/.warm_cache.done"
 
 #: Runs that are points of results/sweep.nc, and runs of the equilibrium shape catalog.
@@ -80,6 +82,8 @@ def final_targets():
         targets += ["results/sweep.nc", "results/figures"]
     if CATALOG_RUNS:
         targets.append("results/catalog")
+    # one figure per run (about a second each, next to minutes of simulation): in the report
+    targets += expand(RUN_VIEW, run_id=RUNS.index)
     return targets
 
 

@@ -45,7 +45,7 @@ properties:
       threads:
         description: >
           Threads per simulation (Numba and FFTW). On a small machine several 1-thread runs in
-          parallel use the cores better than one multi-threaded run (PERFORMANCE_NOTES.md).
+          parallel use the cores better than one multi-threaded run (docs/performance.md).
         type: integer
         minimum: 1
         default: 1
@@ -196,8 +196,9 @@ $defs:
                  initial_shape, spontaneous_curvature, tension_stiffness]
       in_sweep_dataset:
         description: >
-          Whether this sweep's runs are points of results/sweep.nc (its dims are the four axes, so
-          two sweeps that put different runs at the same point cannot both be in it).
+          Whether this sweep's runs are entries of results/sweep.nc (one per run along `run`;
+          its figures put the runs on the grid of the four axes, so two sweeps that put different
+          runs at the same point cannot both be in it).
         type: boolean
         default: true
       resources:

@@ -1,7 +1,8 @@
 """Shared plumbing of the workflow scripts: logging to the job's log file and atomic records.
 
-The scripts are thin adapters (STYLE.md): parameters in through Snakemake's ``params``, one library
-call, outputs written. This module holds what they have in common and knows no physics.
+The scripts are thin adapters (docs/contributing.md): parameters in through Snakemake's
+``params``, one library call, outputs written. This module holds what they have in common and
+knows no physics.
 """
 
 from __future__ import annotations

@@ -10,12 +10,11 @@ def main(smk) -> None:
     import matplotlib
 
     matplotlib.use("Agg")  # batch jobs have no display
-    import xarray as xr
-
     from analysis.phase_diagram import make_all_figures
+    from analysis.sweep import open_sweep
 
     Path(smk.output[0]).mkdir(parents=True, exist_ok=True)
-    with xr.open_dataset(smk.input[0]) as sweep:
+    with open_sweep(smk.input[0]) as sweep:
         sweep.load()
     figures = make_all_figures(sweep, smk.output[0])
     log.info("figures: %s", figures)

@@ -36,7 +36,7 @@ from typing import Any
 import pandas as pd
 
 from vesiclecore.config import SimulationParameters
-from vesiclecore.io import SWEEP_AXES  # the four axes, in the order of the run id and dataset dims
+from vesiclecore.io import SWEEP_AXES  # the four axes, in the order of the run id and of the sweep dataset
 
 #: Short labels of the axes in the readable part of a run id.
 AXIS_LABELS = {
@@ -53,7 +53,7 @@ LABEL_DIGITS = 6
 RUN_ID_PATTERN = r"(eq|shear)-tau[0-9.e+-]+-Ck[0-9.e+-]+-lam[0-9.e+-]+-eps[0-9.e+-]+-[0-9a-f]{8}"
 #: Sweep names (keys of ``sweeps:``) are used in messages and file names.
 SWEEP_NAME_PATTERN = r"[A-Za-z][A-Za-z0-9_]*"
-#: Where a run's solver output lives, relative to the working directory (DATA_MODEL.md).
+#: Where a run's solver output lives, relative to the working directory (docs/workflow.md).
 RUN_FILE = "results/runs/{run_id}.nc"
 #: Parameters a seed run must share with the run it seeds: those that define the grid (the seeded
 #: run is computed on the seed's grid) and the interface width (the solver refuses a seed of
