@@ -1,7 +1,7 @@
 """Equilibrium-shape catalog from the runs without flow (``capillary_number`` = 0).
 
 For each such run (docs/analysis.md, the equilibrium-shape catalog): the initial branch (the run's
-``initial_shape``), the shape class of the final state (analysis.shapes), E_b/(8πκ) (final
+``initial_shape``), the shape class of the final state (analysis.shape_classes), E_b/(8πκ) (final
 ``bending_energy`` over 8π), the semi-axes, asphericity, convexity, the measured reduced volume of
 the φ = 0 surface, the regime check (equilibrium = settled energy) and the reference energy of the
 same branch at the measured reduced volume (analysis.reference).
@@ -23,7 +23,7 @@ import numpy as np
 import pandas as pd
 import xarray as xr
 
-from analysis import io, plotting
+from analysis import files, plotting
 from analysis.extrapolation import fit_sharp_interface_limit
 from analysis.inclination import grid_spacing
 from analysis.reference import (
@@ -34,10 +34,11 @@ from analysis.reference import (
 )
 from analysis.regimes import classify
 from analysis.runfile import RunFileError, open_run, run_parameter
-from analysis.shapes import describe_shape, principal_frame_mesh
+from analysis.shape_classes import describe_shape, principal_frame_mesh
 from analysis.variables import attributes
 
-__all__ = ["build_catalog", "catalog_row", "plot_shapes", "plot_energy"]
+__all__ = ["build_catalog", "catalog_row", "run_catalog_row", "unreadable_row", "plot_shapes",
+           "plot_energy"]
 
 log = logging.getLogger(__name__)
 
@@ -71,69 +72,91 @@ def _empty_row(path: Path) -> dict:
 
 
 def catalog_row(path) -> tuple[dict | None, tuple | None]:
-    """Return (row, display mesh) of one run; (None, None) if the run has flow.
+    """Return (row, display mesh) of the run file ``path``; (None, None) if the run has flow.
 
-    Unreadable files give a row with status ``failed`` and the reason, and no mesh.
+    An unreadable file gives a row with status ``failed`` and the reason, and no mesh
+    (:func:`unreadable_row`); a readable one is :func:`run_catalog_row` of the open file.
     """
     path = Path(path)
-    row = _empty_row(path)
     try:
         ds = open_run(path)
     except RunFileError as error:
         log.warning("catalog: %s", error)
-        row.update(status="failed", regime="failed", regime_reason=str(error))
-        return row, None
+        return unreadable_row(path, str(error)), None
     with ds:
-        capillary = float(run_parameter(ds, "capillary_number"))
-        if capillary > _NO_FLOW:
-            return None, None
-        row.update(
-            run_id=str(ds.attrs.get("run_id", path.stem)),
-            branch=str(ds.attrs.get("initial_shape", "")),
-            status=str(ds.attrs["status"]),
-            reduced_volume=float(run_parameter(ds, "reduced_volume")),
-            interface_width=float(run_parameter(ds, "interface_width")),
-            viscosity_ratio=float(run_parameter(ds, "viscosity_ratio")),
-        )
-        result = classify(ds)
-        row.update(regime=result.regime, regime_reason=result.reason)
-        if row["status"] == "failed":
-            return row, None
-        energy = np.asarray(ds["bending_energy"].values, dtype=float)
-        energy = energy[np.isfinite(energy)]
-        if energy.size:
-            row["reduced_bending_energy"] = float(energy[-1] / (8.0 * math.pi))
-        phi = ds["phi_final"].values if "phi_final" in ds else (
-            ds["phi"].isel(snapshot=-1).values if "phi" in ds else None)
-        if phi is None:
-            row["regime_reason"] += "; no final phase field"
-            return row, None
-        h = grid_spacing(ds)
-        try:
-            shape = describe_shape(phi, h)
-            mesh = principal_frame_mesh(phi, h)
-        except ValueError as error:
-            row["regime_reason"] += f"; shape not measured: {error}"
-            return row, None
-        measured = np.asarray(ds["reduced_volume_measured"].values, dtype=float)
-        measured = measured[np.isfinite(measured)]
-        row.update(
-            final_reduced_volume=float(measured[-1]) if measured.size else shape.reduced_volume,
-            semi_axis_1=shape.semi_axes[0],
-            semi_axis_2=shape.semi_axes[1],
-            semi_axis_3=shape.semi_axes[2],
-            asphericity=shape.asphericity,
-            triaxiality=shape.triaxiality,
-            convexity=shape.convexity,
-            dimple=shape.dimple,
-            asymmetry=shape.asymmetry,
-            shape_class=shape.shape_class,
-            shape_variant=shape.variant,
-        )
-        if reference_branch(row["branch"]) is not None:
-            row["reference_reduced_bending_energy"] = reference_reduced_energy(
-                row["final_reduced_volume"], reference_branch(row["branch"]))
-        return row, mesh
+        return run_catalog_row(ds, path)
+
+
+def unreadable_row(path, reason: str) -> dict:
+    """The catalog row of a run file that could not be opened: status and regime ``failed``,
+    ``regime_reason`` the ``reason``, every measure NaN or empty."""
+    row = _empty_row(Path(path))
+    row.update(status="failed", regime="failed", regime_reason=reason)
+    return row
+
+
+def run_catalog_row(ds: xr.Dataset, path) -> tuple[dict | None, tuple | None]:
+    """Return (row, display mesh) of a run file already open (:func:`analysis.runfile.open_run`)
+    at ``path``; (None, None) if the run has flow.
+
+    The row holds the branch, status, parameters, regime, E_b/(8πκ), the shape measures and class
+    of the final phase field, the measured reduced volume and the reference energy (columns of
+    the catalog; lengths in R). A failed run, one without a final phase field or one whose shape
+    cannot be measured gives the row so far and no mesh; the mesh is (vertices (R) in the
+    principal frame, faces). The dataset is read, not closed.
+    """
+    path = Path(path)
+    row = _empty_row(path)
+    capillary = float(run_parameter(ds, "capillary_number"))
+    if capillary > _NO_FLOW:
+        return None, None
+    row.update(
+        run_id=str(ds.attrs.get("run_id", path.stem)),
+        branch=str(ds.attrs.get("initial_shape", "")),
+        status=str(ds.attrs["status"]),
+        reduced_volume=float(run_parameter(ds, "reduced_volume")),
+        interface_width=float(run_parameter(ds, "interface_width")),
+        viscosity_ratio=float(run_parameter(ds, "viscosity_ratio")),
+    )
+    result = classify(ds)
+    row.update(regime=result.regime, regime_reason=result.reason)
+    if row["status"] == "failed":
+        return row, None
+    energy = np.asarray(ds["bending_energy"].values, dtype=float)
+    energy = energy[np.isfinite(energy)]
+    if energy.size:
+        row["reduced_bending_energy"] = float(energy[-1] / (8.0 * math.pi))
+    phi = ds["phi_final"].values if "phi_final" in ds else (
+        ds["phi"].isel(snapshot=-1).values if "phi" in ds else None)
+    if phi is None:
+        row["regime_reason"] += "; no final phase field"
+        return row, None
+    h = grid_spacing(ds)
+    try:
+        shape = describe_shape(phi, h)
+        mesh = principal_frame_mesh(phi, h)
+    except ValueError as error:
+        row["regime_reason"] += f"; shape not measured: {error}"
+        return row, None
+    measured = np.asarray(ds["reduced_volume_measured"].values, dtype=float)
+    measured = measured[np.isfinite(measured)]
+    row.update(
+        final_reduced_volume=float(measured[-1]) if measured.size else shape.reduced_volume,
+        semi_axis_1=shape.semi_axes[0],
+        semi_axis_2=shape.semi_axes[1],
+        semi_axis_3=shape.semi_axes[2],
+        asphericity=shape.asphericity,
+        triaxiality=shape.triaxiality,
+        convexity=shape.convexity,
+        dimple=shape.dimple,
+        asymmetry=shape.asymmetry,
+        shape_class=shape.shape_class,
+        shape_variant=shape.variant,
+    )
+    if reference_branch(row["branch"]) is not None:
+        row["reference_reduced_bending_energy"] = reference_reduced_energy(
+            row["final_reduced_volume"], reference_branch(row["branch"]))
+    return row, mesh
 
 
 _DESCRIPTIONS = {
@@ -215,8 +238,8 @@ def build_catalog(run_paths, out_dir) -> xr.Dataset:
     log.info("catalog: %d runs without flow", len(frame))
     ds = _dataset(frame)
     encoding = {name: {"dtype": str} for name in _STRING_COLUMNS}
-    io.write_netcdf(ds, out / "catalog.nc", encoding=encoding)
-    io.write_csv(frame, out / "catalog.csv")
+    files.write_netcdf(ds, out / "catalog.nc", encoding=encoding)
+    files.write_csv(frame, out / "catalog.csv")
     plot_shapes(frame, meshes, out / "shapes")
     plot_energy(frame, out / "energy_vs_reduced_volume")
     return ds

@@ -31,8 +31,8 @@ import xarray as xr
 from pyevtk.vtk import VtkFile, VtkGroup, VtkImageData, VtkPolyData
 from scipy.ndimage import map_coordinates
 
+from analysis.files import atomic_path
 from analysis.inclination import grid_spacing
-from analysis.io import atomic_path
 from analysis.runfile import RunFileError, open_run
 from vesiclecore.shape_measures import membrane_mesh
 
@@ -241,5 +241,5 @@ def export_run_file(path, out_dir) -> ExportedRun:
     with open_run(path) as run:
         missing = [name for name in ("phi_final", "sigma_final", "u_final") if name not in run]
         if missing:
-            raise RunFileError(f"run file {path}: lacks {', '.join(missing)}: nothing to export")
+            raise RunFileError(f"{path}: run file lacks {', '.join(missing)}: nothing to export")
         return export_run(run, out_dir)

@@ -14,7 +14,7 @@ import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
-from analysis import io
+from analysis import files
 from analysis.variables import METADATA
 
 __all__ = [
@@ -70,7 +70,7 @@ def save_figure(fig, path_stem, dpi: int = 150) -> list:
     if fig.get_layout_engine() is not None:
         fig.draw_without_rendering()
         fig.set_layout_engine("none")
-    return io.save_figure(fig, path_stem, formats=("png", VECTOR_FORMAT), dpi=dpi)
+    return files.save_figure(fig, path_stem, formats=("png", VECTOR_FORMAT), dpi=dpi)
 
 
 def _attr(da, key: str, name: str) -> str:

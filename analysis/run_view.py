@@ -30,7 +30,7 @@ import numpy as np
 import xarray as xr
 from matplotlib.figure import Figure
 
-from analysis import io, plotting, theory
+from analysis import files, plotting, theory
 from analysis.inclination import grid_spacing, steady_value
 from analysis.regimes import classify
 from analysis.runfile import open_run, run_parameter
@@ -290,6 +290,6 @@ def save_run_view(fig, path, dpi: int = 100) -> Path:
     if fmt not in {"png", "svg", "pdf"}:
         raise ValueError(f"output = {path}: the figure's format comes from its suffix: give "
                          ".png, .svg or .pdf")
-    with io.atomic_path(path) as tmp:
+    with files.atomic_path(path) as tmp:
         fig.savefig(tmp, format=fmt, dpi=dpi)
     return path

@@ -16,10 +16,10 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
-from analysis import io
+from analysis import files
 from analysis.regimes import ClassifierSettings, RegimeResult, classify
 from analysis.runfile import RunFileError, open_run, run_parameter
-from analysis.shapes import describe_shape
+from analysis.shape_classes import describe_shape
 from analysis.variables import (
     REGIMES,
     STRING_VARIABLES,
@@ -233,4 +233,4 @@ def _summarize_open(ds, path, parameters, settings) -> xr.Dataset:
 def write_summary(ds: xr.Dataset, path) -> Path:
     """Write a summary point atomically (temporary name in the same directory, then os.replace);
     its coordinates without ``_FillValue`` (CF)."""
-    return io.write_netcdf(ds, path, encoding={**io.netcdf_encoding(ds), **coordinate_encoding(ds)})
+    return files.write_netcdf(ds, path, encoding={**files.netcdf_encoding(ds), **coordinate_encoding(ds)})

@@ -27,7 +27,7 @@ import numpy as np
 import pandas as pd
 import xarray as xr
 
-from analysis import io
+from analysis import files
 from analysis.summary_table import read_summaries
 from analysis.variables import (
     REGIMES,
@@ -154,8 +154,8 @@ def write_sweep(ds: xr.Dataset, path, snakemake_version: str | None = None,
     """
     ds = ds.load().copy()
     ds.attrs = {**sweep_global_attributes(snakemake_version, config), **ds.attrs}
-    encoding = {**io.netcdf_encoding(ds), **coordinate_encoding(ds), "run_id": {"dtype": str}}
-    return io.write_netcdf(ds, path, encoding=encoding)
+    encoding = {**files.netcdf_encoding(ds), **coordinate_encoding(ds), "run_id": {"dtype": str}}
+    return files.write_netcdf(ds, path, encoding=encoding)
 
 
 def open_sweep(path) -> xr.Dataset:

@@ -4,7 +4,7 @@ One table used by the summary and sweep writers (attributes) and by the figures 
 that a label always matches the metadata in the files. Units: lengths in R, times in
 τ_κ = η_out R³/κ, energies in κ, angles in rad (figures show degrees); in the files every such
 quantity has units "1" and names its scale in ``nondimensional_unit``
-(:func:`vesiclecore.io.unit_attributes`). The global attributes of summary and sweep files (units
+(:func:`vesiclecore.provenance.unit_attributes`). The global attributes of summary and sweep files (units
 convention, scales, provenance) are made here too.
 """
 
@@ -14,10 +14,16 @@ from collections.abc import Mapping
 
 import numpy as np
 
-from vesiclecore.io import config_hash, provenance_attributes, scale_attributes, unit_attributes, utc_now
+from vesiclecore.io import SWEEP_AXES, utc_now
+from vesiclecore.provenance import (
+    config_hash,
+    provenance_attributes,
+    scale_attributes,
+    unit_attributes,
+)
 
 __all__ = [
-    "SWEEP_AXES",
+    "SWEEP_AXES",  # the four sweep axes (vesiclecore.io), in the order of the sweep dimensions
     "REGIMES",
     "REGIME_CODES",
     "SHAPE_CLASSES",
@@ -30,9 +36,6 @@ __all__ = [
     "SUMMARY_VARIABLES",
     "STRING_VARIABLES",
 ]
-
-#: The four sweep axes, in the order of the sweep dataset's dimensions.
-SWEEP_AXES = ("reduced_volume", "capillary_number", "viscosity_ratio", "interface_width")
 
 #: Regime names; the position is the int8 code stored in ``regime`` (CF flag_values).
 REGIMES = (
@@ -49,7 +52,7 @@ REGIME_CODES = {name: code for code, name in enumerate(REGIMES)}
 SHAPE_CLASSES = ("sphere", "prolate", "oblate", "stomatocyte", "other")
 
 #: name -> (long_name, unit, symbol as matplotlib mathtext). Unit "1": a pure number, "rad", or a
-#: product of the scales R, kappa, eta_out, tau_kappa (:func:`vesiclecore.io.unit_attributes`);
+#: product of the scales R, kappa, eta_out, tau_kappa (:func:`vesiclecore.provenance.unit_attributes`);
 #: "": no unit (strings, flags).
 METADATA = {
     "reduced_volume": ("reduced volume", "1", r"\tau"),
@@ -79,7 +82,7 @@ METADATA = {
     "status": ("run status", "", ""),
     "regime_reason": ("why the run got its regime", "", ""),
     "run_id": ("run identifier", "", ""),
-    "config_hash": ("sha256 of the run's canonical parameters (vesiclecore.io.config_hash)", "", ""),
+    "config_hash": ("sha256 of the run's canonical parameters (vesiclecore.provenance.config_hash)", "", ""),
 }
 
 
@@ -168,7 +171,7 @@ def sweep_global_attributes(snakemake_version: str | None = None,
     Those of every file (Conventions, title, the units convention and scales, ``source``,
     ``references``, ``software_version``, ``git_commit``, ``history``), plus
     ``snakemake_version`` when the workflow gives it and ``config_hash``, the sha256 of the
-    canonical sweep ``config`` (:func:`vesiclecore.io.config_hash`), when given. The runs' own ids
+    canonical sweep ``config`` (:func:`vesiclecore.provenance.config_hash`), when given. The runs' own ids
     and config hashes are the variables ``run_id`` and ``config_hash``.
     """
     run_by = f", run by Snakemake {snakemake_version}" if snakemake_version else ""

@@ -26,9 +26,17 @@ from pathlib import Path
 
 import yaml
 
+from vesiclecore import __version__
+
 __all__ = ["main", "build_parser", "dispatch", "configure_logging"]
 
 EXIT_FAILED, EXIT_BAD_INPUT, EXIT_INTERRUPTED = 1, 2, 3
+RUN_EXIT_STATUS = """exit status:
+  0  completed (or stopped as settled)
+  1  the run failed; the run file (or the fallback file named) holds the reason and the state
+  2  bad input, refused before the first step (one line naming the parameter)
+  3  interrupted by SIGTERM/SIGINT: rerun the same command to resume from the checkpoint
+(docs/interfaces.md, "Exit codes and limits")"""
 
 
 def _parameter_fields():
@@ -54,13 +62,17 @@ def build_parser(add_commands: Callable[..., None] | None = None) -> argparse.Ar
     adds further commands after the solver's own (the entry point, analysis.cli, adds the
     commands that need the analysis library this way)."""
     # allow_abbrev=False: an abbreviated option (--reduced-volum) is an error, never a guess
-    parser = argparse.ArgumentParser(prog="vesicle", description=__doc__.split("\n")[0],
-                                     allow_abbrev=False)
+    parser = argparse.ArgumentParser(
+        prog="vesicle", allow_abbrev=False,
+        description="Phase-field simulations of 3D lipid vesicles (Biben, Kassner & Misbah, "
+                    "Phys. Rev. E 71, 041921, 2005) and their analysis.")
+    parser.add_argument("--version", action="version", version=f"vesicle-sweeps {__version__}")
     parser.add_argument("-v", "--verbose", action="store_true", help="log at DEBUG level")
     commands = parser.add_subparsers(dest="command", required=True)
 
-    run = commands.add_parser("run", help="run one simulation and write its run file",
-                              allow_abbrev=False)
+    run = commands.add_parser(
+        "run", help="run one simulation and write its run file", allow_abbrev=False,
+        epilog=RUN_EXIT_STATUS, formatter_class=argparse.RawDescriptionHelpFormatter)
     run.add_argument("--config", type=Path, help="YAML file of parameters")
     # type=str: an empty value stays "" (Path would make it ".") and is refused as such
     run.add_argument("--output", "-o", type=str, required=True, help="run file to write (.nc)")
@@ -149,7 +161,8 @@ def _run(args) -> int:
         signal.signal(sig, on_signal)
     try:
         logging.getLogger("vesiclecore.cli").info("setting up the run for %s", args.output)
-        from vesiclecore.io import RunFileBusy, RunFileNotWritten, check_output_path
+        from vesiclecore.io import RunFileBusy
+        from vesiclecore.output_checks import RunFileNotWritten, check_output_path
         from vesiclecore.simulation import RunInterrupted, Simulation
 
         check_output_path(args.output)  # the name and directory before the set-up; space in run()

@@ -32,18 +32,10 @@ from vesiclecore.initial_state import initial_phase_field_of
 from vesiclecore.integrator import RK4Stepper, RKC2Stepper
 from vesiclecore.io import (
     RunFileError,
-    check_existing_output,
-    check_output_path,
-    config_hash,
-    describe_write_error,
-    estimated_run_file_bytes,
-    fallback_paths,
     load_state,
     mismatched_parameters,
-    remove_stale_temporaries,
     run_file_lock,
     utc_now,
-    write_or_keep,
     write_run_file,
 )
 from vesiclecore.model import VesicleModel
@@ -56,6 +48,16 @@ from vesiclecore.observers import (
     SettleTest,
     UnhealthyState,
 )
+from vesiclecore.output_checks import (
+    check_existing_output,
+    check_output_path,
+    describe_write_error,
+    estimated_run_file_bytes,
+    fallback_paths,
+    remove_stale_temporaries,
+    write_or_keep,
+)
+from vesiclecore.provenance import config_hash
 from vesiclecore.stokes import StokesConvergenceError
 
 __all__ = ["Simulation", "RunResult", "checkpoint_path", "RunInterrupted"]
@@ -231,9 +233,9 @@ class Simulation:
         must name a file in a writable directory on a file system with room for the run file and
         one checkpoint beside it (a checkpoint is written on SIGTERM and every
         ``checkpoint_wall_seconds``, and stays until the run file is written), less what an
-        existing checkpoint already takes (:func:`vesiclecore.io.check_output_path`); an existing
+        existing checkpoint already takes (:func:`vesiclecore.output_checks.check_output_path`); an existing
         file there must be a run file of the same parameters (``end_time`` and the parameters a
-        resume ignores aside) unless ``overwrite`` (:func:`vesiclecore.io.check_existing_output`).
+        resume ignores aside) unless ``overwrite`` (:func:`vesiclecore.output_checks.check_existing_output`).
         Under the lock, temporaries of the output and its checkpoint left by killed writers are
         removed. When the final write fails, ``RunFileNotWritten`` names the file that kept the
         state instead (:meth:`_write_run_file`).
@@ -453,7 +455,7 @@ class Simulation:
         """Write the run file; when that fails (a full disk, an I/O error, a permission), write the
         state to the first fallback that works (``<output>.unsaved-<pid>.nc``, the checkpoint, the
         system's temporary directory) and raise ``RunFileNotWritten`` naming the output, the
-        cause and that file (:func:`vesiclecore.io.write_or_keep`)."""
+        cause and that file (:func:`vesiclecore.output_checks.write_or_keep`)."""
         return write_or_keep(
             lambda path: self._write(path, status, reason, wall), self.output_path,
             fallback_paths(self.output_path, checkpoint_path(self.output_path)),
@@ -463,7 +465,7 @@ class Simulation:
         """Write ``<output>.checkpoint.nc``. A periodic checkpoint that cannot be written (a full
         disk) is skipped with a warning: the previous one stays and the run goes on. The one
         written on a signal must keep the state: when the checkpoint cannot be written it goes to
-        a fallback file, and ``RunFileNotWritten`` names it (:func:`vesiclecore.io.write_or_keep`).
+        a fallback file, and ``RunFileNotWritten`` names it (:func:`vesiclecore.output_checks.write_or_keep`).
         """
         if self.output_path is None:
             return

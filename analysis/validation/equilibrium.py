@@ -17,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
-from analysis.catalog import catalog_row
+from analysis.catalog import run_catalog_row, unreadable_row
 from analysis.plotting import new_figure
 from analysis.reference import reference_branch, reference_reduced_energy
 from analysis.validation import text
@@ -42,10 +42,14 @@ def expected_shape(branch: str, tau: float) -> str:
 
 def _row(path: Path, params: Mapping) -> dict:
     """One run: its record, its catalog row (energy, τ_meas, shape) and the error at τ_meas."""
-    record = run_record(path, params)
-    # analysis.catalog reads the run file itself (catalog_row takes a path)
-    row, _ = catalog_row(path) if path.exists() else (None, None)
-    row = row or {}
+    record = run_record(path, params,
+                        lambda run, _: {"catalog_row": run_catalog_row(run, path)[0]})
+    if "catalog_row" in record:  # read while the file was open (None: a run with flow)
+        row = record.pop("catalog_row") or {}
+    elif path.exists():  # it cannot be opened: a failed run, as in the catalog
+        row = unreadable_row(path, record["reason"])
+    else:
+        row = {}
     start = str(params.get("initial_shape", "prolate"))
     record.update(
         branch=reference_branch(start) or start, initial_shape=start,

@@ -12,7 +12,7 @@ import logging
 from collections.abc import Mapping
 from pathlib import Path
 
-from analysis.io import atomic_path
+from analysis.files import atomic_path
 from analysis.validation import text
 from analysis.validation.equilibrium import equilibrium_results, equilibrium_section
 from analysis.validation.inextensibility import (

@@ -5,7 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from analysis.io import save_figure
+from analysis.files import save_figure
 
 __all__ = ["Section", "save_png"]
 

@@ -13,6 +13,8 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
+from vesiclecore.io import RUN_FILE_VERSION
+
 SQRT2 = math.sqrt(2.0)
 TWENTY_FIVE_DEGREES = math.radians(25.0)
 
@@ -203,6 +205,7 @@ def make_run_dataset(
             "time_step": 1e-3,
             "end_time": float(time[-1]) if nt else 0.0,
             "initial_shape": initial_shape,
+            "run_file_version": RUN_FILE_VERSION,
             "status": status,
             "steps_taken": 1000,
             "wall_time_seconds": 1.0,

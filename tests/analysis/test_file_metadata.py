@@ -10,7 +10,7 @@ from analysis.summary import summarize_run, write_summary
 from analysis.sweep import combine_summaries, write_sweep
 from analysis.variables import attributes, sweep_global_attributes
 from tests.cf_compliance import cf_check
-from vesiclecore.io import REFERENCES, SCALES
+from vesiclecore.provenance import REFERENCES, SCALES
 
 T = np.arange(0.0, 6.0, 0.02)
 

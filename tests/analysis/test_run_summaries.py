@@ -190,10 +190,10 @@ def test_combine_needs_files():
 
 
 def test_atomic_write_leaves_nothing_on_failure(tmp_path):
-    from analysis import io
+    from analysis import files
 
     target = tmp_path / "out.nc"
-    with pytest.raises(RuntimeError), io.atomic_path(target) as tmp:
+    with pytest.raises(RuntimeError), files.atomic_path(target) as tmp:
         tmp.write_text("partial")
         raise RuntimeError("writer died")
     assert list(tmp_path.iterdir()) == []

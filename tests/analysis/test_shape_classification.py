@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from synthetic_runs import cup_phi, discocyte_phi, ellipsoid_phi, oblate_axes, prolate_axes
 
-from analysis.shapes import asphericity, classify_shape, describe_shape, triaxiality
+from analysis.shape_classes import asphericity, classify_shape, describe_shape, triaxiality
 
 N, L, EPS = 32, 4.0, 0.15
 H = L / N

@@ -3,22 +3,17 @@ scales named, no geographic or calendar axes, snapshots selectable by time, the 
 hash, software and paper, and the IOOS compliance checker's CF-1.10 test."""
 
 import subprocess
+from pathlib import Path
 
 import numpy as np
 import pytest
 
 from tests.cf_compliance import cf_check
-from vesiclecore import io
+from vesiclecore import provenance
 from vesiclecore.config import SimulationParameters
 from vesiclecore.grid import Grid
-from vesiclecore.io import (
-    SCALES,
-    config_hash,
-    open_run_file,
-    provenance_attributes,
-    unit_attributes,
-    write_run_file,
-)
+from vesiclecore.io import open_run_file, write_run_file
+from vesiclecore.provenance import SCALES, config_hash, provenance_attributes, unit_attributes
 from vesiclecore.simulation import Simulation
 
 #: a run of a few steps on the smallest grid the solver takes
@@ -91,21 +86,22 @@ def test_config_hash_is_canonical():
 
 
 def test_git_commit_when_a_checkout_and_nothing_otherwise(monkeypatch):
-    io._git_state.cache_clear()
+    provenance._git_state.cache_clear()
     try:
-        head = subprocess.run(["git", "-C", str(io.Path(io.__file__).parent), "rev-parse", "HEAD"],
+        package = Path(provenance.__file__).parent
+        head = subprocess.run(["git", "-C", str(package), "rev-parse", "HEAD"],
                               capture_output=True, text=True)
         attrs = provenance_attributes("test")
         if head.returncode == 0:
             assert attrs["git_commit"] == head.stdout.strip()
             assert int(attrs["git_tree_modified"]) in (0, 1)
         monkeypatch.setenv("PATH", "")  # no git to be found: the attributes are left out
-        io._git_state.cache_clear()
+        provenance._git_state.cache_clear()
         attrs = provenance_attributes("test")
         assert "git_commit" not in attrs and "git_tree_modified" not in attrs
         assert attrs["software_version"] and attrs["source"] == "test"
     finally:
-        io._git_state.cache_clear()
+        provenance._git_state.cache_clear()
 
 
 def test_solver_run_file_has_its_provenance_and_passes_the_cf_checker(tmp_path):

@@ -20,14 +20,12 @@ from vesiclecore import cli
 from vesiclecore import simulation as simulation_module
 from vesiclecore.config import SimulationParameters
 from vesiclecore.grid import Grid
-from vesiclecore.io import (
+from vesiclecore.io import RunFileError, open_run_file, write_run_file
+from vesiclecore.output_checks import (
     OutputRefused,
-    RunFileError,
     RunFileNotWritten,
     check_output_path,
     estimated_run_file_bytes,
-    open_run_file,
-    write_run_file,
 )
 from vesiclecore.simulation import Simulation, checkpoint_path
 
