@@ -160,7 +160,12 @@ def summary_frame(paths, files_per_partition: int = FILES_PER_PARTITION):
     files_per_partition : files read by one task.
     """
     import dask
-    import dask.dataframe as dd
+
+    try:
+        import dask.dataframe as dd
+    except ImportError as error:  # dask[dataframe] (and pyarrow) come with the distributed extra
+        raise ImportError(f"summary_frame needs dask.dataframe ({error}): pip install "
+                          "'vesicle-sweeps[distributed]'") from None
 
     paths = summary_paths(paths)
     if files_per_partition < 1:

@@ -13,6 +13,8 @@ import yaml
 REPO = Path(__file__).resolve().parents[2]
 HERE = Path(__file__).resolve().parent
 SNAKEMAKE = Path(sys.executable).with_name("snakemake")
+# The adapter scripts are run by Snakemake's script directive, which puts their directory on
+# sys.path; the tests of their functions (validation_bisect) import them the same way.
 sys.path.insert(0, str(REPO / "workflow" / "scripts"))
 
 

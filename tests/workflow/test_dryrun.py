@@ -8,7 +8,6 @@ import subprocess
 import sys
 from pathlib import Path
 
-import runtable
 from conftest import (
     HERE,
     REPO,
@@ -19,6 +18,8 @@ from conftest import (
     snakemake,
     write_config,
 )
+
+from vesicle_workflow import runids, runtable
 
 GRID = HERE / "config_grid.yaml"
 
@@ -53,9 +54,34 @@ def test_dry_run_plans_one_simulation_per_grid_point(workdir):
     }
     ids = planned_run_ids(done.stdout)
     assert len(ids) == 16
-    assert all(re.fullmatch(runtable.RUN_ID_PATTERN, i) for i in ids)
+    assert all(re.fullmatch(runids.RUN_ID_PATTERN, i) for i in ids)
     assert sum(i.startswith("eq-") for i in ids) == 8  # capillary_number = 0
     assert not (workdir / "results").exists()  # a dry run writes nothing
+
+
+def test_dry_run_with_a_snakemake_that_lacks_the_project(workdir):
+    """A Snakemake from an environment without this project plans the sweep from the checkout:
+    Snakemake puts the Snakefile's directory on sys.path (the solver and the analysis library),
+    and common.smk adds workflow/ for the planning library (vesicle_workflow)."""
+    import pytest
+
+    code = (
+        "import importlib.util, sys\n"
+        "sys.meta_path[:] = [f for f in sys.meta_path if '__editable__' not in f.__module__]\n"
+        "for name in ('vesiclecore', 'analysis', 'vesicle_workflow'):\n"
+        "    if importlib.util.find_spec(name) is not None:\n"
+        "        raise SystemExit(f'SKIP {name} is installed outside the editable finder')\n"
+        "from snakemake.cli import main\n"
+        "sys.argv = ['snakemake', *sys.argv[1:]]\n"
+        "sys.exit(main())\n"
+    )
+    command = [sys.executable, "-c", code, "--snakefile", str(REPO / "Snakefile")]
+    command += ["--directory", str(workdir), "--configfile", str(GRID), "-n"]
+    done = subprocess.run(command, cwd=workdir, capture_output=True, text=True, timeout=300, check=False)
+    if done.stderr.startswith("SKIP"):
+        pytest.skip(done.stderr.strip())
+    assert done.returncode == 0, done.stderr
+    assert planned_jobs(done.stdout)["simulate"] == 16
 
 
 def test_default_config_plans_the_documented_sweep(workdir):

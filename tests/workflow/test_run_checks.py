@@ -12,9 +12,10 @@ import copy
 import math
 
 import pytest
-import runtable
 from conftest import REPO, snakemake, write_config
 from snakemake.utils import validate
+
+from vesicle_workflow import config_messages, resources, runids, runtable
 
 SCHEMA = str(REPO / "workflow" / "schemas" / "config.schema.yaml")
 #: One equilibrium run on a 36³ grid (ε = 0.2 R), about 0.55 GB with the default margin; ε = 0.05
@@ -146,20 +147,20 @@ def planning_error(config: dict, resources_mem_mb: float | None = None) -> str:
     """Plan ``config`` as common.smk does (schema, run table, memory limits) without Snakemake;
     return the error text, or "" when the config is accepted."""
     config = copy.deepcopy(config)
-    errors = runtable.config_errors(config, SCHEMA)
+    errors = config_messages.config_errors(config, SCHEMA)
     if errors:
         return "\n".join(errors)
     validate(config, SCHEMA)
     try:
         table = runtable.build_run_table(config)
-    except runtable.RunTableError as error:
+    except runids.RunTableError as error:
         return str(error)
     limits = [] if resources_mem_mb is None else [(resources_mem_mb, "--resources mem_mb")]
     if config["simulate"]["max_mem_mb"] is not None:
         limits.append((config["simulate"]["max_mem_mb"], "simulate.max_mem_mb"))
     try:
-        runtable.check_memory_limits(table.to_dict("index"), config["resource_model"], limits)
-    except runtable.RunTableError as error:
+        resources.check_memory_limits(table.to_dict("index"), config["resource_model"], limits)
+    except runids.RunTableError as error:
         return str(error)
     return ""
 

@@ -8,16 +8,17 @@ import re
 
 import numpy as np
 import pytest
-import runtable
 from conftest import REPO, load_config
 from snakemake.utils import validate
+
+from vesicle_workflow import config_messages, plans, resources, runids, runtable
 
 SCHEMA = str(REPO / "workflow" / "schemas" / "config.schema.yaml")
 
 
 def validated(config: dict) -> dict:
     config = copy.deepcopy(config)
-    assert runtable.config_errors(config, SCHEMA) == []
+    assert config_messages.config_errors(config, SCHEMA) == []
     validate(config, SCHEMA)
     return config
 
@@ -32,12 +33,12 @@ def sweep(**grid):
 
 # --------------------------------------------------------------------------- values and ids
 def test_ranges_include_both_ends_and_canonicalise():
-    assert runtable.expand_axis("x", {"start": 0.1, "stop": 0.3, "num": 3}) == [0.1, 0.2, 0.3]
-    logs = runtable.expand_axis("x", {"start": 1, "stop": 100, "num": 3, "spacing": "log"})
+    assert runids.expand_axis("x", {"start": 0.1, "stop": 0.3, "num": 3}) == [0.1, 0.2, 0.3]
+    logs = runids.expand_axis("x", {"start": 1, "stop": 100, "num": 3, "spacing": "log"})
     assert logs == [1.0, 10.0, 100.0]
-    assert runtable.expand_axis("x", 0.5) == [0.5]
+    assert runids.expand_axis("x", 0.5) == [0.5]
     # duplicates after canonicalisation collapse, order kept
-    assert runtable.expand_axis("x", [0.3, 0.1 + 0.2, 0.2]) == [0.3, 0.2]
+    assert runids.expand_axis("x", [0.3, 0.1 + 0.2, 0.2]) == [0.3, 0.2]
 
 
 def test_run_id_is_canonical_and_filesystem_safe():
@@ -48,9 +49,9 @@ def test_run_id_is_canonical_and_filesystem_safe():
         "interface_width": 0.1,
         "end_time": 2.0,
     }
-    run_id = runtable.make_run_id(base)
+    run_id = runids.make_run_id(base)
     assert re.fullmatch(r"eq-tau0\.9-Ck0-lam1-eps0\.1-[0-9a-f]{8}", run_id)
-    assert re.fullmatch(runtable.RUN_ID_PATTERN, run_id)
+    assert re.fullmatch(runids.RUN_ID_PATTERN, run_id)
     same = {
         "end_time": 2,  # int for float, other key order
         "interface_width": np.float64(0.1),
@@ -59,11 +60,11 @@ def test_run_id_is_canonical_and_filesystem_safe():
         "reduced_volume": 0.3 * 3,  # 0.8999999999999999
         "box_length": None,  # unset is unset
     }
-    assert runtable.make_run_id(same) == run_id
-    assert runtable.make_run_id({**base, "end_time": 2.5}) != run_id
-    shear = runtable.make_run_id({**base, "capillary_number": 1e-5})
+    assert runids.make_run_id(same) == run_id
+    assert runids.make_run_id({**base, "end_time": 2.5}) != run_id
+    shear = runids.make_run_id({**base, "capillary_number": 1e-5})
     assert shear.startswith("shear-tau0.9-Ck1e-05-lam1-eps0.1-")
-    assert re.fullmatch(runtable.RUN_ID_PATTERN, shear)
+    assert re.fullmatch(runids.RUN_ID_PATTERN, shear)
 
 
 # --------------------------------------------------------------------------- the table
@@ -164,7 +165,7 @@ def test_changing_a_seed_changes_the_seeded_run_ids():
     ],
 )
 def test_inconsistent_sweeps_are_refused_with_a_reason(sweeps, message):
-    with pytest.raises(runtable.RunTableError, match=re.escape(message)):
+    with pytest.raises(runids.RunTableError, match=re.escape(message)):
         table_of({"sweeps": sweeps})
 
 
@@ -173,7 +174,7 @@ def test_two_runs_at_one_sweep_dataset_point_are_refused_unless_excluded():
         "prolate": {**sweep(reduced_volume=[0.9]), "parameters": {"initial_shape": "prolate"}},
         "oblate": {**sweep(reduced_volume=[0.9]), "parameters": {"initial_shape": "oblate"}},
     }
-    with pytest.raises(runtable.RunTableError, match="in_sweep_dataset: false"):
+    with pytest.raises(runids.RunTableError, match="in_sweep_dataset: false"):
         table_of({"sweeps": sweeps})
     sweeps["oblate"]["in_sweep_dataset"] = False
     table = table_of({"sweeps": sweeps})
@@ -188,7 +189,7 @@ def test_schema_messages_name_the_key():
         "parameters": {"end_time": -1},
         "simulate": {"threads": 0},
     }
-    errors = runtable.config_errors(bad, SCHEMA)
+    errors = config_messages.config_errors(bad, SCHEMA)
     text = "\n".join(errors)
     assert "sweeps.s.grid.reduced_volume[1]: 1.2 is greater than the maximum of 1" in text
     assert "'viscosity_ration' was unexpected" in text
@@ -213,8 +214,8 @@ def test_schema_knows_the_solver_parameters_and_axis_defaults():
     config_module = pytest.importorskip("vesiclecore.config")
     defaults = validated({"sweeps": {"s": {}}})["parameters"]
     solver = config_module.SimulationParameters()
-    assert set(defaults) == set(runtable.SWEEP_AXES)
-    assert runtable.SWEEP_AXES is pytest.importorskip("vesiclecore.io").SWEEP_AXES  # one definition
+    assert set(defaults) == set(runids.SWEEP_AXES)
+    assert runids.SWEEP_AXES is pytest.importorskip("vesiclecore.io").SWEEP_AXES  # one definition
     for name, value in defaults.items():
         assert getattr(solver, name) == value, name
     import yaml
@@ -233,16 +234,16 @@ def test_resource_estimate_follows_the_solvers_grid_and_memory():
     fine = {**coarse, "interface_width": 0.1}
     contrast = {**coarse, "viscosity_ratio": 5.0}
     derived = {**coarse, "box_length": None, "reduced_volume": 0.7}
-    plans = [runtable.plan_run(p) for p in (coarse, fine, contrast, derived)]
-    small, large, slow, long = (runtable.estimate_resources(p, 1, model) for p in plans)
+    planned = [plans.plan_run(p) for p in (coarse, fine, contrast, derived)]
+    small, large, slow, long = (resources.estimate_resources(p, 1, model) for p in planned)
     assert large["mem_mb"] > small["mem_mb"]
     assert large["runtime"] > 10 * small["runtime"]  # 8x the points, 2x the steps
     assert slow["runtime"] > small["runtime"]
     assert slow["mem_mb"] > small["mem_mb"]  # the GMRES basis of λ ≠ 1
-    assert runtable.estimate_resources(plans[0], 2, model)["runtime"] < small["runtime"]
+    assert resources.estimate_resources(planned[0], 2, model)["runtime"] < small["runtime"]
     # N, L and the memory are the solver's own, with the config's margin
     for params, plan, estimate in zip(
-        (coarse, fine, contrast, derived), plans, (small, large, slow, long), strict=True
+        (coarse, fine, contrast, derived), planned, (small, large, slow, long), strict=True
     ):
         solver = SimulationParameters.from_mapping(params)
         assert plan.grid_points == solver.resolved_grid_points
@@ -250,7 +251,7 @@ def test_resource_estimate_follows_the_solvers_grid_and_memory():
         expected = math.ceil(solver.estimated_memory_bytes() * model["memory_safety_factor"] / 1e6)
         assert estimate["mem_mb"] == expected
     # the box follows the shape: a longer prolate needs a larger one
-    assert plans[3].box_length > runtable.plan_run({**derived, "reduced_volume": 0.9}).box_length
+    assert planned[3].box_length > plans.plan_run({**derived, "reduced_volume": 0.9}).box_length
 
 
 def test_seeded_run_is_planned_on_its_seeds_grid():
@@ -277,7 +278,7 @@ def test_seeded_run_is_planned_on_its_seeds_grid():
     assert seeded["plan"].memory_bytes == own.estimated_memory_bytes(seed["plan"].grid_points)
     # the seed's grid is checked as the solver checks it when it reads the seed file
     config["sweeps"]["sh"]["parameters"]["time_step"] = 0.05
-    with pytest.raises(runtable.RunTableError, match=r"sweeps\.sh\.parameters\.time_step: run shear-"):
+    with pytest.raises(runids.RunTableError, match=r"sweeps\.sh\.parameters\.time_step: run shear-"):
         table_of(config)
 
 
@@ -293,7 +294,7 @@ def test_seed_of_another_interface_width_is_refused():
             },
         }
     }
-    with pytest.raises(runtable.RunTableError, match="interface_width = 0.15 differs from its seed"):
+    with pytest.raises(runids.RunTableError, match="interface_width = 0.15 differs from its seed"):
         table_of(config)
 
 
@@ -304,7 +305,7 @@ def test_cluster_job_plans_only_the_runs_it_needs():
     assert unchecked["plan"].isna().all()
     rows = unchecked.to_dict("index")
     seeded = checked.index[checked["seed_run_id"].notna()][0]
-    assert runtable.run_plan(rows, seeded) == checked.loc[seeded, "plan"]
+    assert plans.run_plan(rows, seeded) == checked.loc[seeded, "plan"]
     assert rows[checked.loc[seeded, "seed_run_id"]]["plan"] is not None  # its seed, on the way
     assert sum(row["plan"] is not None for row in rows.values()) == 2
 
@@ -313,9 +314,10 @@ def test_planning_does_not_load_the_compiler():
     import subprocess
     import sys
 
+    # everything workflow/rules/*.smk imports while Snakemake parses the workflow
     code = (
-        f"import sys; sys.path.insert(0, {str(REPO / 'workflow' / 'scripts')!r}); import runtable; "
-        "runtable.plan_run({'interface_width': 0.2}); print('numba' in sys.modules)"
+        "import sys; from vesicle_workflow import config_messages, plans, resources, runtable, "
+        "validation_plan; plans.plan_run({'interface_width': 0.2}); print('numba' in sys.modules)"
     )
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert done.stdout.strip() == "False"

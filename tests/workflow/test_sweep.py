@@ -15,9 +15,9 @@ from pathlib import Path
 from types import SimpleNamespace
 
 import pytest
-import runtable
 from conftest import HERE, REPO, load_config, planned_jobs, planned_run_ids, snakemake, write_config
 
+from vesicle_workflow import runtable
 from vesiclecore.io import SWEEP_AXES
 
 xr = pytest.importorskip("xarray")

@@ -9,9 +9,10 @@ import sys
 from pathlib import Path
 
 import pytest
-import validation_plan
 import yaml
 from conftest import REPO, planned_jobs, snakemake
+
+from vesicle_workflow import validation_plan
 
 QUICK = REPO / "config" / "validation_quick.yaml"
 FULL = REPO / "config" / "validation.yaml"
@@ -232,7 +233,7 @@ def two_width_search() -> dict:
 
 
 def test_width_overrides_set_the_search_of_one_width():
-    from runtable import canonical_parameters, make_run_id
+    from vesicle_workflow.runids import canonical_parameters, make_run_id
 
     config = two_width_search()
     plan = validation_plan.build_plan(config)
@@ -312,7 +313,8 @@ def test_a_step_finished_by_another_process_is_reused_not_rerun(tmp_path, monkey
 
     import numpy as np
     import validation_bisect
-    from runtable import canonical_parameters, make_run_id
+
+    from vesicle_workflow.runids import canonical_parameters, make_run_id
 
     monkeypatch.syspath_prepend(str(REPO / "tests" / "analysis"))
     from synthetic_runs import keller_skalak_tumbling, make_run_dataset

@@ -5,7 +5,7 @@ from __future__ import annotations
 import subprocess
 import sys
 
-import warmup
+from vesicle_workflow import warmup
 
 
 def counting_command(counter, seconds=0.5):
@@ -29,14 +29,8 @@ def test_warms_once_per_fingerprint(tmp_path):
 def test_concurrent_jobs_wait_for_one_warm_up(tmp_path):
     # Jobs are processes (the lock is a POSIX record lock, held per process).
     counter = tmp_path / "runs"
-    script = (
-        "import sys; sys.path.insert(0, %r); import warmup; print(warmup.ensure_warm(%r, sys.stderr, %r))"
-    )
-    script = script % (
-        str(warmup.Path(warmup.__file__).parent),
-        counting_command(counter),
-        str(tmp_path / "stamps"),
-    )
+    script = "import sys; from vesicle_workflow import warmup; print(warmup.ensure_warm(%r, sys.stderr, %r))"
+    script = script % (counting_command(counter), str(tmp_path / "stamps"))
     jobs = [
         subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE, text=True) for _ in range(4)
     ]

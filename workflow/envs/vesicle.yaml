@@ -1,5 +1,5 @@
 # Software of every rule for `--software-deployment-method conda` (optional: by default the rules
-# run in the environment that runs Snakemake, e.g. the project's venv with `pip install -e .`).
+# run in the environment that runs Snakemake, e.g. the project's venv with `pip install -e ".[workflow]"`).
 # The dependencies mirror pyproject.toml; the post-deploy script installs the project itself.
 channels:
   - conda-forge
@@ -18,4 +18,5 @@ dependencies:
   - pandas >=2.1
   - matplotlib-base >=3.8,<4
   - scikit-image >=0.22,<1
+  - pyevtk >=1.6,<2
   - pyyaml >=6,<7

@@ -4,6 +4,7 @@
 # (vesiclecore.config, which loads NumPy and SciPy only); never import the solver's kernels
 # (Numba) here.
 
+import importlib.util
 import os
 import sys
 from pathlib import Path
@@ -14,14 +15,25 @@ from snakemake.utils import min_version, validate
 min_version("8.10")
 
 # One compiled-kernel cache for all jobs; a user's own NUMBA_CACHE_DIR wins. Set before the first
-# import of vesiclecore (by runtable below), which keys the cache directory on NUMBA_CACHE_DIR for
-# this process and every job it starts; a numba_cache_dir of the wrong type is reported below.
+# import of vesiclecore (by vesicle_workflow below), which keys the cache directory on
+# NUMBA_CACHE_DIR for this process and every job it starts; a numba_cache_dir of the wrong type is
+# reported below.
 if isinstance(config.get("numba_cache_dir"), str):
     os.environ.setdefault("NUMBA_CACHE_DIR", os.path.abspath(config["numba_cache_dir"]))
 
-# The run-table helper is plain Python next to the adapters, so that the tests can import it.
-sys.path.insert(0, str(Path(workflow.basedir) / "workflow" / "scripts"))
-import runtable  # noqa: E402
+# The workflow's library (workflow/vesicle_workflow) is installed with the project
+# (`pip install -e .`). A Snakemake that runs from an environment without the project, or with an
+# install older than the package, imports the solver and the analysis library from this checkout
+# (Snakemake puts the Snakefile's directory on sys.path) but not this package, which lies one level
+# down: then workflow/ goes on sys.path, under which the package has the same name. Only a package
+# that is not found takes this path; an error inside an installed one is reported as it is.
+if importlib.util.find_spec("vesicle_workflow") is None:
+    sys.path.insert(0, str(Path(workflow.basedir) / "workflow"))
+from vesicle_workflow import plans  # noqa: E402
+from vesicle_workflow.config_messages import config_errors  # noqa: E402
+from vesicle_workflow.resources import check_memory_limits, estimate_resources  # noqa: E402
+from vesicle_workflow.runids import RUN_ID_PATTERN, RunTableError  # noqa: E402
+from vesicle_workflow.runtable import RUN_FILE, build_run_table  # noqa: E402
 
 # ---------------------------------------------------------------------------------------------
 # Configuration
@@ -31,7 +43,7 @@ import runtable  # noqa: E402
 # default-filling validator fails with a Python error when a key holds a value of another type);
 # then snakemake.utils.validate, which also fills the schema's defaults into `config`.
 CONFIG_SCHEMA = str(Path(workflow.basedir) / "workflow" / "schemas" / "config.schema.yaml")
-_errors = runtable.config_errors(config, CONFIG_SCHEMA)
+_errors = config_errors(config, CONFIG_SCHEMA)
 if _errors:
     raise WorkflowError(
         "Invalid configuration (schema workflow/schemas/config.schema.yaml):\n  "
@@ -43,8 +55,8 @@ validate(config, "../schemas/config.schema.yaml")
 # per refused run). A cluster job re-parses the workflow but runs one job of a plan the main
 # process has checked: it plans only the runs it needs (run_plan below).
 try:
-    RUNS = runtable.build_run_table(config, check=workflow.is_main_process)
-except runtable.RunTableError as error:
+    RUNS = build_run_table(config, check=workflow.is_main_process)
+except RunTableError as error:
     raise WorkflowError(f"Invalid configuration: {error}") from None
 
 SIMULATE = config["simulate"]
@@ -55,14 +67,13 @@ os.environ.setdefault("VESICLE_SWEEPS_ROOT", str(Path(workflow.basedir).resolve(
 
 
 wildcard_constraints:
-    run_id=runtable.RUN_ID_PATTERN,
+    run_id=RUN_ID_PATTERN,
 
 
 # ---------------------------------------------------------------------------------------------
 # Paths (docs/workflow.md). The run file is written by the solver and is not a declared output: a
 # solver that dies without writing one must not stop the sweep (see docs/workflow.md).
 # ---------------------------------------------------------------------------------------------
-RUN_FILE = runtable.RUN_FILE
 RUN_CONFIG = "results/configs/{run_id}.yaml"
 OUTCOME = "results/outcomes/{run_id}.json"
 SUMMARY = "results/summaries/{run_id}.nc"
@@ -113,8 +124,8 @@ def memory_limits():
 # --resources mem_mb, Snakemake would lower the job's request to it without a word.
 if workflow.is_main_process:
     try:
-        runtable.check_memory_limits(_ROWS, RESOURCE_MODEL, memory_limits())
-    except runtable.RunTableError as error:
+        check_memory_limits(_ROWS, RESOURCE_MODEL, memory_limits())
+    except RunTableError as error:
         raise WorkflowError(f"Invalid configuration: {error}") from None
 
 
@@ -142,7 +153,7 @@ def run_plan(wildcards):
     """Return the solver's plan of a run: its validated parameters and its grid (the seed's grid
     for a seeded run)."""
     run_row(wildcards)
-    return runtable.run_plan(_ROWS, wildcards.run_id)
+    return plans.run_plan(_ROWS, wildcards.run_id)
 
 
 def simulate_grid_points(wildcards):
@@ -155,7 +166,7 @@ def simulate_mem_mb(wildcards, threads):
     row = run_row(wildcards)
     if row["mem_mb"] is not None:
         return int(row["mem_mb"])
-    return runtable.estimate_resources(run_plan(wildcards), threads, RESOURCE_MODEL)["mem_mb"]
+    return estimate_resources(run_plan(wildcards), threads, RESOURCE_MODEL)["mem_mb"]
 
 
 def simulate_runtime(wildcards, threads):
@@ -164,20 +175,21 @@ def simulate_runtime(wildcards, threads):
     if row["runtime"] is not None:
         minutes = int(row["runtime"])
     else:
-        minutes = runtable.estimate_resources(run_plan(wildcards), threads, RESOURCE_MODEL)["runtime"]
+        minutes = estimate_resources(run_plan(wildcards), threads, RESOURCE_MODEL)["runtime"]
     if SIMULATE["timeout_minutes"] is not None:
         minutes = max(minutes, int(SIMULATE["timeout_minutes"]) + 5)
     return minutes
 
 
 def warm_kernel_cache(log_path):
-    """Run ``vesicle warmup`` unless the kernels of this solver are already cached (warmup.py).
+    """Run ``vesicle warmup`` unless the kernels of this solver are already cached
+    (vesicle_workflow.warmup).
 
     The warm_cache job calls it from its run block, inside a Snakemake process; so it writes to
     the job's log file and leaves the process's logging alone.
     """
-    from adapter import solver_command
-    from warmup import ensure_warm
+    from vesicle_workflow.solver_process import solver_command
+    from vesicle_workflow.warmup import ensure_warm
 
     with open(log_path, "a") as log_file:
         compiled = ensure_warm([*solver_command(SIMULATE["command"]), "warmup"], log_file)

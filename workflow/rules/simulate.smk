@@ -9,7 +9,8 @@ rule warm_cache:
     purpose: simulations depend on its flag through ancient(), and Snakemake 9 does not schedule
     jobs below an ancient() input whose producer has to re-run (they would be left out of that
     invocation), so this rule must only ever run when its flag is missing. A change of the solver
-    is caught by the simulate adapter instead, which re-warms the cache once (warmup.py).
+    is caught by the simulate adapter instead, which re-warms the cache once
+    (vesicle_workflow.warmup).
     """
     output:
         touch(WARM_CACHE_FLAG),

@@ -5,14 +5,14 @@
 
 import yaml
 
-import validation_plan  # noqa: E402  (workflow/scripts, on sys.path since common.smk)
+from vesicle_workflow.validation_plan import ValidationConfigError, build_plan  # importable since common.smk
 
 VALIDATION_CONFIG_FILE = os.environ.get("VESICLE_VALIDATION_CONFIG", "config/validation.yaml")
 with open(Path(workflow.basedir) / VALIDATION_CONFIG_FILE) as _handle:
     VALIDATION = yaml.safe_load(_handle)
 try:
-    VALIDATION_PLAN = validation_plan.build_plan(VALIDATION)
-except validation_plan.ValidationConfigError as error:
+    VALIDATION_PLAN = build_plan(VALIDATION)
+except ValidationConfigError as error:
     raise WorkflowError(f"Invalid validation config {VALIDATION_CONFIG_FILE}: {error}") from None
 
 VALIDATION_DIR = f"results/validation/{VALIDATION['name']}"

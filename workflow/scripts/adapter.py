@@ -10,8 +10,6 @@ from __future__ import annotations
 import json
 import logging
 import os
-import shlex
-import shutil
 import sys
 import tempfile
 from collections.abc import Mapping
@@ -63,20 +61,3 @@ def write_json(path: str | os.PathLike, data: Mapping[str, Any]) -> None:
 def read_json(path: str | os.PathLike) -> dict[str, Any]:
     with open(path) as handle:
         return json.load(handle)
-
-
-def solver_command(configured: str | None) -> list[str]:
-    """Return the command prefix that starts the solver CLI (config ``simulate.command``).
-
-    The ``vesicle`` entry point installed next to the running interpreter comes first, so that a
-    workflow started as ``venv/bin/snakemake`` uses that venv's solver without activating it.
-    """
-    if configured:
-        return shlex.split(configured)
-    beside = Path(sys.executable).parent / "vesicle"
-    if beside.exists():
-        return [str(beside)]
-    on_path = shutil.which("vesicle")
-    if on_path:
-        return [on_path]
-    return [sys.executable, "-m", "vesiclecore.cli"]

@@ -14,11 +14,11 @@ import sys
 from pathlib import Path
 
 from adapter import read_json, setup_logging, write_json
-from runtable import canonical_parameters, make_run_id
 from validation_simulate import run_one
 
 from analysis.runfile import RunFileError, open_run
 from analysis.validation import tumbling_verdict
+from vesicle_workflow.runids import canonical_parameters, make_run_id
 from vesiclecore.io import mismatched_parameters, wait_for_run_file
 
 
@@ -54,9 +54,9 @@ def run_step(base: dict, viscosity_ratio: float, runs_dir: Path, threads: int, l
                                       "wall_time_seconds": None if wall is None else float(wall)})
         else:
             run_file.unlink(missing_ok=True)
-            outcome = run_one(parameters, runs_dir / "configs" / f"{run_id}.yaml", run_file,
-                              threads, sys.stderr)
-            write_json(outcome_file, {**outcome, "run_id": run_id})
+            outcome = run_one(run_id, parameters, runs_dir / "configs" / f"{run_id}.yaml",
+                              run_file, threads, sys.stderr)
+            write_json(outcome_file, outcome)
     outcome = read_json(outcome_file)
     try:
         with open_run(run_file) as run:

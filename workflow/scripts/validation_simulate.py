@@ -1,49 +1,47 @@
 """Snakemake adapter of rule ``validation_run``: one validation run through ``vesicle run``.
 
-The same contract as the sweep's ``simulate`` adapter (whose solver runner it uses): the solver
-input and an outcome record are always written, a failed run keeps its run file (status failed),
-and an interruption from outside leaves a checkpoint and fails the job so that it resumes.
+The same contract as the sweep's ``simulate`` adapter (the same solver runner and outcome record,
+``vesicle_workflow.solver_process``): the solver input and an outcome record are always written, a
+failed run keeps its run file (status failed), and an interruption from outside leaves a
+checkpoint and fails the job so that it resumes.
 """
 
-import platform
-import shlex
 import sys
 from pathlib import Path
 
 from adapter import setup_logging, write_json, write_yaml
-from simulate import EXIT_INTERRUPTED, run_solver, solver_command
+
+from vesicle_workflow.solver_process import (
+    EXIT_INTERRUPTED,
+    outcome_record,
+    run_solver,
+    solver_command,
+    was_interrupted,
+)
 
 
-def run_one(parameters: dict, config_path: Path, run_file: Path, threads: int, log_stream) -> dict:
+def run_one(run_id: str, parameters: dict, config_path: Path, run_file: Path, threads: int,
+            log_stream) -> dict:
     """Write the solver input, run the solver and return the outcome record (a dict)."""
     write_yaml(config_path, parameters)
     run_file.parent.mkdir(parents=True, exist_ok=True)
     command = [*solver_command(None), "run", "--config", str(config_path),
                "--output", str(run_file), "--threads", str(threads)]
     result = run_solver(command, log_stream, None)
-    if result["exit_code"] == EXIT_INTERRUPTED and not result["timed_out"]:
+    if was_interrupted(result):
         raise SystemExit(EXIT_INTERRUPTED)
-    return {
-        "solver_status": "completed" if result["exit_code"] == 0 else "failed",
-        **result,
-        "run_file": str(run_file),
-        "run_file_exists": run_file.exists(),
-        "threads": threads,
-        "host": platform.node(),
-        "command": shlex.join(command),
-    }
+    return outcome_record(run_id, result, run_file, threads, command)
 
 
 def main(smk) -> None:
     log = setup_logging(smk.log[0])
+    run_id = smk.wildcards.run_id
     run_file = Path(smk.params.run_file)
     run_file.unlink(missing_ok=True)
-    log.info("validation run %s", smk.wildcards.run_id)
-    outcome = run_one(dict(smk.params.parameters), Path(smk.output.config), run_file,
+    log.info("validation run %s", run_id)
+    outcome = run_one(run_id, dict(smk.params.parameters), Path(smk.output.config), run_file,
                       smk.threads, sys.stderr)
-    outcome["run_id"] = smk.wildcards.run_id
-    log.info("run %s: %s in %.1f s", smk.wildcards.run_id, outcome["solver_status"],
-             outcome["wall_time_seconds"])
+    log.info("run %s: %s in %.1f s", run_id, outcome["solver_status"], outcome["wall_time_seconds"])
     write_json(smk.output.outcome, outcome)
 
 

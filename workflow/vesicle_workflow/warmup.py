@@ -6,10 +6,10 @@ fingerprint* (its sources, Numba, Python and the CPU: what Numba keys its cache 
 stamp; under an exclusive file lock, so that concurrent jobs never compile side by side: the first
 one compiles, the others wait for it and then load.
 
-The ``warm_cache`` rule calls it before any simulation starts; the ``simulate`` adapter calls it
-too, which costs a few ``stat`` calls when the stamp is current and re-warms the cache once when
-the solver changed after ``warm_cache`` ran (the rule has no inputs on purpose, see
-workflow/rules/simulate.smk).
+The ``warm_cache`` rule calls it (from workflow/rules/common.smk) before any simulation starts;
+the ``simulate`` adapter calls it too, which costs a few ``stat`` calls when the stamp is current
+and re-warms the cache once when the solver changed after ``warm_cache`` ran (the rule has no
+inputs on purpose, see workflow/rules/simulate.smk).
 """
 
 from __future__ import annotations

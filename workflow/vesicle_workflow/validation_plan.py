@@ -1,11 +1,10 @@
 """Turn a validation config (config/validation.yaml) into the runs and bisections it needs.
 
-Importable without Snakemake (tests/workflow/test_validate.py uses it); ``workflow/rules/
-validate.smk`` calls :func:`build_plan` once at parse time. Nothing here knows physics beyond the
-names of the solver parameters: a case is a set of runs (the product of its axes, the case's
-``parameters`` on top of the shared ``parameters``), and a bisection is a base parameter set plus
-a bracket in the viscosity ratio. Run ids are those of the sweep workflow (runtable.make_run_id),
-so the same parameter set requested by two cases is one run.
+``workflow/rules/validate.smk`` calls :func:`build_plan` once at parse time. Nothing here knows
+physics beyond the names of the solver parameters: a case is a set of runs (the product of its
+axes, the case's ``parameters`` on top of the shared ``parameters``), and a bisection is a base
+parameter set plus a bracket in the viscosity ratio. Run ids are those of the sweep workflow
+(:func:`.runids.make_run_id`), so the same parameter set requested by two cases is one run.
 
 The tumbling case may set its search per interface width (``width_overrides``: bracket, steps,
 parameters, ...), since the threshold moves with ε. Simulated bracket ends (``check_bracket``)
@@ -19,7 +18,7 @@ from collections.abc import Mapping
 from itertools import product
 from typing import Any
 
-from runtable import RunTableError, canonical_parameters, expand_axis, make_run_id
+from .runids import RunTableError, canonical_parameters, expand_axis, make_run_id
 
 #: The cases of the validation report, in report order (docs/validation.md).
 CASES = ("sphere", "equilibrium", "tank_treading", "tumbling", "inextensibility")
