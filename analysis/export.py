@@ -131,13 +131,18 @@ def write_surface(path, vertices: np.ndarray, faces: np.ndarray,
                     vtk.addData(name, values)
                     appended.append(values)
             vtk.closeData("Point")
-        vtk.closePiece()
-        vtk.closeGrid()
-        for array in appended:
-            vtk.appendData(array)
-        vtk.save()
+        _close_and_append(vtk, appended)
 
     return _write_atomically(Path(path), VtkPolyData.ext, write)
+
+
+def _close_and_append(vtk, appended) -> None:
+    """Close the piece and the grid of a pyevtk file, write its appended binary data and save."""
+    vtk.closePiece()
+    vtk.closeGrid()
+    for array in appended:
+        vtk.appendData(array)
+    vtk.save()
 
 
 def write_fields(path, spacing: float, phi: np.ndarray, sigma: np.ndarray, u: np.ndarray) -> Path:
@@ -170,11 +175,7 @@ def write_fields(path, spacing: float, phi: np.ndarray, sigma: np.ndarray, u: np
             appended.append(values)
         appended.append(_append_vectors(vtk, "u", velocity))
         vtk.closeData("Point")
-        vtk.closePiece()
-        vtk.closeGrid()
-        for array in appended:
-            vtk.appendData(array)
-        vtk.save()
+        _close_and_append(vtk, appended)
 
     return _write_atomically(Path(path), VtkImageData.ext, write)
 
