@@ -18,10 +18,15 @@ from collections.abc import Mapping
 from itertools import product
 from typing import Any
 
+from vesiclecore.config import SimulationParameters
+from vesiclecore.io import SWEEP_AXES
+
 from .runids import RunTableError, canonical_parameters, expand_axis, make_run_id
 
 #: The cases of the validation report, in report order (docs/validation.md).
 CASES = ("sphere", "equilibrium", "tank_treading", "tumbling", "inextensibility")
+#: the solver's defaults of the four sweep axes, which every run id names
+AXIS_DEFAULTS = {name: getattr(SimulationParameters, name) for name in SWEEP_AXES}
 #: Keys of a case section that are axes (each a number, a list or a range).
 CASE_AXES = ("reduced_volume", "capillary_number", "viscosity_ratio", "interface_width",
              "box_length", "initial_shape")
@@ -76,8 +81,7 @@ def _runs_of(case: str, section: Mapping, shared: Mapping, role: str,
     values = [_axis(case, k, axes[k]) for k in names]
     runs = []
     for combo in product(*values):
-        params = {"capillary_number": 0.0, "viscosity_ratio": 1.0, "reduced_volume": 0.9,
-                  "interface_width": 0.1}
+        params = dict(AXIS_DEFAULTS)
         params.update(shared)
         params.update(section.get("parameters") or {})
         params.update(fixed)
