@@ -190,10 +190,10 @@ def _type_text(field: dataclasses.Field) -> str:
         text = "[b/a, c/a]"
     else:
         interval = _range_text(spec)
-        if interval and not interval.startswith(("[", "(")):
-            interval = f"{interval}"
-        text = kind + (f" {'even ' if spec.even else ''}in {interval}"
-                       if interval.startswith(("[", "(")) else f" {interval}" if interval else "")
+        if interval.startswith(("[", "(")):
+            text = f"{kind} {'even ' if spec.even else ''}in {interval}"
+        else:
+            text = f"{kind} {interval}" if interval else kind
     return text + (" or null" if nullable else "")
 
 
