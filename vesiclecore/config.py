@@ -16,8 +16,10 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
+from vesiclecore import limits
 from vesiclecore.contract import check_field, is_number, parameter, parameter_schema, parameter_table
 from vesiclecore.grid import Grid, fft_friendly_size
+from vesiclecore.limits import MAX_GRID_POINTS
 from vesiclecore.shapes import (
     DEFAULT_DIMPLE_DEPTH,
     INITIAL_SHAPES,
@@ -42,28 +44,6 @@ TIME_INTEGRATORS = ("rk4", "rkc2")
 DEFAULT_TENSION_STIFFNESS = 500.0
 #: smallest accepted ε/h: below it the tanh profile is not resolved and the curvature is wrong
 MIN_WIDTH_TO_SPACING = 0.8
-# ---- what one run may cost: refused before any computation (docs/interfaces.md, "Limits")
-#: largest N per side, given or derived (512³ needs ≈ 150 GB with every buffer, see below)
-MAX_GRID_POINTS = 512
-#: most RKC2 stages per step: a normal run needs 3–10; hundreds mean a stiffness far beyond it
-MAX_RKC_STAGES = 200
-#: most time steps of one run (a fine-grid shear run to a strain of 30 needs ≈ 4·10⁵)
-MAX_TIME_STEPS = 2_000_000
-#: most time-series samples (each one meshes the φ = 0 surface)
-MAX_SAMPLES = 1_000_000
-#: memory model of one run, measured as peak RSS (docs/performance.md, "Memory"): interpreter,
-#: Numba and FFTW; the fields, geometry, rate and Stokes buffers per grid point; the Krylov basis
-#: of the GMRES solve when λ ≠ 1; each φ snapshot is held as float32 and stacked once more when a
-#: run file or checkpoint is written
-BASE_MEMORY_BYTES = 450e6
-FIELD_BYTES_PER_POINT = 300
-#: Krylov vectors the GMRES solve of λ ≠ 1 keeps between restarts (vesiclecore.stokes)
-GMRES_RESTART = 40
-#: the basis (restart + 1 vectors) and the GMRES solve's right-hand side, guess and solution
-KRYLOV_BYTES_PER_POINT = (GMRES_RESTART + 4) * 3 * 8
-SNAPSHOT_BYTES_PER_POINT = 2 * 4
-
-
 def interface_half_width(interface_width: float) -> float:
     """Return the half-thickness 3.5 √2 ε of the interface zone (|φ| < 0.998, δ_shape > 2e-3 of
     its maximum): a box must hold the shape plus this zone on both sides, or the periodic images
@@ -272,13 +252,10 @@ class SimulationParameters:
             )
 
     def estimated_memory_bytes(self, grid_points: int | None = None) -> float:
-        """Peak memory of the run (bytes) on an N³ grid (default: the resolved one), from the
-        measured memory model above (BASE_MEMORY_BYTES and the bytes per grid point)."""
+        """Peak memory of the run (bytes) on an N³ grid (default: the resolved one)
+        (:func:`vesiclecore.limits.estimated_memory_bytes`)."""
         n = self.resolved_grid_points if grid_points is None else int(grid_points)
-        per_point = FIELD_BYTES_PER_POINT + self.snapshot_count * SNAPSHOT_BYTES_PER_POINT
-        if not self.uses_direct_stokes:
-            per_point += KRYLOV_BYTES_PER_POINT
-        return BASE_MEMORY_BYTES + float(n) ** 3 * per_point
+        return limits.estimated_memory_bytes(n, self.snapshot_count, self.uses_direct_stokes)
 
     @property
     def snapshot_count(self) -> int:
@@ -297,61 +274,9 @@ class SimulationParameters:
 
     def check_cost(self, grid_points: int, box_length: float) -> None:
         """Refuse a run beyond the limits of one run — memory (``max_memory_gb``), time steps,
-        samples, RKC2 stages per step — before anything is computed; each message names the
-        parameters that set the cost and how to lower it."""
-        if grid_points > MAX_GRID_POINTS:
-            raise ValueError(f"grid_points = {grid_points}: must be <= {MAX_GRID_POINTS} per side")
-        need_gb = self.estimated_memory_bytes(grid_points) / 1e9
-        if need_gb > self.max_memory_gb:
-            raise ValueError(
-                f"max_memory_gb = {self.max_memory_gb:g}: the run needs about {need_gb:.3g} GB "
-                f"(N = {grid_points} per side, {self.snapshot_count} phi snapshots"
-                f"{'' if self.uses_direct_stokes else ', the GMRES basis of viscosity_ratio != 1'}"
-                "); coarsen the grid, raise snapshot_interval, or raise max_memory_gb if the "
-                "machine has the memory"
-            )
-        samples = self.end_time / self.output_interval
-        if samples > MAX_SAMPLES:
-            raise ValueError(
-                f"output_interval = {self.output_interval:g}: {samples:.3g} samples to end_time = "
-                f"{self.end_time:g}, more than the {MAX_SAMPLES:,} allowed; raise output_interval"
-            )
-        spacing = box_length / grid_points
-        dt = self.resolved_time_step(spacing, box_length)
-        if self.end_time < dt * (1.0 - 1e-9):
-            raise ValueError(
-                f"end_time = {self.end_time:g}: must be at least one time step (dt = {dt:.3g}; "
-                "a run ends at the whole step nearest end_time)"
-            )
-        steps = self.end_time / dt
-        if steps > MAX_TIME_STEPS:
-            raise ValueError(
-                f"time_step = {dt:.3g}: {steps:.3g} steps to end_time = {self.end_time:g}, more "
-                f"than the {MAX_TIME_STEPS:,} allowed; the step is set by "
-                f"{'time_step' if self.time_step is not None else self._step_setter(spacing, box_length)}"
-                " and rounded down to fit output_interval"
-            )
-        if self.time_integrator == "rkc2":
-            limits = self.time_step_limits(spacing, box_length)
-            stages = rkc2_stages_for(dt, limits.stiff_spectral_radius)
-            if stages > MAX_RKC_STAGES:
-                process = min(("tension", "bending", "phase_field"),
-                              key=lambda name: getattr(limits, name))
-                setter = {"tension": f"tension_stiffness = {self.resolved_tension_stiffness:g}",
-                          "bending": "bending on this grid",
-                          "phase_field": "phase_field_relaxation_time = "
-                                         f"{self.phase_field_relaxation_time:g}"}[process]
-                raise ValueError(
-                    f"{setter}: RKC2 would need {stages:.3g} stages per step (dt = {dt:.3g}), more "
-                    f"than the {MAX_RKC_STAGES} allowed; the {process.replace('_', '-')} "
-                    "relaxation is far stiffer than a membrane needs"
-                )
-
-    def _step_setter(self, spacing: float, box_length: float) -> str:
-        """Name what sets the automatic time step, for the step-count message."""
-        if self.time_integrator == "rk4":
-            return f"the {self.time_step_limits(spacing, box_length).limiting_process} limit of RK4"
-        return "advection (capillary_number and the grid spacing) and rkc_max_time_step"
+        samples, RKC2 stages per step — before anything is computed
+        (:func:`vesiclecore.limits.check_cost`)."""
+        limits.check_cost(self, grid_points, box_length)
 
     def check_time_step_against(self, limit: TimeStepLimits, spacing: float, box_length: float):
         """Refuse a time step outside the stable range of the chosen integrator."""

@@ -32,9 +32,9 @@ import pyfftw
 from scipy.sparse.linalg import LinearOperator, gmres
 
 from vesiclecore._runtime import jit_parallel, jit_point
-from vesiclecore.config import GMRES_RESTART
 from vesiclecore.fftw import make_plans
 from vesiclecore.grid import Grid
+from vesiclecore.limits import GMRES_RESTART
 from vesiclecore.operators import grad_at, lap_at, neighbour_tables
 
 __all__ = ["StokesSolver", "StokesConvergenceError"]
