@@ -26,11 +26,12 @@ from vesiclecore.shapes import (
     initial_extents,
 )
 from vesiclecore.stability import (  # noqa: F401  (TimeStepLimits, rkc2_stages_for: re-exported)
-    RKC_ADVECTION_NUMBER,
     RKC_MAX_ADVECTION_NUMBER,
     TIME_STEP_SAFETY,
     TimeStepLimits,
+    advection_speeds,
     rkc2_stages_for,
+    rkc2_time_step,
     time_step_limits,
 )
 
@@ -139,7 +140,8 @@ class SimulationParameters:
         None, "τ_κ", "integrator", "dt; null: chosen from the stability limits",
         exclusive_minimum=0)
     rkc_max_time_step: float = parameter(
-        5e-3, "τ_κ", "integrator", "upper bound of RKC2's automatic dt", exclusive_minimum=0)
+        0.02, "τ_κ", "integrator", "accuracy bound of RKC2's automatic dt (docs/physics.md, "
+        "\"Time integration\")", exclusive_minimum=0)
     check_time_step: bool = parameter(
         True, "", "integrator", "refuse a time_step beyond the integrator's stable range")
     # ---- run control
@@ -281,12 +283,14 @@ class SimulationParameters:
     def check_time_step_against(self, limit: TimeStepLimits, spacing: float, box_length: float):
         """Refuse a time step outside the stable range of the chosen integrator."""
         if self.time_integrator == "rkc2":
-            speed = self.capillary_number * box_length / 2.0 + 1.0
-            bound = RKC_MAX_ADVECTION_NUMBER * spacing / speed
+            _membrane, edge_speed = advection_speeds(self.shear_rate, box_length,
+                                                     self.membrane_extent)
+            bound = RKC_MAX_ADVECTION_NUMBER * spacing / edge_speed
             if self.time_step > bound:
                 raise ValueError(
                     f"time_step = {self.time_step!r}: beyond the advection limit of RKC2 on this "
-                    f"grid (must be <= {bound:.3g} = {RKC_MAX_ADVECTION_NUMBER} h/|v|); leave "
+                    f"grid (must be <= {bound:.3g} = {RKC_MAX_ADVECTION_NUMBER} h/|v| at the box "
+                    "edge); leave "
                     "time_step unset to choose it automatically"
                 )
         else:
@@ -303,6 +307,12 @@ class SimulationParameters:
         semi-axes of an ellipsoid, (R, max |y|, R) of a discocyte (:mod:`vesiclecore.shapes`)."""
         return initial_extents(self.initial_shape, self.reduced_volume, self.initial_axis_ratios,
                                self.initial_dimple_depth)
+
+    @property
+    def membrane_extent(self) -> float:
+        """Largest half-extent of the initial shape (R): where the membrane meets the fastest
+        imposed flow (:func:`vesiclecore.stability.rkc2_time_step`)."""
+        return float(self.initial_semi_axes().max())
 
     def minimum_box_length(self) -> float:
         """Smallest box that holds the initial shape and its interface zone on both sides."""
@@ -354,9 +364,9 @@ class SimulationParameters:
         limits = self.time_step_limits(spacing, box_length)
         if self.time_integrator == "rkc2":
             # stiffness is absorbed by the stage count; dt follows advection and accuracy
-            speed = self.capillary_number * (box_length or self.resolved_box_length) / 2.0 + 1.0
-            h = spacing if spacing is not None else self.grid_spacing
-            dt = min(RKC_ADVECTION_NUMBER * h / speed, self.rkc_max_time_step)
+            dt = rkc2_time_step(spacing if spacing is not None else self.grid_spacing,
+                                self.shear_rate, box_length or self.resolved_box_length,
+                                self.membrane_extent, self.rkc_max_time_step)
         else:
             dt = TIME_STEP_SAFETY * limits.tightest
         steps = math.ceil(self.output_interval / dt)

@@ -10,17 +10,26 @@ import dataclasses
 import math
 from dataclasses import dataclass
 
-__all__ = ["TimeStepLimits", "time_step_limits", "rkc2_stages_for", "RK4_REAL_STABILITY",
-           "TIME_STEP_SAFETY", "RKC_ADVECTION_NUMBER", "RKC_MAX_ADVECTION_NUMBER", "RKC_BETA"]
+__all__ = ["TimeStepLimits", "time_step_limits", "rkc2_stages_for", "rkc2_time_step",
+           "advection_speeds", "RK4_REAL_STABILITY", "TIME_STEP_SAFETY",
+           "RKC_MEMBRANE_ADVECTION_NUMBER", "RKC_EDGE_ADVECTION_NUMBER",
+           "RKC_MAX_ADVECTION_NUMBER", "RKC_BETA", "DISTURBANCE_SPEED"]
 
 #: RK4's stability limit on the negative real axis is ≈ 2.785/rate
 RK4_REAL_STABILITY = 2.785
 #: automatic dt is this fraction of the tightest stability estimate
 TIME_STEP_SAFETY = 0.5
-#: RKC2's automatic dt keeps dt |v|/h below this (near-neutral advection, see integrator.RKC2Stepper)
-RKC_ADVECTION_NUMBER = 0.1
-#: a user's RKC2 step beyond dt |v|/h = 0.5 is refused (|R(iy)| − 1 ≈ 3e-3 per step there)
-RKC_MAX_ADVECTION_NUMBER = 0.5
+#: RKC2's automatic dt keeps dt |v|/h at the membrane below this: |R(iy)| − 1 ≈ 1.4e-4 per step,
+#: far below the damping of the membrane's shape and tension modes
+RKC_MEMBRANE_ADVECTION_NUMBER = 0.25
+#: ... and at the box edge, where only σ is advected (φ = 1 there, its modes damped at 2/τ_φ):
+#: |R(iy)| − 1 ≈ 2.2e-3 per step for the grid-scale σ modes, which D_σ q² dt offsets
+RKC_EDGE_ADVECTION_NUMBER = 0.5
+#: a user's RKC2 step beyond dt |v|/h = 0.8 at the box edge is refused (|R(iy)| − 1 ≈ 1.5e-2)
+RKC_MAX_ADVECTION_NUMBER = 0.8
+#: bound of the flow of bending relaxation (R/τ_κ): measured |u| ≤ 0.6 at the start of
+#: relaxations from spheroids of τ ≥ 0.7, falling to ≈ 0.15 within 0.3 τ_κ
+DISTURBANCE_SPEED = 1.0
 #: real stability interval of damped RKC2 with s stages ≈ RKC_BETA s² (damping 2/13)
 RKC_BETA = 0.653
 
@@ -28,6 +37,34 @@ RKC_BETA = 0.653
 def rkc2_stages_for(time_step: float, spectral_radius: float) -> int:
     """Return the number of stages that makes RKC2 stable for dt·ρ (with one stage of margin)."""
     return max(2, int(math.ceil(math.sqrt(time_step * spectral_radius / RKC_BETA))) + 1)
+
+
+def advection_speeds(shear_rate: float, box_length: float, membrane_extent: float):
+    """Return bounds of the advection speed (at the membrane, at the box edge) in R/τ_κ.
+
+    At the membrane: the imposed shear γ a at the membrane's half-extent a, the disturbance of
+    the same size that the membrane's surface flow adds (tank-treading: |u| ≈ 0.5–1.5 γ a,
+    largest at start-up while σ builds up), and :data:`DISTURBANCE_SPEED` for the flows of
+    bending relaxation. At the box edge: γ L/2 + :data:`DISTURBANCE_SPEED`.
+    """
+    return (2.0 * shear_rate * membrane_extent + DISTURBANCE_SPEED,
+            shear_rate * box_length / 2.0 + DISTURBANCE_SPEED)
+
+
+def rkc2_time_step(spacing: float, shear_rate: float, box_length: float, membrane_extent: float,
+                   max_time_step: float) -> float:
+    """RKC2's automatic dt (τ_κ) before rounding to the sampling: the advection numbers
+    dt |v|/h at the membrane and at the box edge stay below :data:`RKC_MEMBRANE_ADVECTION_NUMBER`
+    and :data:`RKC_EDGE_ADVECTION_NUMBER`, and dt below the accuracy bound ``max_time_step``.
+
+    The stiff processes do not enter: RKC2's stage count absorbs them (:func:`rkc2_stages_for`).
+    φ changes only near the membrane, so its advection is resolved where it matters; σ is
+    advected in the whole box, so the box edge keeps a looser bound (docs/physics.md, "Time
+    integration").
+    """
+    membrane_speed, edge_speed = advection_speeds(shear_rate, box_length, membrane_extent)
+    return min(RKC_MEMBRANE_ADVECTION_NUMBER * spacing / membrane_speed,
+               RKC_EDGE_ADVECTION_NUMBER * spacing / edge_speed, max_time_step)
 
 
 @dataclass(frozen=True)
@@ -70,14 +107,14 @@ def time_step_limits(
     Central differences resolve wavenumbers up to q ≈ 1/h. A membrane mode relaxes at
     ≈ T q/(η_in + η_out) under tension and ≈ κ q³/(2(η_in + η_out)) under bending; the phase
     field diffuses at ε_φ ε² λ_max with λ_max = 16/(3h²) the largest eigenvalue of the 19-point
-    Laplacian; advection by |v| ≲ γ L/2 + 1 has the RK4 imaginary-axis limit 2√2 h/|v|.
+    Laplacian; advection by |v| ≲ γ L/2 + |u| has the RK4 imaginary-axis limit 2√2 h/|v|.
     """
     q = 1.0 / spacing
     viscosity_sum = 1.0 + viscosity_ratio
     tension_rate = tension_stiffness * q / viscosity_sum
     bending_rate = q**3 / (2.0 * viscosity_sum)
     diffusion_rate = interface_width**2 * (16.0 / 3.0) * q * q / phase_field_relaxation_time
-    speed = capillary_number * box_length / 2.0 + 1.0
+    speed = capillary_number * box_length / 2.0 + DISTURBANCE_SPEED
     return TimeStepLimits(
         tension=RK4_REAL_STABILITY / tension_rate,
         bending=RK4_REAL_STABILITY / bending_rate,

@@ -69,6 +69,9 @@ def _run(parameters: SimulationParameters, progress: bool) -> dict:
         "settled_time": simulation.settled_at,
         "times": times,
         "angles": angles,
+        "rate_evaluations": simulation.model.evaluations,
+        "stages_per_step": simulation.stepper.stages_for(simulation.time_step)
+        if parameters.time_integrator == "rkc2" else 4,
         "area_drift": float(simulation.samples[-1].area / simulation.samples[0].area - 1.0),
         "volume_drift": float(simulation.samples[-1].volume / simulation.samples[0].volume - 1.0),
     }
@@ -151,6 +154,17 @@ def measure_time_to_solution(
         "speedup_per_unit_time": (reference["wall_seconds_per_unit_time"]
                                   / settled["wall_seconds_per_unit_time"]),
     }
+    # the issue-level summary: the settled RKC2 run against the paper's fixed-length RK4 run
+    report["time_to_solution"] = {"tank_treading": {
+        "wall_seconds": settled["wall_seconds"],
+        "reference_wall_seconds": reference["wall_seconds"],
+        "speedup": report["speedup_vs_fixed_rk4"],
+        "angle_error_degrees": math.degrees(rkc2_error),
+        "rate_evaluations": settled["rate_evaluations"],
+        "reference_rate_evaluations": reference["rate_evaluations"],
+        "reference": (f"rk4 at dt = {reference['time_step']:.3g} for {reference_end_time:g} "
+                      f"tau_kappa; theta_ref its mean over the last {settle_window:g}"),
+    }}
     if progress:
         print(f"  θ_ref = {report['reference_angle_degrees']:.3f}°; RK4 within "
               f"{accuracy_degrees}° from t = {rk4_converged_at:.3g} "

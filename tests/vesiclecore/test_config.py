@@ -92,8 +92,22 @@ def test_tension_stiffness_follows_the_tension_capillary_number_under_shear():
 
 
 def test_rkc2_time_step_follows_advection_not_stiffness():
-    p = SimulationParameters(reduced_volume=0.9, interface_width=0.1, capillary_number=0.5)
+    p = SimulationParameters(reduced_volume=0.9, interface_width=0.1, capillary_number=0.5,
+                             output_interval=0.05)
     rk4 = p.replace(time_integrator="rk4")
-    assert p.resolved_time_step() > 5 * rk4.resolved_time_step()
-    speed = 0.5 * p.resolved_box_length / 2 + 1
-    assert p.resolved_time_step() <= 0.1 * p.grid_spacing / speed + 1e-15
+    dt = p.resolved_time_step()
+    assert dt > 10 * rk4.resolved_time_step()
+    h, a, half_box = p.grid_spacing, p.membrane_extent, p.resolved_box_length / 2
+    # advection numbers: 0.25 at the membrane (|v| ≤ 2 γ a + 1), 0.5 at the box edge
+    assert dt <= 0.25 * h / (2 * 0.5 * a + 1) + 1e-15
+    assert dt <= 0.5 * h / (0.5 * half_box + 1) + 1e-15
+    # the bound that limits is reached up to the rounding to whole steps per sample
+    assert dt > 0.5 * min(0.25 * h / (2 * 0.5 * a + 1), 0.5 * h / (0.5 * half_box + 1))
+    # the stiffness changes the stage count, not dt
+    stiffer = p.replace(tension_stiffness=5000.0)
+    assert stiffer.resolved_time_step() == dt
+    # at rest the accuracy bound limits dt
+    rest = SimulationParameters(reduced_volume=0.9, interface_width=0.2, output_interval=0.04)
+    assert rest.resolved_time_step() == pytest.approx(rest.rkc_max_time_step)
+    # dt never exceeds the sampling interval
+    assert p.replace(output_interval=0.005).resolved_time_step() == pytest.approx(0.005)

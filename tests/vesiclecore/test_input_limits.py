@@ -23,7 +23,7 @@ TINY = ["--reduced-volume", "0.95", "--capillary-number", "0.5", "--interface-wi
         "--output-interval", "0.01", "--end-time", "0.02"]
 TINY_PARAMETERS = dict(reduced_volume=0.95, capillary_number=0.5, interface_width=0.25,
                        grid_points=24, width_to_spacing=1.0, fftw_planning="estimate",
-                       output_interval=0.01, snapshot_interval=0.02)
+                       output_interval=0.01, snapshot_interval=0.02, rkc_max_time_step=0.005)
 
 
 def _vesicle(*args, env=None):

@@ -31,11 +31,12 @@ from vesiclecore.simulation import Simulation, checkpoint_path
 
 RUN_OPTIONS = ["--reduced-volume", "0.95", "--capillary-number", "0.5", "--interface-width",
                "0.25", "--grid-points", "24", "--width-to-spacing", "1.0", "--fftw-planning",
-               "estimate", "--output-interval", "0.01", "--end-time", "0.02"]
+               "estimate", "--output-interval", "0.01", "--end-time", "0.02",
+               "--rkc-max-time-step", "0.005"]
 #: the parameters of RUN_OPTIONS, for the Python API
 PARAMETERS = dict(reduced_volume=0.95, capillary_number=0.5, interface_width=0.25, grid_points=24,
                   width_to_spacing=1.0, fftw_planning="estimate", output_interval=0.01,
-                  end_time=0.02)
+                  end_time=0.02, rkc_max_time_step=0.005)
 
 
 def _vesicle(*args):

@@ -15,8 +15,9 @@ from vesiclecore.simulation import (
     tension_instability_hint,
 )
 
+#: a small grid; dt = 0.005 (two steps per sample) so that a run of a few samples has many steps
 TINY = dict(interface_width=0.25, grid_points=24, width_to_spacing=1.0, fftw_planning="estimate",
-            output_interval=0.01, snapshot_interval=0.02)
+            output_interval=0.01, snapshot_interval=0.02, rkc_max_time_step=0.005)
 
 
 def _run(tmp_path, name="run.nc", **changes):

@@ -361,7 +361,7 @@ $defs:
         - 'null'
         exclusiveMinimum: 0
       rkc_max_time_step:
-        description: upper bound of RKC2's automatic dt [τ_κ]
+        description: accuracy bound of RKC2's automatic dt (docs/physics.md, "Time integration") [τ_κ]
         type: number
         exclusiveMinimum: 0
       check_time_step:
