@@ -39,6 +39,7 @@ __all__ = ["SimulationParameters", "TimeStepLimits", "time_step_limits", "interf
 
 STOKES_SOLVERS = ("auto", "direct", "relaxation")
 BENDING_FORCES = ("helfrich", "variational")
+TENSION_SOURCES = ("flow", "interface")
 FFTW_PLANNING = ("measure", "estimate", "patient")
 TIME_INTEGRATORS = ("rk4", "rkc2")
 #: T (κ/R²) of relaxation runs and the floor of the T derived from C_T under shear
@@ -93,6 +94,10 @@ class SimulationParameters:
     tension_diffusion_time: float = parameter(
         400.0, "τ_κ", "membrane", "R²/D_σ; about 1 is needed for C_κ ≳ 2 (docs/physics.md, "
         "\"Tension regularisation at high C_κ\")", exclusive_minimum=0)
+    tension_source: str = parameter(
+        "flow", "", "membrane", "what stretches the membrane in the σ equation: the flow "
+        "(∇_s·v, Eq. 12) or the interface's motion (the flow plus the phase-field relaxation; "
+        "docs/physics.md, \"Tension source\")", choices=TENSION_SOURCES)
     spontaneous_curvature: float = parameter(0.0, "1/R", "membrane", "spontaneous curvature c0")
     phase_field_relaxation_time: float = parameter(
         0.2, "τ_κ", "membrane", "τ_φ = 1/ε_φ of the phase-field relaxation (Eq. C11)",

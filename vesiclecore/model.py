@@ -16,6 +16,11 @@ loop vectoriser (e.g. ∇_s·v inside step 7, Δ_s ĉ inside step 4) runs 2–4�
 ∂φ/∂t = −v·∇φ + ε_φ [φ(1 − φ²) + ε² (∇²φ + ĉ |∇φ|)]                                 (C11)
 ∂σ/∂t = −v·∇σ + T f ∇_s·v + D_σ ∇²σ,   ∇_s·v = (1 − n̂n̂):∇v                      (12, C13)
 
+With ``tension_source = "interface"`` the source T f ∇_s·v becomes T f (∇_s·v − w ĉ): the local
+area change of the level sets moving with v and, along n̂, with the speed w = −R_φ/|∇φ| of the
+phase-field relaxation R_φ = ε_φ[φ(1 − φ²) + ε²(∇²φ + ĉ|∇φ|)] (docs/physics.md, "Tension
+source").
+
 The fields of the last evaluation stay available on the model (``mean_curvature``,
 ``surface_delta``, ``surface_divergence``, ...) for diagnostics. Units: R, τ_κ, κ, η_out.
 """
@@ -43,7 +48,7 @@ __all__ = ["VesicleModel"]
 
 def _rates_point(phi, sigma, grad_phi, normal, absgrad, gate, mean, ux, uy, uz,
                  applied, coefficients, surface_divergence, dphi, dsigma,
-                 i, im, ip, j, jm, jp, k, km, kp):
+                 relaxation_stretch, i, im, ip, j, jm, jp, k, km, kp):
     # the scalars travel as one tuple: CPython passes calls of more than 30 arguments through
     # *args, which Numba cannot inline
     (shear_rate, relaxation_rate, width_squared, tension_stiffness, tension_diffusivity,
@@ -58,9 +63,13 @@ def _rates_point(phi, sigma, grad_phi, normal, absgrad, gate, mean, ux, uy, uz,
     p = phi[i, j, k]
     adv_phi = vx * grad_phi[0, i, j, k] + vy * grad_phi[1, i, j, k] + vz * grad_phi[2, i, j, k]
     lap_phi = lap_at(phi, i, im, ip, j, jm, jp, k, km, kp, inv6h2)
-    dphi[i, j, k] = -adv_phi + relaxation_rate * (
-        p * (1.0 - p * p) + width_squared * (lap_phi + mean[i, j, k] * absgrad[i, j, k])
+    grad_norm = absgrad[i, j, k]
+    relaxation = relaxation_rate * (
+        p * (1.0 - p * p) + width_squared * (lap_phi + mean[i, j, k] * grad_norm)
     )
+    dphi[i, j, k] = -adv_phi + relaxation
+    # ĉ R_φ: its integral is twice the rate of change of the diffuse area by the relaxation
+    relaxation_stretch[i, j, k] = mean[i, j, k] * relaxation
     sx, sy, sz = grad_at(sigma, i, im, ip, j, jm, jp, k, km, kp, inv12h)
     adv_sigma = vx * sx + vy * sy + vz * sz
     lap_sigma = lap_at(sigma, i, im, ip, j, jm, jp, k, km, kp, inv6h2)
@@ -94,6 +103,7 @@ def _rates_kernel(
     surface_divergence,
     dphi,
     dsigma,
+    relaxation_stretch,
 ):
     """∂φ/∂t (C11) and ∂σ/∂t (Eq. 12, C13) in one pass; also stores ∇_s·v."""
     n = phi.shape[0]
@@ -109,13 +119,16 @@ def _rates_kernel(
             applied = shear_rate * y[j]
             _rates_at_row_end(phi, sigma, grad_phi, normal, absgrad, gate, mean,
                               ux, uy, uz, applied, coefficients, surface_divergence, dphi, dsigma,
+                              relaxation_stretch,
                               i, im, ip, j, jm, jp, 0, n - 1, 1)
             for k in range(1, n - 1):
                 _rates_at(phi, sigma, grad_phi, normal, absgrad, gate, mean,
                           ux, uy, uz, applied, coefficients, surface_divergence, dphi, dsigma,
+                              relaxation_stretch,
                           i, im, ip, j, jm, jp, k, k - 1, k + 1)
             _rates_at_row_end(phi, sigma, grad_phi, normal, absgrad, gate, mean,
                               ux, uy, uz, applied, coefficients, surface_divergence, dphi, dsigma,
+                              relaxation_stretch,
                               i, im, ip, j, jm, jp, n - 1, n - 2, 0)
 
 
@@ -135,6 +148,7 @@ class VesicleModel:
         self.gaussian_curvature = np.zeros(shape)
         self.laplace_beltrami_mean = np.zeros(shape)
         self.surface_divergence = np.zeros(shape)
+        self._relaxation_stretch = np.zeros(shape)
         self._work = np.zeros((3,) + shape)
         self._plus, self._minus = neighbour_tables(grid.points)
         self._y = np.ascontiguousarray(grid.coordinates)
@@ -244,10 +258,29 @@ class VesicleModel:
             self.surface_divergence,
             dphi,
             dsigma,
+            self._relaxation_stretch,
         )
+        if p.tension_source == "interface":
+            self._add_relaxation_stretch(dsigma)
         if p.conserve_volume:
             self._enforce_volume(dphi)
         self.evaluations += 1
+
+    def _add_relaxation_stretch(self, dsigma: np.ndarray) -> None:
+        """Add T f ε̇_φ to ∂σ/∂t: the areal strain rate of the membrane by the phase-field
+        relaxation, ε̇_φ = (dA_d/dt)_φ / A_d with (dA_d/dt)_φ = ½∫ ĉ R_φ dV and A_d = ½∫|∇φ| dV
+        (tension_source "interface", docs/physics.md "Tension source").
+
+        The flow's stretching enters σ point by point (∇_s·v, Eq. 12); the level sets' own motion
+        under the relaxation R_φ = ε_φ[φ(1 − φ²) + ε²(∇²φ + ĉ|∇φ|)] stretches them too, by −w ĉ
+        with w = −R_φ/|∇φ|, which the paper's σ does not see, so the area the relaxation removes
+        is never restored. Its membrane average is used: the local form divides by |∇φ|, which
+        is small in the gate's tails, and made the coupled system unstable.
+        """
+        diffuse_area = float(self.absgrad.sum())  # 2 A_d / dV
+        if diffuse_area > 0.0:
+            strain_rate = float(self._relaxation_stretch.sum()) / diffuse_area
+            dsigma += (self.parameters.resolved_tension_stiffness * strain_rate) * self.gate
 
     def _enforce_volume(self, dphi: np.ndarray) -> None:
         """Add c f|∇φ| to ∂φ/∂t with c such that the diffuse volume ∫(1 − φ)/2 is constant.

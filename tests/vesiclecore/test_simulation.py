@@ -194,3 +194,21 @@ def test_failure_hint_names_the_tension_diffusion_only_after_a_stretch_runaway()
     assert tension_instability_hint([0.1, 50.0], 400.0) == ""
     # growth just below the threshold is not enough
     assert tension_instability_hint([1.0, 1.0, 1.0, 1.0, 9.0, 9.5], 400.0) == ""
+
+
+def test_interface_tension_source_restores_the_area_the_relaxation_removes(tmp_path):
+    """A prolate τ = 0.8 relaxing at ε = 0.25 loses area through the phase-field relaxation,
+    which the paper's σ (source ∇_s·v) never sees; with the relaxation's areal strain in the σ
+    source ("interface") the loss is less than half (measured: −4.6 % against −1.8 %) and τ stays
+    nearer its target."""
+    drifts, measured = {}, {}
+    for source in ("flow", "interface"):
+        _result, ds = _run(tmp_path, f"{source}.nc", reduced_volume=0.8, end_time=0.4,
+                           interface_width=0.25, grid_points=28, output_interval=0.04,
+                           snapshot_interval=0.4, rkc_max_time_step=0.02, tension_source=source)
+        assert ds.attrs["status"] == "completed", source
+        drifts[source] = float(ds["area"][-1] / ds["area"][0] - 1)
+        measured[source] = float(ds["reduced_volume_measured"][-1])
+    assert drifts["flow"] < -0.01  # the loss the option removes is there
+    assert abs(drifts["interface"]) < 0.5 * abs(drifts["flow"]), drifts
+    assert abs(measured["interface"] - 0.8) < abs(measured["flow"] - 0.8), measured

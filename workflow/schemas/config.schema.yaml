@@ -279,6 +279,12 @@ $defs:
           high C_κ") [τ_κ]
         type: number
         exclusiveMinimum: 0
+      tension_source:
+        description: 'what stretches the membrane in the σ equation: the flow (∇_s·v, Eq. 12) or the interface''s
+          motion (the flow plus the phase-field relaxation; docs/physics.md, "Tension source")'
+        enum:
+        - flow
+        - interface
       spontaneous_curvature:
         description: spontaneous curvature c0 [1/R]
         type: number
