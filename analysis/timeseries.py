@@ -9,7 +9,10 @@ A quantity is judged only on its *settled window*, never on the transient:
    323 (1997); Hoad, Robinson & Davies, J. Oper. Res. Soc. 61, 1389 (2010)): batch means of 5
    samples Y_j, truncation d* = argmin_d Σ_{j>d} (Y_j − Ȳ_d)² / (n_b − d)², searched over the first
    half of the candidate. If d* lands at the end of that search range the series is still relaxing
-   and there is no settled window.
+   and there is no settled window. A candidate whose whole range (max − min) is within
+   ``drift_tolerance`` has no transient left to cut and is kept whole: MSER was made for noisy
+   output, and on the smooth, noise-free approach of a simulation (θ∞ − A e^(−t/T)) it puts d* at
+   the end of its search range however small A has become.
 3. The remaining window is checked for drift: the least-squares line through it changes by
    |slope| × duration, which must not exceed ``drift_tolerance`` plus three standard errors of that
    change (so that noise alone does not reject a settled series).
@@ -161,7 +164,10 @@ def find_settled_window(
                              f"only {t.size} finite samples (need {min_samples})")
     t_candidate = t[-1] - fraction * (t[-1] - t[0])
     start = int(np.searchsorted(t, t_candidate, side="left"))
-    cut, hit_limit = mser_truncation(y[start:])
+    if np.ptp(y[start:]) <= drift_tolerance:
+        cut, hit_limit = 0, False  # nothing left to truncate (module docstring, step 2)
+    else:
+        cut, hit_limit = mser_truncation(y[start:])
     start += cut
     start_time = float(t[start])
     n_window = t.size - start

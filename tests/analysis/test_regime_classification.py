@@ -170,3 +170,19 @@ def test_settled_window_and_oscillation_fit_primitives():
     assert fit.period == pytest.approx(1.3, rel=1e-4)
     assert fit.amplitude == pytest.approx(0.3, rel=1e-3)
     assert fit.slope == pytest.approx(0.01, rel=1e-2)
+
+
+def test_a_smooth_approach_within_the_tolerance_is_settled_over_the_whole_window():
+    """θ∞ − A e^(−t/τ) without noise, as a simulation gives it: once the candidate window varies
+    by less than the drift tolerance it is settled over all of it (MSER alone calls it still
+    relaxing); a window that still varies by more stays unsettled."""
+    t = np.linspace(0.0, 6.0, 301)
+    settled = 26.2 * DEG - 26.0 * DEG * np.exp(-t / 0.6)  # varies by 0.17° over t >= 3
+    window = find_settled_window(t, settled, drift_tolerance=0.5 * DEG)
+    assert window.settled and window.start_time == pytest.approx(3.0, abs=0.02)
+    result = classify_series(t, settled, 0.5)
+    assert result.regime == "tank_treading"
+    assert result.inclination_angle == pytest.approx(26.2 * DEG, abs=0.2 * DEG)
+    relaxing = 26.2 * DEG - 26.0 * DEG * np.exp(-t / 2.0)  # varies by 3.6° over t >= 3
+    assert not find_settled_window(t, relaxing, drift_tolerance=0.5 * DEG).settled
+    assert classify_series(t, relaxing, 0.5).regime == "undetermined"
