@@ -373,14 +373,23 @@ def _slug(chosen: dict) -> str:
     return "_".join(f"{short[k]}{v:g}" for k, v in chosen.items())
 
 
+def _values_with_data(ds: xr.Dataset, axis: str, variable: str) -> int:
+    """How many values of ``axis`` hold a finite ``variable`` at some point of the other axes."""
+    if variable not in ds:
+        return 0
+    finite = np.isfinite(ds[variable])
+    others = [d for d in finite.dims if d != axis]
+    return int(finite.any(dim=others).sum()) if others else int(finite.sum())
+
+
 def make_all_figures(sweep_ds: xr.Dataset, out_dir) -> list:
     """Write every figure the sweep's axes allow into ``out_dir``; return the paths.
 
     Always: ``sweep_overview`` (the runs by regime). Regime maps for every pair of multi-valued axes
     (other than ``interface_width``) at each combination of the remaining ones that holds a run
-    (finest ε); θ against λ and against τ when those axes have several values; the tumbling
-    period against λ when any run tumbles; with several ε, the extrapolation figure and θ(ε = 0)
-    against λ / τ. A figure that cannot be made is skipped with the reason logged.
+    (finest ε); θ against λ, τ and C_κ when at least two values of that axis hold a steady
+    angle; the tumbling period against λ when any run tumbles; with several ε, the extrapolation
+    figure and θ(ε = 0) against λ / τ. A figure that cannot be made is skipped with the reason logged.
     """
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
@@ -417,6 +426,11 @@ def make_all_figures(sweep_ds: xr.Dataset, out_dir) -> list:
     for against in ("viscosity_ratio", "reduced_volume", "capillary_number"):
         if against not in multi:
             log.info("no inclination_angle vs %s figure: the axis has one value", against)
+            continue
+        filled = _values_with_data(ds, against, "inclination_angle")
+        if filled < 2:
+            log.info("no inclination_angle vs %s figure: %d value(s) of the axis hold a steady "
+                     "angle (a curve needs two)", against, filled)
             continue
         paths += plot_angle(ds, against, out / f"inclination_angle_vs_{against}")
     if "tumbling_period" in ds and np.isfinite(ds["tumbling_period"].values).any():

@@ -2,10 +2,12 @@
 # Validated against workflow/schemas/config.schema.yaml (every key there has a description; unknown
 # keys are errors). Parameter names and meanings: docs/interfaces.md. Workflow: docs/workflow.md.
 #
-# Sized for a 2-core machine: about 10-15 minutes in all. It yields results/sweep.nc, the shape
-# catalog results/catalog/ and the phase-diagram figures results/figures/. The resolution is
-# coarse (interface width 0.2 R): the numbers show the trends, not converged values (those need the
-# ε -> 0 extrapolation of the paper, with ε as a sweep axis).
+# Sized for a 2-core machine: about 10 minutes in all, compilation included. It yields
+# results/sweep.nc, the shape catalog results/catalog/ and the figures results/figures/: the three
+# equilibrium shapes classified `equilibrium`, and the tank-treading angle of each of them in
+# shear next to the Keller–Skalak and small-deformation curves. The resolution is coarse
+# (interface width 0.2 R): the numbers show the trends, not converged values (those need the
+# ε -> 0 extrapolation of the paper, with ε as a sweep axis; docs/validation.md).
 
 # Named sweeps. Each is a grid (Cartesian product) over any of the four sweep axes
 # reduced_volume, capillary_number, viscosity_ratio, interface_width, plus fixed parameters.
@@ -15,7 +17,8 @@
 # (h = ε / width_to_spacing) unless grid_points is set.
 sweeps:
   # Relaxation without flow (capillary_number 0) from a prolate start: the equilibrium shapes of
-  # the catalog, and the initial states of the shear sweep below.
+  # the catalog, and the initial states of the shear sweep below. Each run stops once its bending
+  # energy has settled (2.4-3.1 τ_κ, about a minute each on one core).
   equilibrium:
     description: Equilibrium shapes on the prolate branch for three reduced volumes.
     grid:
@@ -24,27 +27,31 @@ sweeps:
       capillary_number: 0.0    # no flow
       viscosity_ratio: 1.0     # irrelevant at rest; 1 selects the fast direct Stokes solver
       initial_shape: prolate
-      end_time: 2.0            # τ_κ of relaxation (the slowest shape modes relax in ~1 τ_κ)
-      output_interval: 0.02    # 100 samples (the regime analysis needs at least 20)
+      tension_source: interface  # holds the area, so τ stays at its target (docs/physics.md)
+      end_time: 6.0            # τ_κ at most
+      stop_when_settled: true  # stop once E_b varies by < 1e-3 over settle_window
+      settle_window: 1.0
+      output_interval: 0.02
       snapshot_interval: 0.5
 
-  # Simple shear at one capillary number for a few viscosity ratios (tank-treading at λ = 1,
-  # towards tumbling / swinging as λ grows). Each run starts from the equilibrium shape of the
-  # same reduced volume (seed_from), so the DAG runs `equilibrium` first. The runs are short, a
-  # strain of γ t = 0.4, because λ ≠ 1 needs the iterative Stokes solver (~7x the cost of λ = 1:
-  # ~5 min per τ_κ at 36³ on one core): they show the onset, not the regimes; classifying the
-  # regimes needs end_time 5-10 (hours on this machine).
-  shear_viscosity_ratio:
-    description: Shear flow, small sweep in the viscosity ratio from equilibrium shapes.
+  # Simple shear at C_κ = 0.5 and λ = 1: tank-treading, the steady inclination angle θ(τ). Each
+  # run starts from the equilibrium shape of the same reduced volume (seed_from), so the DAG runs
+  # `equilibrium` first, and stops once θ has settled (θ passes a maximum near t = 2.5 and falls
+  # by ~2° over the next 4 τ_κ; 1-2 min each on one core). τ = 0.8 is left out: at this width
+  # its shear run loses 5 % of its area by t ≈ 3.4 and fails (docs/physics.md, "Tension
+  # regularisation at high C_κ").
+  shear:
+    description: Tank-treading in shear at C_kappa = 0.5, lambda = 1, from the equilibrium shapes.
     grid:
-      reduced_volume: [0.9]
-      viscosity_ratio: {start: 1.0, stop: 9.0, num: 3}   # 1, 5, 9
+      reduced_volume: [0.9, 0.95]
     parameters:
-      capillary_number: 1.0    # shear rate γ = 1 / τ_κ
-      end_time: 0.4            # τ_κ of shear
-      output_interval: 0.01    # 40 samples (a multiple of the solver's time step, 1/300)
-      snapshot_interval: 0.25
-      stokes_tolerance: 1.0e-5 # iterative Stokes solve to 1e-5 (default 1e-8): ~40 % faster
+      capillary_number: 0.5    # shear rate γ = 0.5 / τ_κ
+      viscosity_ratio: 1.0
+      end_time: 10.0           # τ_κ at most
+      stop_when_settled: true  # stop once θ varies by < 1e-3 rad over settle_window
+      settle_window: 2.0
+      output_interval: 0.02
+      snapshot_interval: 1.0
     # Initial state: the final state of the run of `equilibrium` with the same seed_match values.
     seed_from: equilibrium
     seed_match: [reduced_volume, interface_width]
@@ -81,6 +88,6 @@ numba_cache_dir: null
 resource_model:
   memory_safety_factor: 1.2      # mem_mb = 1.2 x the solver's estimate of the peak memory
   startup_seconds: 10            # imports, cache load, FFT planning, output
-  seconds_per_point_per_time: 1.0e-3  # per grid point and τ_κ at h = 1/6 (36³ under shear: 42 s/τ_κ)
+  seconds_per_point_per_time: 3.0e-4  # per grid point and τ_κ at h = 1/6 (36³ under shear: 13 s/τ_κ)
   iterative_stokes_factor: 7     # λ ≠ 1: the iterative Stokes solve (36³: 250-300 s/τ_κ)
   runtime_safety_factor: 3.0     # margin on the runtime estimate (shared machines vary 2x)

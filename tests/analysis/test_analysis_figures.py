@@ -43,8 +43,9 @@ def test_make_all_figures_from_a_small_sweep(tmp_path):
     assert "tumbling_period_vs_viscosity_ratio" in names
     assert "extrapolation_interface_width" in names
     assert "inclination_angle_extrapolated_vs_viscosity_ratio" in names
-    # τ has one value: no figure over it
+    # τ has one value: no figure over it; only C_κ = 1 has a steady angle: no curve against C_κ
     assert not any("vs_reduced_volume" in n for n in names)
+    assert "inclination_angle_vs_capillary_number" not in names
     svg = (tmp_path / "regime_map_viscosity_ratio_vs_capillary_number.svg").read_text()
     assert "Keller" in svg  # the theory threshold is drawn and labelled
     assert "not run" not in svg  # a cell without a run is just empty

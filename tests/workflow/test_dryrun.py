@@ -89,7 +89,7 @@ def test_default_config_plans_the_documented_sweep(workdir):
     assert done.returncode == 0, done.stderr
     jobs = planned_jobs(done.stdout)
     seeded = planned_run_ids(done.stdout)
-    assert jobs["simulate"] == len(seeded) == 6
+    assert jobs["simulate"] == len(seeded) == 5
     assert {"aggregate", "catalog", "figures"} <= set(jobs)
     assert jobs["run_view"] == len(seeded)  # one figure of each run, for the report
 
