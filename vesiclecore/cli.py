@@ -2,7 +2,7 @@
 
     vesicle run [--config FILE.yaml] [--<parameter> VALUE ...] --output PATH.nc
                 [--no-resume] [--overwrite]
-    vesicle warmup                  compile (and cache) every kernel on a tiny grid
+    vesicle warmup [--threads N]    compile (and cache) every kernel on a tiny grid
     vesicle bench [--json]          performance figures (see docs/performance.md)
 
 Every parameter of :class:`vesiclecore.config.SimulationParameters` is an option
@@ -93,7 +93,11 @@ def build_parser(add_commands: Callable[..., None] | None = None) -> argparse.Ar
             default=argparse.SUPPRESS, metavar="VALUE", help=option_help(f),
         )
 
-    commands.add_parser("warmup", help="compile and cache all kernels on a tiny grid")
+    warmup = commands.add_parser("warmup", help="compile and cache all kernels on a tiny grid",
+                                 allow_abbrev=False)
+    warmup.add_argument("--threads", type=int, default=None, metavar="N",
+                        help="compile for runs of N threads only (the serial variants for N = 1, "
+                             "the threaded ones for N > 1); default: both")
 
     bench = commands.add_parser("bench", help="measure the time step against the machine's floor",
                                 allow_abbrev=False)
@@ -193,7 +197,7 @@ def _run(args) -> int:
     return 0
 
 
-def _warmup() -> int:
+def _warmup(threads: int | None = None) -> int:
     import time
 
     import numba
@@ -201,9 +205,16 @@ def _warmup() -> int:
     from vesiclecore.config import SimulationParameters
     from vesiclecore.simulation import Simulation
 
+    if threads is not None and threads < 1:
+        print(f"vesicle: error: --threads = {threads}: must be an integer >= 1", file=sys.stderr)
+        return EXIT_BAD_INPUT
     start = time.perf_counter()
-    # serial kernels always; the threaded variants too where more than one thread is possible
-    thread_counts = sorted({1, min(2, numba.config.NUMBA_NUM_THREADS)})
+    # the kernel variants a run of `threads` threads uses (_runtime.jit_parallel); by default
+    # the serial ones and, where more than one thread is possible, the threaded ones too
+    if threads is None:
+        thread_counts = sorted({1, min(2, numba.config.NUMBA_NUM_THREADS)})
+    else:
+        thread_counts = [min(2 if threads > 1 else 1, numba.config.NUMBA_NUM_THREADS)]
     cases = [(1.0, "helfrich", "rkc2"), (2.0, "variational", "rk4")]
     for threads in thread_counts:
         for ratio, bending, integrator in cases:
@@ -261,7 +272,7 @@ def dispatch(args: argparse.Namespace) -> int:
     if args.command == "run":
         return _run(args)
     if args.command == "warmup":
-        return _warmup()
+        return _warmup(args.threads)
     if args.command == "bench":
         return _bench(args)
     return EXIT_BAD_INPUT

@@ -182,3 +182,10 @@ def test_resume_with_an_earlier_end_time_is_refused_and_wall_time_accumulates(tm
     assert checkpoint_path(target).exists()  # refused, nothing lost
     Simulation(parameters, target).run()
     assert float(open_run_file(target).attrs["wall_time_seconds"]) > first_wall
+
+
+def test_warmup_refuses_a_thread_count_below_one(capsys):
+    from vesiclecore import cli
+
+    assert cli.main(["warmup", "--threads", "0"]) == 2
+    assert "--threads = 0: must be an integer >= 1" in capsys.readouterr().err

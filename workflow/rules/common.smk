@@ -192,5 +192,6 @@ def warm_kernel_cache(log_path):
     from vesicle_workflow.warmup import ensure_warm
 
     with open(log_path, "a") as log_file:
-        compiled = ensure_warm([*solver_command(SIMULATE["command"]), "warmup"], log_file)
+        compiled = ensure_warm([*solver_command(SIMULATE["command"]), "warmup", "--threads",
+                                str(SIMULATE["threads"])], log_file)
         print(f"kernel cache {'compiled' if compiled else 'already warm'}", file=log_file)

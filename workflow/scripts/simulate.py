@@ -40,7 +40,7 @@ def main(smk) -> None:
     # Normally a no-op (rule warm_cache ran first); after a change of the solver, the first job
     # re-compiles the kernels once while the others wait for it.
     prefix = solver_command(simulate["command"])
-    ensure_warm([*prefix, "warmup"], sys.stderr)
+    ensure_warm([*prefix, "warmup", "--threads", str(smk.threads)], sys.stderr)
 
     command = [
         *prefix,
