@@ -86,10 +86,16 @@ def build_parser(add_commands: Callable[..., None] | None = None) -> argparse.Ar
     groups = {name: run.add_argument_group(f"{name} parameters (override the YAML file)")
               for name in GROUPS}
     for f in _parameter_fields():
+        flag = "--" + f.name.replace("_", "-")
+        if f.type in (bool, "bool"):  # a switch pair: --conserve-volume / --no-conserve-volume
+            groups[spec_of(f).group].add_argument(
+                flag, dest=f.name, action=argparse.BooleanOptionalAction,
+                default=argparse.SUPPRESS, help=option_help(f))
+            continue
         groups[spec_of(f).group].add_argument(
             # SUPPRESS: an option given as null or "" reaches the validation as None (refused
             # where the parameter is not nullable), instead of falling back to the default
-            "--" + f.name.replace("_", "-"), dest=f.name, type=_parse_value,
+            flag, dest=f.name, type=_parse_value,
             default=argparse.SUPPRESS, metavar="VALUE", help=option_help(f),
         )
 

@@ -48,6 +48,16 @@ def test_every_option_of_vesicle_run_explains_its_parameter():
         assert spec.description and spec.description in helps[field.name], field.name
 
 
+def test_boolean_parameters_are_switch_pairs_on_the_command_line():
+    parser = build_parser()
+    base = ["run", "--output", "x.nc"]
+    assert parser.parse_args([*base, "--conserve-volume"]).conserve_volume is True
+    assert parser.parse_args([*base, "--no-stop-when-settled"]).stop_when_settled is False
+    assert not hasattr(parser.parse_args(base), "conserve_volume")  # the YAML/default decides
+    with pytest.raises(SystemExit):  # a value after a switch is not an option's argument
+        parser.parse_args([*base, "--conserve-volume", "false"])
+
+
 def _just_outside(spec, integer):
     """A value just beyond each declared bound (the bound itself for a strict one)."""
     for key in BOUNDS:

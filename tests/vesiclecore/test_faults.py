@@ -111,7 +111,7 @@ def test_command_line_reports_a_typo_in_the_yaml_file(tmp_path):
 
 def test_command_line_exit_status_of_a_failed_run(tmp_path):
     code, err = _run_to_completion(tmp_path / "bad.nc", "1.0",
-                                   ["--time-step", "0.05", "--check-time-step", "false",
+                                   ["--time-step", "0.05", "--no-check-time-step",
                                     "--time-integrator", "rk4"])
     assert code == 1
     assert "run failed:" in err.splitlines()[-1]
