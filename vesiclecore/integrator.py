@@ -175,10 +175,9 @@ class RKC2Stepper:
     ~s²/4 times longer than the RK4 step at s/4 times its cost. The number of stages follows the
     spectral-radius estimate ρ of :func:`vesiclecore.config.time_step_limits` (with the same
     factor-2 margin as the RK4 step), and the accuracy is second order (verified against RK4 in
-    the tests). Weakly damped advection modes grow by |R(iy)| − 1 per step: 1.4e-4 at the
-    advection number y = dt|v|/h = 0.25 that the automatic dt keeps at the membrane, 2.2e-3 at the
-    y = 0.5 it allows at the box edge, where only σ is advected
-    (:func:`vesiclecore.stability.rkc2_time_step`).
+    the tests). Weakly damped advection modes grow by |R(iy)| − 1 per step: 2.2e-3 at the
+    advection number y = dt|v|/h = 0.5 that the automatic dt keeps at the membrane and at the box
+    edge (:func:`vesiclecore.stability.rkc2_time_step`).
     """
 
     def __init__(self, model: VesicleModel, spectral_radius: float):

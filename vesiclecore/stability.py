@@ -19,9 +19,10 @@ __all__ = ["TimeStepLimits", "time_step_limits", "rkc2_stages_for", "rkc2_time_s
 RK4_REAL_STABILITY = 2.785
 #: automatic dt is this fraction of the tightest stability estimate
 TIME_STEP_SAFETY = 0.5
-#: RKC2's automatic dt keeps dt |v|/h at the membrane below this: |R(iy)| − 1 ≈ 1.4e-4 per step,
-#: far below the damping of the membrane's shape and tension modes
-RKC_MEMBRANE_ADVECTION_NUMBER = 0.25
+#: RKC2's automatic dt keeps dt |v|/h at the membrane below this (with |v| the bound of
+#: :func:`advection_speeds`, about twice the measured speeds): |R(iy)| − 1 ≈ 2.2e-3 per step, far
+#: below the damping of the membrane's shape and tension modes; measured stable at twice it
+RKC_MEMBRANE_ADVECTION_NUMBER = 0.5
 #: ... and at the box edge, where only σ is advected (φ = 1 there, its modes damped at 2/τ_φ):
 #: |R(iy)| − 1 ≈ 2.2e-3 per step for the grid-scale σ modes, which D_σ q² dt offsets
 RKC_EDGE_ADVECTION_NUMBER = 0.5

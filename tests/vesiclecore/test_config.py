@@ -98,11 +98,11 @@ def test_rkc2_time_step_follows_advection_not_stiffness():
     dt = p.resolved_time_step()
     assert dt > 10 * rk4.resolved_time_step()
     h, a, half_box = p.grid_spacing, p.membrane_extent, p.resolved_box_length / 2
-    # advection numbers: 0.25 at the membrane (|v| ≤ 2 γ a + 1), 0.5 at the box edge
-    assert dt <= 0.25 * h / (2 * 0.5 * a + 1) + 1e-15
+    # advection numbers: 0.5 at the membrane (|v| ≤ 2 γ a + 1) and at the box edge
+    assert dt <= 0.5 * h / (2 * 0.5 * a + 1) + 1e-15
     assert dt <= 0.5 * h / (0.5 * half_box + 1) + 1e-15
     # the bound that limits is reached up to the rounding to whole steps per sample
-    assert dt > 0.5 * min(0.25 * h / (2 * 0.5 * a + 1), 0.5 * h / (0.5 * half_box + 1))
+    assert dt > 0.5 * min(0.5 * h / (2 * 0.5 * a + 1), 0.5 * h / (0.5 * half_box + 1))
     # the stiffness changes the stage count, not dt
     stiffer = p.replace(tension_stiffness=5000.0)
     assert stiffer.resolved_time_step() == dt
