@@ -2,7 +2,7 @@
 # Validated against workflow/schemas/config.schema.yaml (every key there has a description; unknown
 # keys are errors). Parameter names and meanings: docs/interfaces.md. Workflow: docs/workflow.md.
 #
-# Sized for a 2-core machine: about 10 minutes in all, compilation included. It yields
+# Sized for a 2-core machine: about 4 minutes in all, compilation included. It yields
 # results/sweep.nc, the shape catalog results/catalog/ and the figures results/figures/: the three
 # equilibrium shapes classified `equilibrium`, and the tank-treading angle of each of them in
 # shear next to the Keller–Skalak and small-deformation curves. The resolution is coarse

@@ -4,9 +4,11 @@ For each grid size N the benchmark builds a realistic state (prolate τ = 0.9 ve
 C_κ = 0.5) and measures, as medians over repeats with min–max:
 
 - the full RK4 step (4 rate evaluations: geometry, both forces, Stokes solve, tension and
-  phase-field rates, RK combination), for λ = 1 (direct Stokes) and λ = 2 (GMRES, viscosity
-  contrast), as seconds per step and grid-point updates per second; and the RKC2 step of the
-  default integrator with its longer dt, as seconds per unit of simulated time against RK4's;
+  phase-field rates, RK combination), for λ = 1 (direct Stokes) and λ = 2, 5, 10 (GMRES,
+  viscosity contrast), as seconds per step and grid-point updates per second, with the GMRES
+  iterations per rate evaluation and the step's cost against the λ = 1 step; and the RKC2 step
+  of the default integrator with its longer dt, as seconds per unit of simulated time against
+  RK4's;
 - a breakdown of one rate evaluation by phase (geometry, forces, Stokes FFTs, pointwise updates);
 - the floor: the FFT time of the transforms one step needs with the solver's own plans and
   threads, plus the time to stream the bytes a fully fused step must read and write once, at the
@@ -40,6 +42,8 @@ __all__ = ["run_benchmark", "DEFAULT_SIZES"]
 DEFAULT_SIZES = (32, 48, 64, 96, 128)
 #: float64 fields a fully fused step must read (φ, σ) and write (φ, σ, u) once per stage
 FUSED_STEP_FIELD_PASSES = 4 * (2 + 2 + 3)
+#: viscosity ratios λ of the contrast steps; the first is also reported as ``contrast``
+CONTRAST_RATIOS = (2.0, 5.0, 10.0)
 
 
 def _parameters(points: int, viscosity_ratio: float = 1.0, threads: int = 1):
@@ -136,9 +140,11 @@ def _numpy_rates(model, params, phi, sigma):
 def _measure_size(points, repeats, threads, numpy_reference, contrast=True):
     set_threads(threads)
     out = {}
-    variants = (("uniform", 1.0), ("contrast", 2.0)) if contrast else (("uniform", 1.0),)
+    variants = [("uniform", 1.0)]
+    if contrast:
+        variants += [(f"contrast_{ratio:g}", ratio) for ratio in CONTRAST_RATIOS]
     for label, ratio in variants:
-        # the GMRES step costs ~10 uniform steps: fewer repeats on large grids
+        # a GMRES step costs several uniform steps: fewer repeats on large grids
         variant_repeats = repeats if label == "uniform" or points <= 64 else max(1, repeats // 3)
         params = _parameters(points, ratio, threads)
         dt = params.resolved_time_step()
@@ -150,37 +156,48 @@ def _measure_size(points, repeats, threads, numpy_reference, contrast=True):
         _current, peak_memory = tracemalloc.get_traced_memory()
         tracemalloc.stop()
         ffts_before = model.stokes.fft_count
+        iterations_before, evaluations_before = model.stokes.total_iterations, model.evaluations
         step = _timed(lambda s=stepper, f=phi, g=sigma, d=dt: s.step(f, g, d), variant_repeats)
         ffts_per_step = (model.stokes.fft_count - ffts_before) / (variant_repeats + 1)
-        out[label] = {"step_seconds": step, "ffts_per_step": ffts_per_step,
-                      "gmres_iterations_last_stage": model.stokes.last_iterations}
-        if label == "uniform":
-            # the default integrator: one RKC2 step covers dt_rkc2 with s stages
-            radius = params.time_step_limits().stiff_spectral_radius
-            rkc = RKC2Stepper(model, radius)
-            rkc_dt = params.replace(time_integrator="rkc2").resolved_time_step()
-            rkc_step = _timed(lambda s=rkc, f=phi, g=sigma, d=rkc_dt: s.step(f, g, d), repeats)
-            out["rkc2"] = {"step_seconds": rkc_step, "time_step": rkc_dt,
-                           "stages": rkc.stages_for(rkc_dt), "rk4_time_step": dt,
-                           "seconds_per_unit_time": rkc_step["median"] / rkc_dt,
-                           "rk4_seconds_per_unit_time": step["median"] / dt}
-        if label == "uniform":
-            out["breakdown_seconds"] = _phase_breakdown(model, phi, sigma, repeats)
-            single_fft = _timed(lambda m=model: m.stokes._forward[0].execute(), repeats)["median"]
-            inverse_fft = _timed(lambda m=model: m.stokes._backward[0].execute(), repeats)["median"]
-            fft_floor = ffts_per_step / 2 * (single_fft + inverse_fft)
-            bandwidth = _triad_bandwidth(phi.size, repeats)
-            stream_floor = FUSED_STEP_FIELD_PASSES * 8 * phi.size / bandwidth
-            out["floor_seconds"] = fft_floor + stream_floor
-            out["floor_breakdown"] = {"ffts": fft_floor, "streaming": stream_floor,
-                                      "triad_bandwidth_bytes_per_second": bandwidth}
-            out["peak_memory_bytes"] = peak_memory
-            if numpy_reference:
-                reference = _timed(lambda m=model, p=params, f=phi, g=sigma: _numpy_rates(m, p, f, g),
-                                   max(1, repeats // 2))["median"]
-                compiled = out["breakdown_seconds"]["rate_evaluation"]
-                out["numpy_rate_evaluation_seconds"] = reference
-                out["numpy_reference_speedup"] = reference / compiled
+        entry = {"step_seconds": step, "ffts_per_step": ffts_per_step,
+                 "gmres_iterations_last_stage": model.stokes.last_iterations}
+        if label != "uniform":
+            entry["viscosity_ratio"] = ratio
+            entry["gmres_iterations_per_rate_evaluation"] = (
+                (model.stokes.total_iterations - iterations_before)
+                / (model.evaluations - evaluations_before))
+            entry["step_ratio_to_uniform"] = (step["median"]
+                                              / out["uniform"]["step_seconds"]["median"])
+            out.setdefault("viscosity_contrast", {})[f"{ratio:g}"] = entry
+            if ratio == CONTRAST_RATIOS[0]:
+                out["contrast"] = entry
+            continue
+        out[label] = entry
+        # the default integrator: one RKC2 step covers dt_rkc2 with s stages
+        radius = params.time_step_limits().stiff_spectral_radius
+        rkc = RKC2Stepper(model, radius)
+        rkc_dt = params.replace(time_integrator="rkc2").resolved_time_step()
+        rkc_step = _timed(lambda s=rkc, f=phi, g=sigma, d=rkc_dt: s.step(f, g, d), repeats)
+        out["rkc2"] = {"step_seconds": rkc_step, "time_step": rkc_dt,
+                       "stages": rkc.stages_for(rkc_dt), "rk4_time_step": dt,
+                       "seconds_per_unit_time": rkc_step["median"] / rkc_dt,
+                       "rk4_seconds_per_unit_time": step["median"] / dt}
+        out["breakdown_seconds"] = _phase_breakdown(model, phi, sigma, repeats)
+        single_fft = _timed(lambda m=model: m.stokes._forward[0].execute(), repeats)["median"]
+        inverse_fft = _timed(lambda m=model: m.stokes._backward[0].execute(), repeats)["median"]
+        fft_floor = ffts_per_step / 2 * (single_fft + inverse_fft)
+        bandwidth = _triad_bandwidth(phi.size, repeats)
+        stream_floor = FUSED_STEP_FIELD_PASSES * 8 * phi.size / bandwidth
+        out["floor_seconds"] = fft_floor + stream_floor
+        out["floor_breakdown"] = {"ffts": fft_floor, "streaming": stream_floor,
+                                  "triad_bandwidth_bytes_per_second": bandwidth}
+        out["peak_memory_bytes"] = peak_memory
+        if numpy_reference:
+            reference = _timed(lambda m=model, p=params, f=phi, g=sigma: _numpy_rates(m, p, f, g),
+                               max(1, repeats // 2))["median"]
+            compiled = out["breakdown_seconds"]["rate_evaluation"]
+            out["numpy_rate_evaluation_seconds"] = reference
+            out["numpy_reference_speedup"] = reference / compiled
     step_median = out["uniform"]["step_seconds"]["median"]
     out["step_seconds"] = step_median
     out["points_per_second"] = points**3 / step_median

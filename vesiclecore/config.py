@@ -119,7 +119,8 @@ class SimulationParameters:
         "auto", "", "flow", "direct (λ = 1 only), relaxation (GMRES) or auto",
         choices=STOKES_SOLVERS)
     stokes_tolerance: float = parameter(
-        1e-8, "1", "flow", "relative residual of the GMRES (viscosity-contrast) solve",
+        1e-5, "1", "flow", "relative residual ‖b − A u‖/‖u₁‖ of the GMRES (viscosity-contrast) "
+        "solve (docs/physics.md, \"Flow: quasi-static Stokes\")",
         exclusive_minimum=0, exclusive_maximum=1e-2)
     # ---- discretisation
     interface_width: float = parameter(

@@ -10,6 +10,10 @@ Both steppers call ``interrupt_check()`` (a no-op unless the owner sets one) bef
 a signal is then honoured within a step of many stages. When it raises, the step is abandoned
 and (φ, σ) hold the state at the step's start again.
 
+Every step starts with the Stokes solver's history of earlier solutions forgotten (the λ ≠ 1
+initial guess is combined from the solutions of the step's own stages), so that a step depends on
+its start state only and a resumed run repeats an uninterrupted one bit for bit.
+
 The steppers own all their scratch arrays; the linear combinations are fused Numba kernels (one
 pass over both fields per stage). The rate at the start of a step can be computed ahead
 (``prepare``) for diagnostics and is then reused as the first stage.
@@ -80,6 +84,7 @@ class RK4Stepper:
 
     def prepare(self, phi: np.ndarray, sigma: np.ndarray) -> None:
         """Evaluate the rates at the current state; the model then holds its geometry and flow."""
+        self.model.begin_step()
         self.model.rates(phi, sigma, self._k_phi, self._k_sigma)
         self._first_rate_ready = True
 
@@ -90,6 +95,7 @@ class RK4Stepper:
         acc_phi, acc_sigma = self._acc_phi, self._acc_sigma
         st_phi, st_sigma = self._stage_phi, self._stage_sigma
         if not self._first_rate_ready:
+            model.begin_step()
             model.rates(phi, sigma, k_phi, k_sigma)
         self._first_rate_ready = False
         # (φ, σ) change only in _finish: an interrupt before it leaves the step's start state
@@ -195,6 +201,7 @@ class RKC2Stepper:
 
     def prepare(self, phi: np.ndarray, sigma: np.ndarray) -> None:
         """Evaluate the rates at the current state; the model then holds its geometry and flow."""
+        self.model.begin_step()
         self.model.rates(phi, sigma, self._f0_phi, self._f0_sigma)
         self._first_rate_ready = True
 
@@ -210,6 +217,7 @@ class RKC2Stepper:
         model = self.model
         f0_a, f0_b = self._f0_phi, self._f0_sigma
         if not self._first_rate_ready:
+            model.begin_step()
             model.rates(phi, sigma, f0_a, f0_b)
         self._first_rate_ready = False
         y0_a, y0_b = self._y0_phi, self._y0_sigma

@@ -9,6 +9,7 @@ from __future__ import annotations
 from vesiclecore.stability import rkc2_stages_for
 
 __all__ = ["MAX_GRID_POINTS", "MAX_RKC_STAGES", "MAX_TIME_STEPS", "MAX_SAMPLES", "GMRES_RESTART",
+           "STOKES_HISTORY",
            "estimated_memory_bytes", "check_cost"]
 
 #: largest N per side, given or derived (512³ needs ≈ 150 GB with every buffer, see below)
@@ -27,8 +28,11 @@ BASE_MEMORY_BYTES = 450e6
 FIELD_BYTES_PER_POINT = 300
 #: Krylov vectors the GMRES solve of λ ≠ 1 keeps between restarts (vesiclecore.stokes)
 GMRES_RESTART = 40
-#: the basis (restart + 1 vectors) and the GMRES solve's right-hand side, guess and solution
-KRYLOV_BYTES_PER_POINT = (GMRES_RESTART + 4) * 3 * 8
+#: earlier solutions (and their sources) the GMRES initial guess is combined from (vesiclecore.stokes)
+STOKES_HISTORY = 6
+#: the basis (restart + 1 vectors), the GMRES solve's right-hand side, guess and solution, and the
+#: history of solutions and sources
+KRYLOV_BYTES_PER_POINT = (GMRES_RESTART + 4 + 2 * STOKES_HISTORY) * 3 * 8
 SNAPSHOT_BYTES_PER_POINT = 2 * 4
 
 

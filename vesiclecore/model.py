@@ -40,6 +40,7 @@ from vesiclecore.geometry import (
     projected_divergence,
 )
 from vesiclecore.grid import Grid
+from vesiclecore.limits import STOKES_HISTORY
 from vesiclecore.operators import grad_at, lap_at, neighbour_tables
 from vesiclecore.stokes import StokesSolver
 
@@ -160,6 +161,7 @@ class VesicleModel:
             threads=parameters.threads,
             planning=parameters.fftw_planning,
             tolerance=parameters.stokes_tolerance,
+            history=0 if parameters.uses_direct_stokes else STOKES_HISTORY,
         )
         self._direct = parameters.uses_direct_stokes
         self.evaluations = 0
@@ -229,6 +231,12 @@ class VesicleModel:
         if self._direct:
             return self.stokes.solve_uniform()
         return self.stokes.solve_contrast(phi, self.grad_phi, initial_guess=self.stokes.velocity)
+
+    def begin_step(self) -> None:
+        """Mark the start of a time step: the λ ≠ 1 Stokes solve forgets the solutions of earlier
+        steps that its initial guess is combined from, so that a step depends on its start state
+        only and a resumed run repeats an uninterrupted one bit for bit."""
+        self.stokes.forget_history()
 
     def rates(self, phi, sigma, dphi, dsigma) -> None:
         """Fill dphi = ∂φ/∂t and dsigma = ∂σ/∂t at the state (φ, σ)."""

@@ -23,6 +23,15 @@ def test_benchmark_report_has_the_documented_keys_and_sane_values():
     assert report["threads"] == 1
     # a step of the GMRES (viscosity contrast) path needs more transforms than the direct one
     assert entry["contrast"]["ffts_per_step"] > entry["uniform"]["ffts_per_step"]
+    # λ = 2, 5, 10, the first also under its old key; a larger contrast needs more iterations
+    contrasts = entry["viscosity_contrast"]
+    assert entry["contrast"] == contrasts["2"]
+    iterations = [contrasts[ratio]["gmres_iterations_per_rate_evaluation"]
+                  for ratio in ("2", "5", "10")]
+    assert 0 < iterations[0] <= iterations[1] <= iterations[2]
+    for ratio in ("2", "5", "10"):
+        assert contrasts[ratio]["viscosity_ratio"] == float(ratio)
+        assert contrasts[ratio]["step_ratio_to_uniform"] > 1.0
 
 
 @pytest.mark.slow

@@ -48,6 +48,9 @@ class _LinearModel:
     def __init__(self, k):
         self.k = k
 
+    def begin_step(self):
+        pass
+
     def rates(self, phi, sigma, dphi, dsigma):
         dphi[...] = -self.k * phi
         dsigma[...] = -0.5 * sigma

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from vesiclecore.grid import Grid
-from vesiclecore.stokes import StokesSolver
+from vesiclecore.stokes import StokesConvergenceError, StokesSolver
 
 from .conftest import sphere_phase_field
 
@@ -117,3 +117,98 @@ def test_contrast_solution_satisfies_an_independent_residual(ratio):
         residuals.append(np.sqrt(np.mean(residual**2)) / np.sqrt(np.mean(force**2)))
     assert residuals[0] < 0.2
     assert residuals[1] < 0.4 * residuals[0]  # second order: ≈ 1/4
+
+
+def _relative_error(u, reference):
+    return np.sqrt(np.mean((u - reference) ** 2) / np.mean(reference**2))
+
+
+@pytest.mark.parametrize("ratio", [0.3, 4.0])
+def test_contrast_solve_is_as_accurate_as_its_tolerance_promises(ratio):
+    """From a cold start and from the warm start of a neighbouring problem, the velocity of a
+    solve to `tolerance` is within η_ref/min(η_in, η_out) · tolerance of a 10⁻¹² solve (the
+    bound of the module docstring), and divergence-free whatever the tolerance."""
+    grid, phi, grad_phi, force, solver = _membrane_problem(ratio)
+    tight = solver.solve_contrast(phi, grad_phi).copy()  # 1e-11, cold
+    solver.tolerance = 1e-13
+    solver.solve_contrast(phi, grad_phi, initial_guess=tight)
+    tight = solver.velocity.copy()
+    # a neighbouring problem: the force of a slightly moved, rescaled membrane
+    solver.force[...] = 1.02 * np.roll(force, 1, axis=3)
+    neighbour = solver.solve_contrast(phi, grad_phi).copy()
+    bound = solver.reference_viscosity / min(ratio, 1.0)
+    for tolerance in (1e-4, 1e-6):
+        solver.tolerance = tolerance
+        for guess in (None, neighbour):
+            solver.force[...] = force
+            u = solver.solve_contrast(phi, grad_phi, initial_guess=guess)
+            assert solver.last_residual <= tolerance
+            assert _relative_error(u, tight) < bound * tolerance, (tolerance, guess is None)
+            assert np.abs(_spectral_divergence(u, grid)).max() < 1e-11
+            np.testing.assert_array_equal(solver.force, force)  # the caller's input is kept
+
+
+def _moving_force_problem(history):
+    """Forces F_n = cos(n/3) F_a + sin(n/3) F_b on one membrane: every solution lies in the span
+    of three (u_a, u_b and the applied shear's), so the history's guess is exact after three."""
+    grid, phi, grad_phi, force, solver = _membrane_problem(2.0)
+    solver = StokesSolver(grid, 2.0, 1.0, shear_rate=1.0, planning="estimate", tolerance=1e-8,
+                          history=history)
+    other = np.roll(force, 3, axis=1)[::-1]
+    forces = [np.cos(n / 3) * force + np.sin(n / 3) * other for n in range(6)]
+    return grid, phi, grad_phi, forces, solver
+
+
+def test_the_history_guess_spans_the_solutions_of_earlier_stages():
+    grid, phi, grad_phi, forces, solver = _moving_force_problem(history=4)
+    plain = StokesSolver(grid, 2.0, 1.0, shear_rate=1.0, planning="estimate", tolerance=1e-8)
+    exact = StokesSolver(grid, 2.0, 1.0, shear_rate=1.0, planning="estimate", tolerance=1e-13)
+    for n, force in enumerate(forces):
+        for s in (solver, plain, exact):
+            s.force[...] = force
+            s.solve_contrast(phi, grad_phi, initial_guess=s.velocity)
+        if n >= 3:  # the force turned by 1/3 rad: the warm start is off by a third
+            assert solver.last_initial_residual < 1e-6 < 1e-2 < plain.last_initial_residual
+            assert solver.last_iterations <= 2 < plain.last_iterations
+        # the guess sets where GMRES starts, not how far it goes
+        bound = solver.reference_viscosity * solver.tolerance
+        assert _relative_error(solver.velocity, exact.velocity) < bound
+    assert solver.solves == len(forces) and solver.total_iterations < plain.total_iterations
+
+
+def test_a_foreign_warm_start_or_forget_history_repeats_a_fresh_solver_bit_for_bit():
+    """What a checkpointed run relies on: the history never outlives the trajectory it
+    describes. A warm start that is not the solver's last solution, or one after
+    ``forget_history``, gives exactly what a solver without a history gives."""
+    grid, phi, grad_phi, forces, solver = _moving_force_problem(history=4)
+    for force in forces[:4]:
+        solver.force[...] = force
+        solver.solve_contrast(phi, grad_phi, initial_guess=solver.velocity)
+    for forget, force in ((False, forces[4]), (True, forces[5])):
+        fresh = StokesSolver(grid, 2.0, 1.0, shear_rate=1.0, planning="estimate",
+                             tolerance=1e-8)
+        fresh.force[...] = solver.force[...] = force
+        # not the last solution; or the last solution, after forget_history
+        guess = 0.5 * solver.velocity if not forget else solver.velocity.copy()
+        if forget:
+            solver.forget_history()
+        expected = fresh.solve_contrast(phi, grad_phi, initial_guess=guess).copy()
+        np.testing.assert_array_equal(solver.solve_contrast(phi, grad_phi, initial_guess=guess),
+                                      expected)
+        assert solver.last_iterations == fresh.last_iterations > 0
+
+
+def test_contrast_solve_failures_are_reported_not_hidden():
+    grid, phi, grad_phi, force, solver = _membrane_problem(4.0)
+    calls = []
+    solver.interrupt_check = lambda: calls.append(1)
+    solver.tolerance, solver.max_iterations = 1e-12, 3
+    with pytest.raises(StokesConvergenceError, match="did not converge"):
+        solver.solve_contrast(phi, grad_phi)
+    assert len(calls) == solver.last_iterations == 3  # one call per GMRES iteration
+    solver.max_iterations = 400
+    solver.force[...] = force
+    solver.force[0, 3, 4, 5] = np.nan  # a blown-up state fails at once instead of iterating
+    with pytest.raises(StokesConvergenceError, match="not finite"):
+        solver.solve_contrast(phi, grad_phi)
+    assert solver.last_iterations == 0

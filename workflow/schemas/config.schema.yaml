@@ -320,7 +320,8 @@ $defs:
         - direct
         - relaxation
       stokes_tolerance:
-        description: relative residual of the GMRES (viscosity-contrast) solve
+        description: 'relative residual ‖b − A u‖/‖u₁‖ of the GMRES (viscosity-contrast) solve (docs/physics.md,
+          "Flow: quasi-static Stokes")'
         type: number
         exclusiveMinimum: 0
         exclusiveMaximum: 0.01
