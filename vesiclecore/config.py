@@ -296,8 +296,7 @@ class SimulationParameters:
                 raise ValueError(
                     f"time_step = {self.time_step!r}: beyond the advection limit of RKC2 on this "
                     f"grid (must be <= {bound:.3g} = {RKC_MAX_ADVECTION_NUMBER} h/|v| at the box "
-                    "edge); leave "
-                    "time_step unset to choose it automatically"
+                    "edge); leave time_step unset to choose it automatically"
                 )
         else:
             if self.time_step > limit.tightest:

@@ -16,10 +16,10 @@ loop vectoriser (e.g. ∇_s·v inside step 7, Δ_s ĉ inside step 4) runs 2–4�
 ∂φ/∂t = −v·∇φ + ε_φ [φ(1 − φ²) + ε² (∇²φ + ĉ |∇φ|)]                                 (C11)
 ∂σ/∂t = −v·∇σ + T f ∇_s·v + D_σ ∇²σ,   ∇_s·v = (1 − n̂n̂):∇v                      (12, C13)
 
-With ``tension_source = "interface"`` the source T f ∇_s·v becomes T f (∇_s·v − w ĉ): the local
-area change of the level sets moving with v and, along n̂, with the speed w = −R_φ/|∇φ| of the
-phase-field relaxation R_φ = ε_φ[φ(1 − φ²) + ε²(∇²φ + ĉ|∇φ|)] (docs/physics.md, "Tension
-source").
+With ``tension_source = "interface"`` the source gains T f ε̇_φ, the membrane average of the
+stretching −w ĉ of the level sets by their own motion w = −R_φ/|∇φ| under the phase-field
+relaxation R_φ = ε_φ[φ(1 − φ²) + ε²(∇²φ + ĉ|∇φ|)] (:meth:`VesicleModel._add_relaxation_stretch`;
+docs/physics.md, "Tension source").
 
 The fields of the last evaluation stay available on the model (``mean_curvature``,
 ``surface_delta``, ``surface_divergence``, ...) for diagnostics. Units: R, τ_κ, κ, η_out.

@@ -312,19 +312,15 @@ class StokesSolver:
         return 0.5 * (self.viscosity_outside - self.viscosity_inside)
 
     # ----------------------------------------------------------------------------- transforms
-    def _apply_inverse_operator(self, source: np.ndarray, viscosity: float, shift=0.0) -> None:
-        """velocity ← FFT⁻¹[(1 − k̂k̂)·source_k/(shift + η k²)].
-
-        The forward plans read :attr:`force`: another ``source`` is first copied into that buffer
-        (overwriting it).
-        """
-        if source is not self.force:
-            self.force[...] = source
-        for plan in self._forward:
+    def _invert(self, forward, backward, viscosity: float, shift: float = 0.0) -> None:
+        """Apply FFT⁻¹[(1 − k̂k̂)·g_k/(shift + η k²)] through one pair of plans (six transforms):
+        ``forward``/``backward`` read and write either :attr:`force` → :attr:`velocity` or the
+        contrast solve's work buffer in place."""
+        for plan in forward:
             plan.execute()
         _project_and_divide(self._spectrum, self._kz, self._ky, self._kx, viscosity, shift,
                             1.0 / float(self.grid.points) ** 3)
-        for plan in self._backward:
+        for plan in backward:
             plan.execute()
         self.fft_count += 6
 
@@ -342,19 +338,13 @@ class StokesSolver:
         return self._work
 
     def _invert_work(self, shift: float = 0.0) -> None:
-        """work ← FFT⁻¹[(1 − k̂k̂)·work_k/(shift + η_ref k²)] in place (six transforms)."""
-        for plan in self._forward_work:
-            plan.execute()
-        _project_and_divide(self._spectrum, self._kz, self._ky, self._kx,
-                            self.reference_viscosity, shift, 1.0 / float(self.grid.points) ** 3)
-        for plan in self._backward_work:
-            plan.execute()
-        self.fft_count += 6
+        """work ← FFT⁻¹[(1 − k̂k̂)·work_k/(shift + η_ref k²)] in place."""
+        self._invert(self._forward_work, self._backward_work, self.reference_viscosity, shift)
 
     # ----------------------------------------------------------------------------- solves
     def solve_uniform(self) -> np.ndarray:
         """Solve η Δu − ∇p + F = 0 exactly for the force in :attr:`force` (η = η_out = η_in)."""
-        self._apply_inverse_operator(self.force, self.viscosity_outside)
+        self._invert(self._forward, self._backward, self.viscosity_outside)
         self.last_iterations = 1
         return self.velocity
 
@@ -371,15 +361,6 @@ class StokesSolver:
             self._source = np.empty(self.velocity.shape)
         _contrast_source(self.force, grad_phi, self._eta_prime * self.shear_rate, self._source)
         return self._source
-
-    def explicit_part(self, u, phi, grad_phi, force, include_rhs, out) -> np.ndarray:
-        """Fill out = E(u) [+ F + E_a], the explicit side of Eq. C4."""
-        self._contrast_term(u, phi, grad_phi, out)
-        if include_rhs:
-            source = np.empty_like(out)
-            _contrast_source(force, grad_phi, self._eta_prime * self.shear_rate, source)
-            out += source
-        return out
 
     def forget_history(self) -> None:
         """Drop the earlier solutions: the next solve starts from the warm start passed to it."""
