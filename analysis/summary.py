@@ -212,6 +212,7 @@ def _summarize_open(ds, path, parameters, settings) -> xr.Dataset:
         "shape_oscillation_period": result.shape_oscillation_period,
         "settled_start_time": result.settled_start_time,
         "end_time": _last_finite(ds, "time"),
+        "wall_time": float(ds.attrs.get("wall_time_seconds", math.nan)),
         "final_bending_energy": _last_finite(ds, "bending_energy"),
         "final_reduced_volume": _last_finite(ds, "reduced_volume_measured"),
         "asphericity": shape.asphericity if shape else math.nan,

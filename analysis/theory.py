@@ -236,6 +236,14 @@ def keller_skalak_prolate_critical_viscosity_ratio(reduced_volume: float) -> flo
     return keller_skalak_critical_viscosity_ratio(*_prolate_axes(reduced_volume))
 
 
+def keller_skalak_prolate_tumbling_period(reduced_volume: float, viscosity_ratio: float) -> float:
+    """Return γT per half-turn (:func:`keller_skalak_tumbling_period`) of the prolate spheroid of
+    reduced volume v; NaN where it tank-treads (λ below λ_c) and for the sphere."""
+    if reduced_volume >= 1.0:
+        return math.nan
+    return keller_skalak_tumbling_period(*_prolate_axes(reduced_volume), viscosity_ratio)
+
+
 def vectorize(func):
     """Return a NumPy-vectorised version of one of the scalar theory functions (float output)."""
     return np.vectorize(func, otypes=[float])

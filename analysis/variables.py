@@ -72,6 +72,7 @@ METADATA = {
                                  "tau_kappa", r"T_a"),
     "settled_start_time": ("start of the settled window", "tau_kappa", r"t_s"),
     "end_time": ("last time sample of the run", "tau_kappa", r"t_\mathrm{end}"),
+    "wall_time": ("wall-clock time of the simulation, all segments of a resumed run", "s", ""),
     "final_bending_energy": ("final bending energy", "kappa", r"E_b"),
     "final_reduced_volume": ("final reduced volume of the phi = 0 surface", "1", r"\tau_m"),
     "reduced_bending_energy": ("bending energy over that of a sphere", "1", r"E_b/8\pi\kappa"),
@@ -91,7 +92,9 @@ def attributes(name: str) -> dict:
     variable."""
     long_name, unit, symbol = METADATA[name]
     attrs = {"long_name": long_name}
-    if unit:
+    if unit == "s":  # wall-clock seconds: a physical unit, not a scale of the model
+        attrs["units"] = "s"
+    elif unit:
         attrs.update(unit_attributes(unit))
     if symbol:
         attrs["symbol"] = symbol
@@ -117,6 +120,7 @@ SUMMARY_VARIABLES = (
     "shape_oscillation_period",
     "settled_start_time",
     "end_time",
+    "wall_time",
     "final_bending_energy",
     "final_reduced_volume",
     "asphericity",

@@ -26,6 +26,7 @@ from vesiclecore.shapes import (
     initial_extents,
 )
 from vesiclecore.stability import (  # noqa: F401  (TimeStepLimits, rkc2_stages_for: re-exported)
+    LAPLACIAN_MAX_EIGENVALUE_FACTOR,
     RKC_MAX_ADVECTION_NUMBER,
     TIME_STEP_SAFETY,
     TimeStepLimits,
@@ -40,6 +41,7 @@ __all__ = ["SimulationParameters", "TimeStepLimits", "time_step_limits", "interf
 STOKES_SOLVERS = ("auto", "direct", "relaxation")
 BENDING_FORCES = ("helfrich", "variational")
 TENSION_SOURCES = ("flow", "interface")
+TENSION_SOURCE_WEIGHTS = ("gate", "profile")
 FFTW_PLANNING = ("measure", "estimate", "patient")
 TIME_INTEGRATORS = ("rk4", "rkc2")
 #: T (κ/R²) of relaxation runs and the floor of the T derived from C_T under shear
@@ -94,10 +96,24 @@ class SimulationParameters:
     tension_diffusion_time: float = parameter(
         400.0, "τ_κ", "membrane", "R²/D_σ; about 1 is needed for C_κ ≳ 2 (docs/physics.md, "
         "\"Tension regularisation at high C_κ\")", exclusive_minimum=0)
+    tension_grid_damping: float = parameter(
+        0.0, "1/τ_κ", "membrane", "rate at which σ's grid-scale modes are damped by the "
+        "hyperdiffusion −D₄∇⁴σ, D₄ = rate/Λ² with Λ = 16/(3h²) the largest eigenvalue of the "
+        "discrete Laplacian; smooth tension is left alone (D₄q⁴ ≪ rate for qh ≪ 1); 0: none, the "
+        "paper (docs/physics.md, \"Tension regularisation at high C_κ\")", minimum=0)
     tension_source: str = parameter(
         "flow", "", "membrane", "what stretches the membrane in the σ equation: the flow "
         "(∇_s·v, Eq. 12) or the interface's motion (the flow plus the phase-field relaxation; "
         "docs/physics.md, \"Tension source\")", choices=TENSION_SOURCES)
+    tension_source_weight: str = parameter(
+        "gate", "", "membrane", "where the σ source acts: on every level set inside the gate, "
+        "T f ∇_s·v (Eq. 12), or with the force's profile, T f (1 − φ²) ∇_s·v (docs/physics.md, "
+        "\"Tension source weight\")", choices=TENSION_SOURCE_WEIGHTS)
+    area_relaxation_time: float | None = parameter(
+        None, "τ_κ", "membrane", "τ_A of the global area constraint in the σ source, T f (A_d − "
+        "A_d⁰)/(A_d⁰ τ_A), which returns the diffuse area to that of the initial shape at the "
+        "target τ; null: off, the paper's σ (docs/physics.md, \"Area constraint\")",
+        exclusive_minimum=0)
     spontaneous_curvature: float = parameter(0.0, "1/R", "membrane", "spontaneous curvature c0")
     phase_field_relaxation_time: float = parameter(
         0.2, "τ_κ", "membrane", "τ_φ = 1/ε_φ of the phase-field relaxation (Eq. C11)",
@@ -112,6 +128,10 @@ class SimulationParameters:
         0.0, "1", "flow", "C_κ = η_out γ R³/κ; the shear rate γ in code units", minimum=0)
     viscosity_ratio: float = parameter(
         1.0, "1", "flow", "λ = η_in/η_out", exclusive_minimum=0)
+    viscosity_width_ratio: float = parameter(
+        1.0, "1", "flow", "width of the viscosity transition over the membrane's: η = η_ref + "
+        "η' tanh(artanh(φ)/w); 1 is the paper's η linear in φ (docs/physics.md, \"Viscosity "
+        "profile\")", exclusive_minimum=0, maximum=1)
     suratman_number: float = parameter(
         0.01, "1", "flow", "Su = ε_v κ/(η_out² R), the paper's inertia; recorded only (the flow "
         "is solved at Su → 0)", exclusive_minimum=0)
@@ -359,6 +379,7 @@ class SimulationParameters:
             self.phase_field_relaxation_time,
             box_length if box_length is not None else self.resolved_box_length,
             self.capillary_number,
+            self.tension_grid_damping,
         )
 
     def resolved_time_step(self, spacing: float | None = None, box_length: float | None = None):
@@ -394,6 +415,11 @@ class SimulationParameters:
     def tension_diffusivity(self) -> float:
         """D_σ = R²/τ_σ in R²/τ_κ (Eq. C13 regularisation)."""
         return 1.0 / self.tension_diffusion_time
+
+    def tension_hyperdiffusivity(self, spacing: float) -> float:
+        """D₄ = rate/Λ² (R⁴/τ_κ) of ``tension_grid_damping`` on a grid of spacing h, with
+        Λ = 16/(3h²) the largest eigenvalue of the 19-point Laplacian."""
+        return self.tension_grid_damping / LAPLACIAN_MAX_EIGENVALUE_FACTOR**2 * spacing**4
 
     @property
     def uses_direct_stokes(self) -> bool:

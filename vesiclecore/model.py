@@ -16,16 +16,29 @@ loop vectoriser (e.g. ∇_s·v inside step 7, Δ_s ĉ inside step 4) runs 2–4�
 ∂φ/∂t = −v·∇φ + ε_φ [φ(1 − φ²) + ε² (∇²φ + ĉ |∇φ|)]                                 (C11)
 ∂σ/∂t = −v·∇σ + T f ∇_s·v + D_σ ∇²σ,   ∇_s·v = (1 − n̂n̂):∇v                      (12, C13)
 
-With ``tension_source = "interface"`` the source gains T f ε̇_φ, the membrane average of the
-stretching −w ĉ of the level sets by their own motion w = −R_φ/|∇φ| under the phase-field
-relaxation R_φ = ε_φ[φ(1 − φ²) + ε²(∇²φ + ĉ|∇φ|)] (:meth:`VesicleModel._add_relaxation_stretch`;
-docs/physics.md, "Tension source").
+Options of the σ equation (docs/physics.md; all off by default, the paper's model):
+
+- ``tension_source_weight = "profile"``: the source T f ∇_s·v becomes T f (1 − φ²) ∇_s·v, the
+  profile of the force that answers σ ("Tension source weight");
+- ``area_relaxation_time`` τ_A: + T f (A_d − A_d⁰)/(A_d⁰ τ_A), a global area constraint
+  (:meth:`VesicleModel._add_area_constraint`, "Area constraint");
+- ``tension_grid_damping``: − D₄∇⁴σ, which damps σ's grid-scale modes
+  (:meth:`VesicleModel._add_grid_damping`, "Tension regularisation at high C_κ");
+- ``tension_source = "interface"``: + T f ε̇_φ, the membrane average of the stretching −w ĉ of
+  the level sets by their own motion w = −R_φ/|∇φ| under the phase-field relaxation
+  R_φ = ε_φ[φ(1 − φ²) + ε²(∇²φ + ĉ|∇φ|)] (:meth:`VesicleModel._add_relaxation_stretch`,
+  "Tension source").
+
+The viscosity η = η_ref + η'ψ follows ψ = φ (the paper) or a sharpened profile of φ
+(``viscosity_width_ratio``, :meth:`VesicleModel.viscosity_profile`, "Viscosity profile").
 
 The fields of the last evaluation stay available on the model (``mean_curvature``,
 ``surface_delta``, ``surface_divergence``, ...) for diagnostics. Units: R, τ_κ, κ, η_out.
 """
 
 from __future__ import annotations
+
+import math
 
 import numba
 import numpy as np
@@ -40,8 +53,9 @@ from vesiclecore.geometry import (
     projected_divergence,
 )
 from vesiclecore.grid import Grid
+from vesiclecore.initial_state import initial_phase_field_of
 from vesiclecore.limits import STOKES_HISTORY
-from vesiclecore.operators import grad_at, lap_at, neighbour_tables
+from vesiclecore.operators import grad_at, lap_at, laplacian, neighbour_tables
 from vesiclecore.stokes import StokesSolver
 
 __all__ = ["VesicleModel"]
@@ -53,7 +67,7 @@ def _rates_point(phi, sigma, grad_phi, normal, absgrad, gate, mean, ux, uy, uz,
     # the scalars travel as one tuple: CPython passes calls of more than 30 arguments through
     # *args, which Numba cannot inline
     (shear_rate, relaxation_rate, width_squared, tension_stiffness, tension_diffusivity,
-     inv12h, inv6h2) = coefficients
+     profile_weight, inv12h, inv6h2) = coefficients
     # ∇_s·v = (1 − n̂n̂):∇u (its own pass, in surface_divergence) + the applied part −γ n_x n_y
     # (∂_y v_x = γ)
     sdiv = surface_divergence[i, j, k] - shear_rate * normal[0, i, j, k] * normal[1, i, j, k]
@@ -75,7 +89,8 @@ def _rates_point(phi, sigma, grad_phi, normal, absgrad, gate, mean, ux, uy, uz,
     adv_sigma = vx * sx + vy * sy + vz * sz
     lap_sigma = lap_at(sigma, i, im, ip, j, jm, jp, k, km, kp, inv6h2)
     dsigma[i, j, k] = (
-        -adv_sigma + tension_stiffness * gate[i, j, k] * sdiv + tension_diffusivity * lap_sigma
+        -adv_sigma + tension_stiffness * gate[i, j, k] * (1.0 - profile_weight * p * p) * sdiv
+        + tension_diffusivity * lap_sigma
     )
 
 
@@ -98,6 +113,7 @@ def _rates_kernel(
     width_squared,
     tension_stiffness,
     tension_diffusivity,
+    profile_weight,
     h,
     plus,
     minus,
@@ -112,7 +128,7 @@ def _rates_kernel(
     inv6h2 = 1.0 / (6.0 * h * h)
     ux, uy, uz = u[0], u[1], u[2]
     coefficients = (shear_rate, relaxation_rate, width_squared, tension_stiffness,
-                    tension_diffusivity, inv12h, inv6h2)
+                    tension_diffusivity, profile_weight, inv12h, inv6h2)
     for i in numba.prange(n):
         ip, im = plus[i], minus[i]
         for j in range(n):
@@ -131,6 +147,27 @@ def _rates_kernel(
                               ux, uy, uz, applied, coefficients, surface_divergence, dphi, dsigma,
                               relaxation_stretch,
                               i, im, ip, j, jm, jp, n - 1, n - 2, 0)
+
+
+@jit_parallel
+def _sharpened_profile(phi, grad_phi, sharpness, profile, grad_profile):
+    """ψ = tanh(s artanh φ) and ∇ψ = s (1 − ψ²)/(1 − φ²) ∇φ, with ψ = ±1, ∇ψ = 0 where
+    |φ| ≥ 1 (s = 1/``viscosity_width_ratio``)."""
+    n = phi.shape[0]
+    for i in numba.prange(n):
+        for j in range(n):
+            for k in range(n):
+                p = phi[i, j, k]
+                if p >= 1.0 or p <= -1.0:
+                    psi = 1.0 if p > 0.0 else -1.0
+                    slope = 0.0
+                else:
+                    psi = math.tanh(sharpness * math.atanh(p))
+                    slope = sharpness * (1.0 - psi * psi) / (1.0 - p * p)
+                profile[i, j, k] = psi
+                grad_profile[0, i, j, k] = slope * grad_phi[0, i, j, k]
+                grad_profile[1, i, j, k] = slope * grad_phi[1, i, j, k]
+                grad_profile[2, i, j, k] = slope * grad_phi[2, i, j, k]
 
 
 class VesicleModel:
@@ -164,7 +201,25 @@ class VesicleModel:
             history=0 if parameters.uses_direct_stokes else STOKES_HISTORY,
         )
         self._direct = parameters.uses_direct_stokes
+        self._viscosity_profile = self._viscosity_gradient = None
+        self._laplacians = None
         self.evaluations = 0
+        #: A_d⁰ (R²): the diffuse area of the initial shape at the target τ on this grid
+        self.target_diffuse_area = (
+            self._initial_diffuse_area() if parameters.area_relaxation_time is not None else None)
+
+    def _initial_diffuse_area(self) -> float:
+        """½∫|∇φ| dV (R²) of the initial shape of the parameters (not of a seed run's state) on
+        this grid: the reference of the area constraint. It is taken on the grid, not from the
+        sharp area 4π τ^(−2/3) plus the profile's width correction (2π³/3) ε² of a tanh
+        profile, because the discrete |∇φ| of a profile of ε/h ≈ 1 is 1–2 % below the continuum
+        one; the same discretisation then measures the state and its reference."""
+        self.geometry(initial_phase_field_of(self.parameters, self.grid.coordinates))
+        return self.diffuse_area()
+
+    def diffuse_area(self) -> float:
+        """A_d = ½∫|∇φ| dV (R²) of the last evaluated φ: the membrane area to O(ε²)."""
+        return 0.5 * float(self.absgrad.sum()) * self.grid.spacing**3
 
     @property
     def velocity(self) -> np.ndarray:
@@ -230,7 +285,29 @@ class VesicleModel:
         """Solve for u from the force buffer (step 5), warm-starting the contrast solve."""
         if self._direct:
             return self.stokes.solve_uniform()
-        return self.stokes.solve_contrast(phi, self.grad_phi, initial_guess=self.stokes.velocity)
+        profile, grad_profile = self.viscosity_profile(phi)
+        return self.stokes.solve_contrast(profile, grad_profile,
+                                          initial_guess=self.stokes.velocity)
+
+    def viscosity_profile(self, phi: np.ndarray):
+        """ψ and ∇ψ (1/R) of the viscosity η(φ) = η_ref + η'ψ, η' = (η_out − η_in)/2
+        (docs/physics.md, "Viscosity profile").
+
+        The paper's η is linear in φ (ψ = φ, ``viscosity_width_ratio`` w = 1), so η changes over
+        the whole profile φ = tanh(r/(√2ε)). ψ = tanh(artanh(φ)/w) is the same profile with the
+        width w ε: the same sharp limit, a viscosity jump closer to the membrane. ∇ψ follows from
+        ∇φ by the chain rule, dψ/dφ = (1 − ψ²)/(w(1 − φ²)), so no new stencil is needed; |φ| ≥ 1
+        (over- and undershoots of the discrete profile) maps to ψ = ±1 with ∇ψ = 0.
+        """
+        ratio = self.parameters.viscosity_width_ratio
+        if ratio == 1.0:
+            return phi, self.grad_phi
+        if self._viscosity_profile is None:
+            self._viscosity_profile = np.empty_like(phi)
+            self._viscosity_gradient = np.empty_like(self.grad_phi)
+        _sharpened_profile(phi, self.grad_phi, 1.0 / ratio, self._viscosity_profile,
+                           self._viscosity_gradient)
+        return self._viscosity_profile, self._viscosity_gradient
 
     def begin_step(self) -> None:
         """Mark the start of a time step: the λ ≠ 1 Stokes solve forgets the solutions of earlier
@@ -260,6 +337,7 @@ class VesicleModel:
             p.interface_width**2,
             p.resolved_tension_stiffness,
             p.tension_diffusivity,
+            1.0 if p.tension_source_weight == "profile" else 0.0,
             self.grid.spacing,
             self._plus,
             self._minus,
@@ -268,8 +346,12 @@ class VesicleModel:
             dsigma,
             self._relaxation_stretch,
         )
+        if p.tension_grid_damping > 0.0:
+            self._add_grid_damping(sigma, dsigma)
         if p.tension_source == "interface":
             self._add_relaxation_stretch(dsigma)
+        if p.area_relaxation_time is not None:
+            self._add_area_constraint(dsigma)
         if p.conserve_volume:
             self._enforce_volume(dphi)
         self.evaluations += 1
@@ -289,6 +371,41 @@ class VesicleModel:
         if diffuse_area > 0.0:
             strain_rate = float(self._relaxation_stretch.sum()) / diffuse_area
             dsigma += (self.parameters.resolved_tension_stiffness * strain_rate) * self.gate
+
+    def _add_grid_damping(self, sigma: np.ndarray, dsigma: np.ndarray) -> None:
+        """Add −D₄∇⁴σ to ∂σ/∂t (``tension_grid_damping``; docs/physics.md, "Tension
+        regularisation at high C_κ").
+
+        The central differences of the force (∇_sσ) and of ∇_s·v do not see σ's 2h modes, so
+        nothing in Eq. 12 damps them but the slow D_σ∇²σ, and under strong shear they grow. The
+        biharmonic damps them at the chosen rate while a membrane-scale mode (q ≈ 1/R) is damped
+        (qh)⁴ Λ⁻²-times less: the grid-scale regularisation without the area cost of a large D_σ.
+        """
+        h = self.grid.spacing
+        if self._laplacians is None:
+            self._laplacians = (np.empty_like(sigma), np.empty_like(sigma))
+        once, twice = self._laplacians
+        laplacian(sigma, h, out=once)
+        laplacian(once, h, out=twice)
+        twice *= self.parameters.tension_hyperdiffusivity(h)
+        dsigma -= twice
+
+    def _add_area_constraint(self, dsigma: np.ndarray) -> None:
+        """Add T f (A_d − A_d⁰)/(A_d⁰ τ_A) to ∂σ/∂t (``area_relaxation_time`` τ_A; docs/physics.md,
+        "Area constraint").
+
+        The penalty σ = T ξ answers a local stretch ξ, so any area lost while σ builds up (the
+        start-up, the phase-field relaxation, discretisation) stays lost. This term integrates
+        the global areal strain of the diffuse membrane into σ as well: σ then falls (the
+        membrane is pushed outwards) until A_d is back at its reference, in a time ≈ τ_A, a
+        proportional–integral control of the area in which the local penalty is the
+        proportional part. A uniform change of σ along the membrane changes no tangential force,
+        so the flow on the membrane is untouched at steady area. In the sharp limit A_d → A and
+        the term is the relaxation of a global area multiplier, so that limit is kept.
+        """
+        strain = (self.diffuse_area() - self.target_diffuse_area) / self.target_diffuse_area
+        p = self.parameters
+        dsigma += (p.resolved_tension_stiffness * strain / p.area_relaxation_time) * self.gate
 
     def _enforce_volume(self, dphi: np.ndarray) -> None:
         """Add c f|∇φ| to ∂φ/∂t with c such that the diffuse volume ∫(1 − φ)/2 is constant.

@@ -332,7 +332,8 @@ class Simulation:
             if isinstance(error, StokesConvergenceError):
                 reason = f"{error} at t = {self.time:.6g} (step {self.step_index})"
             reason += tension_instability_hint(
-                [sample.max_local_stretch for sample in self.samples], p.tension_diffusion_time)
+                [sample.max_local_stretch for sample in self.samples], p.tension_diffusion_time,
+                p.tension_grid_damping)
             log.error("run failed: %s", reason)
             self._restore_state(good)
         finally:
@@ -492,13 +493,15 @@ class Simulation:
 STRETCH_GROWTH_FOR_HINT = 10.0
 
 
-def tension_instability_hint(stretch_history, tension_diffusion_time: float) -> str:
+def tension_instability_hint(stretch_history, tension_diffusion_time: float,
+                             tension_grid_damping: float = 0.0) -> str:
     """A sentence to append to a failure reason when the local stretch ran away before it.
 
     The grid-scale tension mode of strong shear (docs/physics.md, "Tension regularisation at high
     C_κ") shows as a max local stretch |∇_s·v| that grows by an order of magnitude over the last
-    samples; the remedy is a stronger tension diffusion. Returns "" when the history shows no
-    such growth (fewer than four samples, or growth below ``STRETCH_GROWTH_FOR_HINT``).
+    samples; the remedy is the grid damping of σ (or a stronger tension diffusion). Returns ""
+    when the history shows no such growth (fewer than four samples, or growth below
+    ``STRETCH_GROWTH_FOR_HINT``).
     """
     history = [float(value) for value in stretch_history if math.isfinite(value)]
     if len(history) < 4:
@@ -508,8 +511,9 @@ def tension_instability_hint(stretch_history, tension_diffusion_time: float) -> 
     if early <= 0.0 or latest < STRETCH_GROWTH_FOR_HINT * early:
         return ""
     return (f"; the max local stretch grew from {early:.3g} to {latest:.3g} before the failure, the "
-            f"signature of the grid-scale tension mode of strong shear: lower "
-            f"tension_diffusion_time (now {tension_diffusion_time:g}; about 1 is stable at "
-            f"C_kappa = 2, see docs/physics.md)")
+            f"signature of the grid-scale tension mode of strong shear: raise "
+            f"tension_grid_damping (now {tension_grid_damping:g}; 200 holds C_kappa = 2 and 5) or "
+            f"lower tension_diffusion_time (now {tension_diffusion_time:g}; about 1 is stable at "
+            f"C_kappa = 2, at a cost in area), see docs/physics.md")
 
 

@@ -13,7 +13,8 @@ from dataclasses import dataclass
 __all__ = ["TimeStepLimits", "time_step_limits", "rkc2_stages_for", "rkc2_time_step",
            "advection_speeds", "RK4_REAL_STABILITY", "TIME_STEP_SAFETY",
            "RKC_MEMBRANE_ADVECTION_NUMBER", "RKC_EDGE_ADVECTION_NUMBER",
-           "RKC_MAX_ADVECTION_NUMBER", "RKC_BETA", "DISTURBANCE_SPEED"]
+           "RKC_MAX_ADVECTION_NUMBER", "RKC_BETA", "DISTURBANCE_SPEED",
+           "LAPLACIAN_MAX_EIGENVALUE_FACTOR"]
 
 #: RK4's stability limit on the negative real axis is ≈ 2.785/rate
 RK4_REAL_STABILITY = 2.785
@@ -31,6 +32,8 @@ RKC_MAX_ADVECTION_NUMBER = 0.8
 #: bound of the flow of bending relaxation (R/τ_κ): measured |u| ≤ 0.6 at the start of
 #: relaxations from spheroids of τ ≥ 0.7, falling to ≈ 0.15 within 0.3 τ_κ
 DISTURBANCE_SPEED = 1.0
+#: Λ h² with Λ the largest eigenvalue of the 19-point Laplacian (the (π/h, π/h, 0) mode)
+LAPLACIAN_MAX_EIGENVALUE_FACTOR = 16.0 / 3.0
 #: real stability interval of damped RKC2 with s stages ≈ RKC_BETA s² (damping 2/13)
 RKC_BETA = 0.653
 
@@ -102,19 +105,22 @@ def time_step_limits(
     phase_field_relaxation_time: float,
     box_length: float,
     capillary_number: float,
+    tension_grid_damping: float = 0.0,
 ) -> TimeStepLimits:
     """Return the RK4 stability estimates for a grid of spacing h.
 
     Central differences resolve wavenumbers up to q ≈ 1/h. A membrane mode relaxes at
     ≈ T q/(η_in + η_out) under tension and ≈ κ q³/(2(η_in + η_out)) under bending; the phase
     field diffuses at ε_φ ε² λ_max with λ_max = 16/(3h²) the largest eigenvalue of the 19-point
-    Laplacian; advection by |v| ≲ γ L/2 + |u| has the RK4 imaginary-axis limit 2√2 h/|v|.
+    Laplacian; advection by |v| ≲ γ L/2 + |u| has the RK4 imaginary-axis limit 2√2 h/|v|. The
+    grid damping of σ (``tension_grid_damping``, a rate) adds to the tension's rate.
     """
     q = 1.0 / spacing
     viscosity_sum = 1.0 + viscosity_ratio
-    tension_rate = tension_stiffness * q / viscosity_sum
+    tension_rate = tension_stiffness * q / viscosity_sum + tension_grid_damping
     bending_rate = q**3 / (2.0 * viscosity_sum)
-    diffusion_rate = interface_width**2 * (16.0 / 3.0) * q * q / phase_field_relaxation_time
+    diffusion_rate = (interface_width**2 * LAPLACIAN_MAX_EIGENVALUE_FACTOR * q * q
+                      / phase_field_relaxation_time)
     speed = capillary_number * box_length / 2.0 + DISTURBANCE_SPEED
     return TimeStepLimits(
         tension=RK4_REAL_STABILITY / tension_rate,

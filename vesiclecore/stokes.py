@@ -408,6 +408,9 @@ class StokesSolver:
     def solve_contrast(self, phi, grad_phi, initial_guess=None) -> np.ndarray:
         """Solve the variable-viscosity Stokes problem for the force in :attr:`force` by GMRES.
 
+        ``phi``, ``grad_phi``: the viscosity profile ψ ∈ [−1, 1] of η = η_ref + η'ψ and its
+        gradient (the phase field and ∇φ, or the model's sharpened profile of them).
+
         ``initial_guess`` (3, N, N, N) warm-starts the iteration (the previous velocity, usually
         :attr:`velocity` itself); None starts from u = 0 and drops the history. Raises
         :class:`StokesConvergenceError` when the tolerance is not reached in ``max_iterations``

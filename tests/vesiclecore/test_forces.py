@@ -97,3 +97,22 @@ def test_uniform_tension_on_a_sphere_is_a_laplace_pressure():
     model.forces(sigma)
     tangential = force - (force * model.normal).sum(axis=0) * model.normal
     assert np.abs(tangential).max() < 1e-10
+
+
+def test_grid_damping_of_the_tension_damps_the_grid_modes_only():
+    """``tension_grid_damping`` r: −D₄∇⁴σ damps σ's (π/h, π/h, 0) mode at exactly r (the largest
+    eigenvalue of the discrete Laplacian) and a mode of the box's wavelength L = 5 R (q = 1.26/R,
+    the membrane's scale) more than 10⁴ times less, so the physical tension is left alone."""
+    rate = 200.0
+    p = SimulationParameters(reduced_volume=1.0, initial_shape="sphere", interface_width=0.2,
+                             grid_points=32, box_length=5.0, tension_grid_damping=rate,
+                             fftw_planning="estimate")
+    model = VesicleModel(p, p.grid())
+    i, j, _k = np.indices(p.grid().shape)
+    for mode, low, high in (((-1.0) ** (i + j), rate * (1 - 1e-9), rate * (1 + 1e-9)),
+                            (np.cos(2 * np.pi * i / 32), 0.0, rate * 1e-4)):
+        dsigma = np.zeros_like(mode)
+        model._add_grid_damping(3.0 + mode, dsigma)  # a uniform tension is not damped at all
+        damping = np.abs(dsigma).max()  # the mode's amplitude is 1
+        assert low <= damping <= high, damping
+        np.testing.assert_allclose(dsigma, -damping * mode, atol=1e-9 * rate)

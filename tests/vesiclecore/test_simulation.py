@@ -188,6 +188,7 @@ def test_failure_hint_names_the_tension_diffusion_only_after_a_stretch_runaway()
     runaway = [1.17, 0.30, 0.53, 0.85, 1.33, 3.19, 6.2, 34.1, 10.0, 33.4, 68.9]
     hint = tension_instability_hint(runaway, 400.0)
     assert "tension_diffusion_time (now 400" in hint
+    assert "tension_grid_damping (now 0" in hint
     assert "from 0.85" in hint and "to 68.9" in hint
     # a stable run (the τ_σ = 1 history) and a short history give no hint
     assert tension_instability_hint([1.17, 0.64, 0.78, 0.83, 0.87, 0.90], 1.0) == ""
@@ -212,3 +213,22 @@ def test_interface_tension_source_restores_the_area_the_relaxation_removes(tmp_p
     assert drifts["flow"] < -0.01  # the loss the option removes is there
     assert abs(drifts["interface"]) < 0.5 * abs(drifts["flow"]), drifts
     assert abs(measured["interface"] - 0.8) < abs(measured["flow"] - 0.8), measured
+
+
+def test_area_constraint_returns_the_diffuse_area_to_that_of_the_initial_shape(tmp_path):
+    """The same relaxation with the global area constraint (``area_relaxation_time``): the
+    penalty σ alone keeps the area lost while σ builds up and by the phase-field relaxation;
+    with the constraint the diffuse area ends within 0.3 % of its initial value, and the sharp
+    area follows it."""
+    drifts, sharp = {}, {}
+    for relaxation_time in (None, 0.02):
+        _result, ds = _run(tmp_path, f"area_{relaxation_time}.nc", reduced_volume=0.8,
+                           end_time=0.4, interface_width=0.25, grid_points=28,
+                           output_interval=0.04, snapshot_interval=0.4, rkc_max_time_step=0.02,
+                           area_relaxation_time=relaxation_time)
+        assert ds.attrs["status"] == "completed", relaxation_time
+        drifts[relaxation_time] = float(ds["diffuse_area"][-1] / ds["diffuse_area"][0] - 1)
+        sharp[relaxation_time] = float(ds["area"][-1] / ds["area"][0] - 1)
+    assert drifts[None] < -0.01, drifts  # the loss the constraint removes is there
+    assert abs(drifts[0.02]) < 3e-3, drifts
+    assert abs(sharp[0.02]) < 0.5 * abs(sharp[None]), sharp

@@ -212,3 +212,36 @@ def test_contrast_solve_failures_are_reported_not_hidden():
     with pytest.raises(StokesConvergenceError, match="not finite"):
         solver.solve_contrast(phi, grad_phi)
     assert solver.last_iterations == 0
+
+
+def test_sharpened_viscosity_profile_keeps_the_membrane_and_halves_the_transition():
+    """``viscosity_width_ratio`` w = 0.5: ψ = tanh(2 artanh φ) changes sign where φ does, its
+    transition zone (|ψ| < 0.9) holds half the points of φ's, and ∇ψ is the gradient of ψ (to the
+    O(h²) of the stencil); w = 1 is the paper's η linear in φ, ψ = φ itself."""
+    from vesiclecore.config import SimulationParameters
+    from vesiclecore.model import VesicleModel
+
+    common = dict(reduced_volume=1.0, initial_shape="sphere", interface_width=0.3,
+                  grid_points=40, box_length=5.0, viscosity_ratio=5.0, fftw_planning="estimate")
+    grid = Grid(40, 5.0)
+    phi = sphere_phase_field(grid, 1.0, 0.3)
+    paper = VesicleModel(SimulationParameters(**common), grid)
+    paper.geometry(phi)
+    profile, gradient = paper.viscosity_profile(phi)
+    assert profile is phi and gradient is paper.grad_phi
+
+    model = VesicleModel(SimulationParameters(**common, viscosity_width_ratio=0.5), grid)
+    model.geometry(phi)
+    psi, grad_psi = model.viscosity_profile(phi)
+    assert np.array_equal(np.sign(psi), np.sign(phi))
+    narrow, wide = np.count_nonzero(np.abs(psi) < 0.9), np.count_nonzero(np.abs(phi) < 0.9)
+    assert 0.4 < narrow / wide < 0.6, (narrow, wide)
+    # the exact profile: φ = tanh((r − 1)/(√2 ε)), so ψ = tanh(2(r − 1)/(√2 ε)) radially
+    z, y, x = grid.mesh()
+    r = np.sqrt(x**2 + y**2 + z**2)
+    argument = 2.0 * (r - 1.0) / (np.sqrt(2.0) * 0.3)
+    np.testing.assert_allclose(psi, np.tanh(argument), atol=1e-12)
+    slope = (1.0 - np.tanh(argument) ** 2) * 2.0 / (np.sqrt(2.0) * 0.3)
+    exact = np.stack([slope * x / r, slope * y / r, slope * z / r])
+    error = np.abs(grad_psi - exact).max() / slope.max()
+    assert error < 0.05, error  # the ∇φ stencil's own error here: 3 %

@@ -71,3 +71,28 @@ rule figures:
         "../envs/vesicle.yaml"
     script:
         "../scripts/figures.py"
+
+
+rule phase_diagram_report:
+    """Write docs/phase_diagram.md (the regime map λ × C_κ and the table of runs) from the shear
+    runs whose summaries exist, listing the others as not yet run; it runs again whenever the set
+    of finished runs has changed (input trigger). Not part of `all`: ask for it by name."""
+    input:
+        lambda wildcards: [path for path in shear_summaries() if os.path.exists(path)],
+    output:
+        report="docs/phase_diagram.md",
+        figures=directory("docs/phase_diagram"),
+    params:
+        summaries=shear_summaries(),
+        configfiles=[str(path) for path in workflow.configfiles],
+        parameters=config.get("parameters", {}),
+    threads: 1
+    resources:
+        mem_mb=2000,
+        runtime=30,
+    log:
+        "logs/phase_diagram_report.log",
+    conda:
+        "../envs/vesicle.yaml"
+    script:
+        "../scripts/phase_diagram_report.py"

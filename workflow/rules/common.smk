@@ -195,3 +195,15 @@ def warm_kernel_cache(log_path):
         compiled = ensure_warm([*solver_command(SIMULATE["command"]), "warmup", "--threads",
                                 str(SIMULATE["threads"])], log_file)
         print(f"kernel cache {'compiled' if compiled else 'already warm'}", file=log_file)
+
+
+def shear_summaries():
+    """summary path -> sweep coordinates of every shear run (C_κ > 0) in the sweep dataset."""
+    return {
+        SUMMARY.format(run_id=run_id): {
+            axis: float(_ROWS[run_id][axis])
+            for axis in ("reduced_volume", "capillary_number", "viscosity_ratio", "interface_width")
+        }
+        for run_id in SWEEP_RUNS
+        if float(_ROWS[run_id]["capillary_number"]) > 0.0
+    }

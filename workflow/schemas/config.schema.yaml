@@ -279,12 +279,33 @@ $defs:
           high C_κ") [τ_κ]
         type: number
         exclusiveMinimum: 0
+      tension_grid_damping:
+        description: 'rate at which σ''s grid-scale modes are damped by the hyperdiffusion −D₄∇⁴σ, D₄ =
+          rate/Λ² with Λ = 16/(3h²) the largest eigenvalue of the discrete Laplacian; smooth tension is
+          left alone (D₄q⁴ ≪ rate for qh ≪ 1); 0: none, the paper (docs/physics.md, "Tension regularisation
+          at high C_κ") [1/τ_κ]'
+        type: number
+        minimum: 0
       tension_source:
         description: 'what stretches the membrane in the σ equation: the flow (∇_s·v, Eq. 12) or the interface''s
           motion (the flow plus the phase-field relaxation; docs/physics.md, "Tension source")'
         enum:
         - flow
         - interface
+      tension_source_weight:
+        description: 'where the σ source acts: on every level set inside the gate, T f ∇_s·v (Eq. 12), or
+          with the force''s profile, T f (1 − φ²) ∇_s·v (docs/physics.md, "Tension source weight")'
+        enum:
+        - gate
+        - profile
+      area_relaxation_time:
+        description: 'τ_A of the global area constraint in the σ source, T f (A_d − A_d⁰)/(A_d⁰ τ_A), which
+          returns the diffuse area to that of the initial shape at the target τ; null: off, the paper''s
+          σ (docs/physics.md, "Area constraint") [τ_κ]'
+        type:
+        - number
+        - 'null'
+        exclusiveMinimum: 0
       spontaneous_curvature:
         description: spontaneous curvature c0 [1/R]
         type: number
@@ -308,6 +329,12 @@ $defs:
         description: λ = η_in/η_out
         type: number
         exclusiveMinimum: 0
+      viscosity_width_ratio:
+        description: 'width of the viscosity transition over the membrane''s: η = η_ref + η'' tanh(artanh(φ)/w);
+          1 is the paper''s η linear in φ (docs/physics.md, "Viscosity profile")'
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1
       suratman_number:
         description: Su = ε_v κ/(η_out² R), the paper's inertia; recorded only (the flow is solved at Su
           → 0)

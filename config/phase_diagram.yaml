@@ -1,0 +1,96 @@
+# The regime map of a τ = 0.9 vesicle in simple shear: viscosity ratio λ × capillary number C_κ
+# at interface width ε = 0.15 (docs/phase_diagram.md: the figure, the table and what ran).
+#
+#   snakemake --workflow-profile workflow/profiles/default --configfile config/phase_diagram.yaml
+#   snakemake --workflow-profile workflow/profiles/default --configfile config/phase_diagram.yaml \
+#       phase_diagram_report     # docs/phase_diagram.md and docs/phase_diagram/ from the results
+#
+# Every shear run starts from the relaxed τ = 0.9 shape (seed_from) and runs to a strain γt of
+# about 20 (end_time = 20/C_κ τ_κ, one sweep per C_κ), stopping early once θ has settled
+# (tank-treading). Tumbling runs go to the end: at λ = 15 a half-turn takes ≈ 9 strain units.
+# The membrane uses the tension of docs/physics.md that holds under strong shear and keeps the
+# reduced volume: the source weighted like the force ("Tension source weight"), the area
+# constraint ("Area constraint") and the grid damping of σ ("Tension regularisation at high C_κ").
+#
+# Cost on one core of the project's 2-core machine (48³ grid): a λ = 1 run ≈ 0.7 s per strain
+# unit at C_κ = 2, a λ = 15 run 20–30 s per τ_κ at C_κ = 0.5. The whole map is ≈ 10 core-hours.
+
+sweeps:
+  equilibrium:
+    description: The relaxed tau = 0.9 shape that seeds every shear run.
+    grid:
+      reduced_volume: 0.9
+    parameters:
+      capillary_number: 0.0
+      viscosity_ratio: 1.0
+      initial_shape: prolate
+      end_time: 6.0
+      stop_when_settled: true
+      settle_window: 1.0
+      output_interval: 0.02
+      snapshot_interval: 1.0
+    in_sweep_dataset: false
+
+  shear_c05:
+    description: C_kappa = 0.5, strain 22.
+    grid: &viscosity_ratios
+      viscosity_ratio: [1.0, 3.0, 5.0, 7.0, 10.0, 15.0]
+    parameters: &shear
+      capillary_number: 0.5
+      end_time: 44.0
+      stop_when_settled: true
+      settle_window: 4.0          # τ_κ: 2 strain units
+      output_interval: 0.05
+      snapshot_interval: 2.0
+    seed_from: equilibrium
+    seed_match: [reduced_volume, interface_width]
+
+  shear_c1:
+    description: C_kappa = 1, strain 22.
+    grid: *viscosity_ratios
+    parameters:
+      <<: *shear
+      capillary_number: 1.0
+      end_time: 22.0
+      settle_window: 2.0
+      output_interval: 0.025
+      snapshot_interval: 1.0
+    seed_from: equilibrium
+    seed_match: [reduced_volume, interface_width]
+
+  shear_c2:
+    description: C_kappa = 2, strain 22.
+    grid: *viscosity_ratios
+    parameters:
+      <<: *shear
+      capillary_number: 2.0
+      end_time: 11.0
+      settle_window: 1.0
+      output_interval: 0.0125
+      snapshot_interval: 0.5
+    seed_from: equilibrium
+    seed_match: [reduced_volume, interface_width]
+
+  shear_c5:
+    description: C_kappa = 5, strain 22.
+    grid: *viscosity_ratios
+    parameters:
+      <<: *shear
+      capillary_number: 5.0
+      end_time: 4.4
+      settle_window: 0.4
+      output_interval: 0.005
+      snapshot_interval: 0.2
+    seed_from: equilibrium
+    seed_match: [reduced_volume, interface_width]
+
+parameters:
+  interface_width: 0.15
+  width_to_spacing: 1.2
+  box_length: 6.0              # holds the long axis (≈ 1.7 R) turned in any direction
+  tension_source_weight: profile
+  area_relaxation_time: 0.02
+  tension_grid_damping: 200.0
+
+simulate:
+  threads: 1
