@@ -7,7 +7,11 @@
 #
 # Every shear run starts from the relaxed τ = 0.9 shape (seed_from) and runs to a strain γt of
 # about 20 (end_time = 20/C_κ τ_κ, one sweep per C_κ), stopping early once θ has settled
-# (tank-treading). Tumbling runs go to the end: at λ = 15 a half-turn takes ≈ 9 strain units.
+# (tank-treading): θ within settle_tolerance (1e-3 rad) over settle_window, 5 strain units (2 at
+# C_κ = 0.5, whose runs drift slowly enough to run to the end anyway). A shorter window stopped
+# the C_κ = 2, λ = 10 run at θ ≈ 0 after 2.8 τ_κ, where a marginal or swinging state cannot yet
+# be told from tank-treading. Tumbling runs go to the end: at λ = 15 a half-turn takes ≈ 12
+# strain units.
 # The membrane uses the tension of docs/physics.md that holds under strong shear and keeps the
 # reduced volume: the source weighted like the force ("Tension source weight"), the area
 # constraint ("Area constraint") and the grid damping of σ ("Tension regularisation at high C_κ").
@@ -52,7 +56,7 @@ sweeps:
       <<: *shear
       capillary_number: 1.0
       end_time: 22.0
-      settle_window: 2.0
+      settle_window: 5.0          # 5 strain units
       output_interval: 0.025
       snapshot_interval: 1.0
     seed_from: equilibrium
@@ -65,7 +69,7 @@ sweeps:
       <<: *shear
       capillary_number: 2.0
       end_time: 11.0
-      settle_window: 1.0
+      settle_window: 2.5
       output_interval: 0.0125
       snapshot_interval: 0.5
     seed_from: equilibrium
@@ -78,7 +82,7 @@ sweeps:
       <<: *shear
       capillary_number: 5.0
       end_time: 4.4
-      settle_window: 0.4
+      settle_window: 1.0
       output_interval: 0.005
       snapshot_interval: 0.2
     seed_from: equilibrium
