@@ -8,9 +8,10 @@
 # Every shear run starts from the relaxed τ = 0.9 shape (seed_from) and runs to a strain γt of
 # about 20 (end_time = 20/C_κ τ_κ, one sweep per C_κ), stopping early once θ has settled
 # (tank-treading): θ within settle_tolerance (1e-3 rad) over settle_window, 5 strain units (2 at
-# C_κ = 0.5, whose runs drift slowly enough to run to the end anyway). A shorter window stopped
-# the C_κ = 2, λ = 10 run at θ ≈ 0 after 2.8 τ_κ, where a marginal or swinging state cannot yet
-# be told from tank-treading. Tumbling runs go to the end: at λ = 15 a half-turn takes ≈ 12
+# C_κ = 0.5 below the threshold, whose runs drift slowly enough to run to the end anyway; none at
+# C_κ = 0.5 from λ = 10 up). Shorter windows stopped the λ = 10 runs at θ ≈ 0 after 2.8 τ_κ
+# (C_κ = 2) and 5.6 τ_κ (C_κ = 0.5), where a marginal or swinging state cannot yet be told from
+# tank-treading. Tumbling runs go to the end: at λ = 15 a half-turn takes ≈ 12
 # strain units.
 # The membrane uses the tension of docs/physics.md that holds under strong shear and keeps the
 # reduced volume: the source weighted like the force ("Tension source weight"), the area
@@ -36,9 +37,9 @@ sweeps:
     in_sweep_dataset: false
 
   shear_c05:
-    description: C_kappa = 0.5, strain 22.
-    grid: &viscosity_ratios
-      viscosity_ratio: [1.0, 3.0, 5.0, 7.0, 10.0, 15.0]
+    description: C_kappa = 0.5, strain 22, below the threshold.
+    grid:
+      viscosity_ratio: [1.0, 3.0, 5.0, 7.0]
     parameters: &shear
       capillary_number: 0.5
       end_time: 44.0
@@ -49,9 +50,20 @@ sweeps:
     seed_from: equilibrium
     seed_match: [reduced_volume, interface_width]
 
+  shear_c05_threshold:
+    description: C_kappa = 0.5, strain 22, near and beyond the threshold (no settle stop).
+    grid:
+      viscosity_ratio: [10.0, 15.0]
+    parameters:
+      <<: *shear
+      stop_when_settled: false    # θ ≈ 0 for 4 τ_κ is the marginal state at λ = 10, not a steady angle
+    seed_from: equilibrium
+    seed_match: [reduced_volume, interface_width]
+
   shear_c1:
     description: C_kappa = 1, strain 22.
-    grid: *viscosity_ratios
+    grid: &viscosity_ratios
+      viscosity_ratio: [1.0, 3.0, 5.0, 7.0, 10.0, 15.0]
     parameters:
       <<: *shear
       capillary_number: 1.0
