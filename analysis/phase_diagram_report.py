@@ -11,6 +11,7 @@ regime map λ × C_κ with the Keller–Skalak and small-deformation thresholds
 from __future__ import annotations
 
 import logging
+import os
 from collections import Counter
 from pathlib import Path
 
@@ -57,8 +58,7 @@ def write_phase_diagram_report(summaries: dict[str, dict], report_path, figure_d
         counts = Counter(table["regime"])
         paths = plot_regime_map(sweep, "capillary_number", "viscosity_ratio",
                                 figure_directory / "regime_map")
-        image = Path(paths[0]).relative_to(report_path.parent.resolve()) if Path(
-            paths[0]).is_absolute() else Path(paths[0]).relative_to(report_path.parent)
+        image = Path(os.path.relpath(paths[0], report_path.parent))
         sections += [
             "## Regime map\n",
             f"![regimes over λ and C_κ]({image.as_posix()})\n",

@@ -283,7 +283,15 @@ class SimulationParameters:
         """Peak memory of the run (bytes) on an N³ grid (default: the resolved one)
         (:func:`vesiclecore.limits.estimated_memory_bytes`)."""
         n = self.resolved_grid_points if grid_points is None else int(grid_points)
-        return limits.estimated_memory_bytes(n, self.snapshot_count, self.uses_direct_stokes)
+        return limits.estimated_memory_bytes(n, self.snapshot_count, self.uses_direct_stokes,
+                                             self.option_field_count)
+
+    @property
+    def option_field_count(self) -> int:
+        """Scalar fields the model's options add (vesiclecore.model): ψ and ∇ψ of a sharpened
+        viscosity profile (λ ≠ 1 only), the two Laplacians of the grid damping of σ."""
+        sharpened = not self.uses_direct_stokes and self.viscosity_width_ratio != 1.0
+        return 4 * sharpened + 2 * (self.tension_grid_damping > 0.0)
 
     @property
     def snapshot_count(self) -> int:

@@ -70,7 +70,7 @@ def measure(time: float, phi: np.ndarray, sigma: np.ndarray, model: VesicleModel
         area=area,
         reduced_volume_measured=reduced_volume(volume, area),
         diffuse_volume=float(np.sum(0.5 * (1.0 - phi))) * dv,
-        diffuse_area=float(np.sum(0.5 * model.absgrad)) * dv,
+        diffuse_area=model.diffuse_area(),
         bending_energy=bending_energy,
         inclination_angle=inclination_angle(gyration),
         semi_axes=tuple(float(a) for a in semi_axes),

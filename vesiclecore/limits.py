@@ -34,12 +34,18 @@ STOKES_HISTORY = 6
 #: history of solutions and sources
 KRYLOV_BYTES_PER_POINT = (GMRES_RESTART + 4 + 2 * STOKES_HISTORY) * 3 * 8
 SNAPSHOT_BYTES_PER_POINT = 2 * 4
+#: one float64 scalar field that an option of the model adds (vesiclecore.model: ψ and ∇ψ of a
+#: sharpened viscosity profile, the two Laplacians of the grid damping of σ)
+OPTION_FIELD_BYTES_PER_POINT = 8
 
 
-def estimated_memory_bytes(grid_points: int, snapshots: int, direct_stokes: bool) -> float:
+def estimated_memory_bytes(grid_points: int, snapshots: int, direct_stokes: bool,
+                           option_fields: int = 0) -> float:
     """Peak memory (bytes) of a run on an N³ grid holding ``snapshots`` φ snapshots, with the
-    GMRES basis unless the Stokes solve is direct (λ = 1), from the measured model above."""
-    per_point = FIELD_BYTES_PER_POINT + snapshots * SNAPSHOT_BYTES_PER_POINT
+    GMRES basis unless the Stokes solve is direct (λ = 1) and ``option_fields`` scalar fields of
+    the model's options, from the measured model above."""
+    per_point = (FIELD_BYTES_PER_POINT + snapshots * SNAPSHOT_BYTES_PER_POINT
+                 + option_fields * OPTION_FIELD_BYTES_PER_POINT)
     if not direct_stokes:
         per_point += KRYLOV_BYTES_PER_POINT
     return BASE_MEMORY_BYTES + float(grid_points) ** 3 * per_point

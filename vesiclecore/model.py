@@ -219,7 +219,7 @@ class VesicleModel:
 
     def diffuse_area(self) -> float:
         """A_d = ½∫|∇φ| dV (R²) of the last evaluated φ: the membrane area to O(ε²)."""
-        return 0.5 * float(self.absgrad.sum()) * self.grid.spacing**3
+        return 0.5 * float(self.absgrad.sum()) * self.grid.cell_volume
 
     @property
     def velocity(self) -> np.ndarray:
@@ -378,8 +378,9 @@ class VesicleModel:
 
         The central differences of the force (∇_sσ) and of ∇_s·v do not see σ's 2h modes, so
         nothing in Eq. 12 damps them but the slow D_σ∇²σ, and under strong shear they grow. The
-        biharmonic damps them at the chosen rate while a membrane-scale mode (q ≈ 1/R) is damped
-        (qh)⁴ Λ⁻²-times less: the grid-scale regularisation without the area cost of a large D_σ.
+        biharmonic damps them at the chosen rate while a mode of wavenumber q is damped at
+        (q²/Λ)² times that rate (9·10⁻⁶ for q = 1/R at h = R/8): the grid-scale regularisation
+        without the area cost of a large D_σ.
         """
         h = self.grid.spacing
         if self._laplacians is None:

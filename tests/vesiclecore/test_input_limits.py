@@ -72,6 +72,14 @@ def test_memory_estimate_grows_with_the_grid_the_snapshots_and_the_krylov_basis(
     assert longer.estimated_memory_bytes() > base.estimated_memory_bytes()
     contrast = base.replace(viscosity_ratio=3.0)
     assert contrast.estimated_memory_bytes() > 3 * base.estimated_memory_bytes() - 3 * 450e6
+    # the fields of the options: two Laplacians of the grid damping; ψ and ∇ψ of a sharpened
+    # viscosity only where the contrast solve uses them
+    n3 = base.resolved_grid_points ** 3
+    damped = base.replace(tension_grid_damping=200.0)
+    assert damped.estimated_memory_bytes() - base.estimated_memory_bytes() == 2 * 8 * n3
+    sharpened = contrast.replace(viscosity_width_ratio=0.5)
+    assert sharpened.estimated_memory_bytes() - contrast.estimated_memory_bytes() == 4 * 8 * n3
+    assert base.replace(viscosity_width_ratio=0.5).option_field_count == 0
 
 
 # ---- silent surprises and tracebacks: each now one line with exit 2
