@@ -2,8 +2,9 @@
 # Misbah 2005). The sweeps are data in config/config.yaml (validated against
 # workflow/schemas/config.schema.yaml); this file only wires the rules together.
 #
-#   snakemake --workflow-profile workflow/profiles/default     # the default sweep, locally
-#   snakemake --workflow-profile workflow/profiles/default --configfile config/other.yaml
+#   snakemake --cores 2                                        # the default sweep, locally
+#   snakemake --cores all --configfile config/other.yaml       # another sweep
+#   snakemake --workflow-profile workflow/profiles/default ... # a long sweep (docs/workflow.md, "Profiles")
 #   snakemake --workflow-profile workflow/profiles/slurm       # on a SLURM cluster
 #
 # See docs/workflow.md.

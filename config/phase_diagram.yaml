@@ -1,8 +1,8 @@
 # The regime map of a τ = 0.9 vesicle in simple shear: viscosity ratio λ × capillary number C_κ
 # at interface width ε = 0.15 (docs/phase_diagram.md: the figure, the table and what ran).
 #
-#   snakemake --workflow-profile workflow/profiles/default --configfile config/phase_diagram.yaml
-#   snakemake --workflow-profile workflow/profiles/default --configfile config/phase_diagram.yaml \
+#   snakemake --cores all --configfile config/phase_diagram.yaml
+#   snakemake --cores all --configfile config/phase_diagram.yaml \
 #       phase_diagram_report     # docs/phase_diagram.md and docs/phase_diagram/ from the results
 #
 # Every shear run starts from the relaxed τ = 0.9 shape (seed_from) and runs to a strain γt of

@@ -3,7 +3,7 @@
 
 from adapter import setup_logging
 
-COMMAND = ("snakemake --workflow-profile workflow/profiles/default --configfile {configs} "
+COMMAND = ("snakemake --cores all --configfile {configs} "
            "phase_diagram_report")
 
 
