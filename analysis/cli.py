@@ -3,12 +3,13 @@
     vesicle run | warmup | bench ...         the solver (vesiclecore.cli, unchanged)
     vesicle show RUN.nc [-o FIGURE.png]      the figure of one run (analysis.run_view)
     vesicle export RUN.nc OUT_DIR            the run as ParaView files (analysis.export)
+    vesicle animate RUN.nc -o MOVIE.gif      the membrane in time beside θ(t) (analysis.animation)
 
 The solver's package never imports the analysis library, so the commands that need it live here,
 one layer up: this parser is the solver's parser (:func:`vesiclecore.cli.build_parser`) with
-``show`` and ``export`` added, and every solver command is handed to
+``show``, ``export`` and ``animate`` added, and every solver command is handed to
 :func:`vesiclecore.cli.dispatch` as it was parsed. ``python -m vesiclecore.cli`` still runs the
-solver's commands alone. ``show`` and ``export`` exit with 0 on success and 2, after one line
+solver's commands alone. ``show``, ``export`` and ``animate`` exit with 0 on success and 2, after one line
 ``vesicle: error: <file>: <what is wrong>`` on stderr, for a run file that is missing, unreadable
 or not a run file, or an output that cannot be written.
 """
@@ -47,6 +48,17 @@ def _add_commands(commands) -> None:
     export.add_argument("run_file", type=Path, metavar="RUN.nc", help="run file to export")
     export.add_argument("out_dir", type=Path, metavar="OUT_DIR",
                         help="directory to write into (created if needed)")
+
+    animate = commands.add_parser(
+        "animate", allow_abbrev=False,
+        help="write an animation of one run: the φ = 0 surface at every snapshot beside θ(t)")
+    animate.add_argument("run_file", type=Path, metavar="RUN.nc", help="run file to animate")
+    animate.add_argument("--output", "-o", type=Path, default=None, metavar="MOVIE.gif",
+                         help="animation to write (.gif, or .mp4 when ffmpeg is installed; "
+                              "default <run name>.gif in the current directory)")
+    animate.add_argument("--fps", type=float, default=6.0,
+                         help="frames (snapshots) per second (default 6)")
+    animate.add_argument("--dpi", type=int, default=80, help="resolution (default 80)")
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -100,7 +112,22 @@ def _export(args) -> int:
     return 0
 
 
-_COMMANDS = {"show": _show, "export": _export}
+def _animate(args) -> int:
+    from analysis.animation import AnimationError, animate_run_file
+    from analysis.runfile import RunFileError
+
+    output = args.output or Path(args.run_file.stem + ".gif")
+    try:
+        animate_run_file(args.run_file, output, fps=args.fps, dpi=args.dpi)
+    except (AnimationError, RunFileError) as error:
+        return _refuse(" ".join(str(error).split()))
+    except OSError as error:
+        return _refuse(f"--output = {output}: cannot be written ({error.strerror or error})")
+    _log.info("wrote %s", output)
+    return 0
+
+
+_COMMANDS = {"show": _show, "export": _export, "animate": _animate}
 
 
 def main(argv=None) -> int:

@@ -42,6 +42,7 @@ __all__ = [
     "SMALL_DEFORMATION_LABEL",
     "snapshot_indices",
     "display_mesh",
+    "draw_membrane",
     "draw_run",
     "draw_run_file",
     "draw_missing_run",
@@ -201,20 +202,28 @@ def _draw_surfaces(fig, grid_row, run: xr.Dataset) -> None:
     extent = max((np.abs(v).max() for _, v, _ in meshes if v is not None), default=1.0)
     for column, (time, vertices, faces) in enumerate(meshes):
         ax = fig.add_subplot(grid_row[column], projection="3d")
+        draw_membrane(ax, vertices, faces, extent)
         ax.set_title(rf"$t$ = {time:.3g} $\tau_\kappa$", fontsize="medium")
-        if vertices is None:
-            ax.text2D(0.5, 0.5, "no φ = 0 surface", transform=ax.transAxes, ha="center")
-        else:
-            ax.plot_trisurf(vertices[:, 0], vertices[:, 1], faces, vertices[:, 2],
-                            color=_SURFACE_COLOUR, linewidth=0, antialiased=False, shade=True)
-        for setter in (ax.set_xlim, ax.set_ylim, ax.set_zlim):
-            setter(-extent, extent)
-        ax.set_box_aspect((1, 1, 1))
-        ax.view_init(elev=60, azim=-90)  # down the vorticity axis, tilted: θ shows as in the x–y plane
-        ax.set_xlabel("x, flow ($R$)", fontsize="small", labelpad=-8)
-        ax.set_ylabel("y, gradient ($R$)", fontsize="small", labelpad=-8)
-        ax.set_zticks([])  # the vorticity axis points at the viewer: its ticks would crowd y's
-        ax.tick_params(labelsize="x-small", pad=-3)
+
+
+def draw_membrane(ax, vertices: np.ndarray | None, faces: np.ndarray | None,
+                  extent: float) -> None:
+    """Draw the φ = 0 surface (:func:`display_mesh`; None: "no φ = 0 surface") on the 3-D axes
+    ``ax``, in the box frame over [−extent, extent]³ (R), seen down the vorticity axis z, tilted,
+    so that the inclination angle θ shows as in the flow–gradient (x–y) plane."""
+    if vertices is None:
+        ax.text2D(0.5, 0.5, "no φ = 0 surface", transform=ax.transAxes, ha="center")
+    else:
+        ax.plot_trisurf(vertices[:, 0], vertices[:, 1], faces, vertices[:, 2],
+                        color=_SURFACE_COLOUR, linewidth=0, antialiased=False, shade=True)
+    for setter in (ax.set_xlim, ax.set_ylim, ax.set_zlim):
+        setter(-extent, extent)
+    ax.set_box_aspect((1, 1, 1))
+    ax.view_init(elev=60, azim=-90)
+    ax.set_xlabel("x, flow ($R$)", fontsize="small", labelpad=-8)
+    ax.set_ylabel("y, gradient ($R$)", fontsize="small", labelpad=-8)
+    ax.set_zticks([])  # the vorticity axis points at the viewer: its ticks would crowd y's
+    ax.tick_params(labelsize="x-small", pad=-3)
 
 
 def _title(run: xr.Dataset, name: str) -> str:

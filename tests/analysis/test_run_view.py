@@ -143,7 +143,7 @@ def test_vesicle_show_refuses_a_bad_file_in_one_line(tmp_path, content):
 def test_vesicle_help_lists_every_command():
     done = _vesicle("--help")
     assert done.returncode == 0
-    for command in ("run", "warmup", "bench", "show", "export"):
+    for command in ("run", "warmup", "bench", "show", "export", "animate"):
         assert command in done.stdout
     entry_point = Path(sys.executable).with_name("vesicle")
     if entry_point.exists():  # the installed command is this dispatcher
