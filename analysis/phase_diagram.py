@@ -29,6 +29,7 @@ from pathlib import Path
 
 import numpy as np
 import xarray as xr
+from matplotlib.ticker import MaxNLocator
 
 from analysis import plotting, theory
 from analysis.extrapolation import EXTRAPOLATION_AXIS, extrapolate_sweep, plot_extrapolation
@@ -351,6 +352,8 @@ def plot_overview(sweep_ds: xr.Dataset, path_stem) -> list:
     fig, (ax,) = plotting.new_figure(width_per_panel=6.4, height_per_panel=3.6)
     bars = ax.bar(labels, counts, color=colors)
     ax.bar_label(bars, fontsize="small")
+    ax.yaxis.set_major_locator(MaxNLocator(integer=True))  # counts of runs
+    ax.set_ylim(0, 1.15 * max(max(counts), 1))  # room for the labels above the bars
     ax.set_ylabel("number of runs")
     ax.tick_params(axis="x", labelrotation=30, labelsize="small")
     lines = []

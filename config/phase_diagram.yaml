@@ -6,19 +6,22 @@
 #       phase_diagram_report     # docs/phase_diagram.md and docs/phase_diagram/ from the results
 #
 # Every shear run starts from the relaxed τ = 0.9 shape (seed_from) and runs to a strain γt of
-# about 20 (end_time = 20/C_κ τ_κ, one sweep per C_κ), stopping early once θ has settled
-# (tank-treading): θ within settle_tolerance (1e-3 rad) over settle_window, 5 strain units (2 at
-# C_κ = 0.5 below the threshold, whose runs drift slowly enough to run to the end anyway; none at
-# C_κ = 0.5 from λ = 10 up). Shorter windows stopped the λ = 10 runs at θ ≈ 0 after 2.8 τ_κ
-# (C_κ = 2) and 5.6 τ_κ (C_κ = 0.5), where a marginal or swinging state cannot yet be told from
-# tank-treading. Tumbling runs go to the end: at λ = 15 a half-turn takes ≈ 12
-# strain units.
+# about 33 (one sweep per C_κ; 22 below the threshold at C_κ = 0.5), long enough for two
+# half-turns of a tumbler (≈ 12 strain units each near the threshold), stopping early once θ has
+# settled (tank-treading): θ within settle_tolerance (1e-3 rad) over settle_window, 5 strain units
+# (2 at C_κ = 0.5 below the threshold; no settle stop at C_κ = 0.5 from λ = 10 up). Shorter windows
+# stopped the λ = 10 runs at θ ≈ 0 after 2.8 τ_κ (C_κ = 2) and 5.6 τ_κ (C_κ = 0.5), where a
+# marginal or swinging state cannot yet be told from tank-treading. λ = 12.5 at C_κ ≥ 1 sits
+# between the marginal λ = 10 and the tumbling λ = 15, where swinging is looked for.
 # The membrane uses the tension of docs/physics.md that holds under strong shear and keeps the
 # reduced volume: the source weighted like the force ("Tension source weight"), the area
-# constraint ("Area constraint") and the grid damping of σ ("Tension regularisation at high C_κ").
+# constraint ("Area constraint") and the grid damping of σ ("Tension regularisation at high
+# C_κ"); the volume multiplier (conserve_volume) keeps the volume, which otherwise grows by
+# ≈ 0.1 % per strain unit in these long runs (docs/phase_diagram.md).
 #
 # Cost on one core of the project's 2-core machine (48³ grid): a λ = 1 run ≈ 0.7 s per strain
-# unit at C_κ = 2, a λ = 15 run 20–30 s per τ_κ at C_κ = 0.5. The whole map is ≈ 10 core-hours.
+# unit at C_κ = 2, a λ ≥ 5 run 20–30 s per τ_κ at C_κ = 0.5 and ≈ 2.3 min per τ_κ at C_κ = 5.
+# The whole map is ≈ 15 core-hours.
 
 sweeps:
   equilibrium:
@@ -51,23 +54,24 @@ sweeps:
     seed_match: [reduced_volume, interface_width]
 
   shear_c05_threshold:
-    description: C_kappa = 0.5, strain 22, near and beyond the threshold (no settle stop).
+    description: C_kappa = 0.5, strain 32, near and beyond the threshold (no settle stop).
     grid:
       viscosity_ratio: [10.0, 15.0]
     parameters:
       <<: *shear
+      end_time: 64.0
       stop_when_settled: false    # θ ≈ 0 for 4 τ_κ is the marginal state at λ = 10, not a steady angle
     seed_from: equilibrium
     seed_match: [reduced_volume, interface_width]
 
   shear_c1:
-    description: C_kappa = 1, strain 22.
+    description: C_kappa = 1, strain 33.
     grid: &viscosity_ratios
-      viscosity_ratio: [1.0, 3.0, 5.0, 7.0, 10.0, 15.0]
+      viscosity_ratio: [1.0, 3.0, 5.0, 7.0, 10.0, 12.5, 15.0]
     parameters:
       <<: *shear
       capillary_number: 1.0
-      end_time: 22.0
+      end_time: 33.0
       settle_window: 5.0          # 5 strain units
       output_interval: 0.025
       snapshot_interval: 1.0
@@ -75,12 +79,12 @@ sweeps:
     seed_match: [reduced_volume, interface_width]
 
   shear_c2:
-    description: C_kappa = 2, strain 22.
+    description: C_kappa = 2, strain 33.
     grid: *viscosity_ratios
     parameters:
       <<: *shear
       capillary_number: 2.0
-      end_time: 11.0
+      end_time: 16.5
       settle_window: 2.5
       output_interval: 0.0125
       snapshot_interval: 0.5
@@ -88,12 +92,12 @@ sweeps:
     seed_match: [reduced_volume, interface_width]
 
   shear_c5:
-    description: C_kappa = 5, strain 22.
+    description: C_kappa = 5, strain 33.
     grid: *viscosity_ratios
     parameters:
       <<: *shear
       capillary_number: 5.0
-      end_time: 4.4
+      end_time: 6.6
       settle_window: 1.0
       output_interval: 0.005
       snapshot_interval: 0.2
@@ -107,6 +111,7 @@ parameters:
   tension_source_weight: profile
   area_relaxation_time: 0.02
   tension_grid_damping: 200.0
+  conserve_volume: true
 
 simulate:
   threads: 1

@@ -50,6 +50,7 @@ def test_dry_run_plans_one_simulation_per_grid_point(workdir):
         "aggregate": 1,
         "catalog": 1,
         "figures": 1,
+        "config_record": 1,
         "all": 1,
     }
     ids = planned_run_ids(done.stdout)

@@ -15,6 +15,7 @@ from pathlib import Path
 from types import SimpleNamespace
 
 import pytest
+import yaml
 from conftest import HERE, REPO, load_config, planned_jobs, planned_run_ids, snakemake, write_config
 
 from vesicle_workflow import runtable
@@ -146,7 +147,28 @@ def test_catalog_figures_and_report(tiny_sweep):
     assert views == set(tiny_sweep.table.index)
     done = snakemake(workdir, "--report", "report.html", configfile=TINY)
     assert done.returncode == 0, done.stderr[-3000:]
-    assert (workdir / "report.html").stat().st_size > 10_000
+    html = (workdir / "report.html").read_text(encoding="utf-8")
+    # the report's entries: the data attached, and a caption of its own for each figure
+    for attached in ("results/sweep.nc", "results/config.yaml", "results/catalog/catalog.csv"):
+        assert f'"{attached}": {{' in html, attached
+    assert "The runs by regime." in html
+    figures = {p.stem for p in (workdir / "results" / "figures").glob("*.png")}
+    if any(name.startswith("regime_map_") for name in figures):
+        assert "Regime map: " in html
+    recorded = yaml.safe_load((workdir / "results" / "config.yaml").read_text())
+    assert recorded["sweeps"].keys() == load_config("config_tiny.yaml")["sweeps"].keys()
+
+
+def test_the_workflow_extra_holds_what_the_report_needs():
+    """`snakemake --report` imports pygments, which Snakemake itself does not install: a machine
+    with only README command 1's `.[workflow]` must still build the report."""
+    import tomllib
+
+    from packaging.requirements import Requirement
+
+    project = tomllib.loads((REPO / "pyproject.toml").read_text())["project"]
+    names = {Requirement(r).name.lower() for r in project["optional-dependencies"]["workflow"]}
+    assert {"snakemake", "pygments"} <= names
 
 
 def test_a_finished_sweep_replans_nothing_and_an_edit_only_its_runs(tiny_sweep):
@@ -162,6 +184,7 @@ def test_a_finished_sweep_replans_nothing_and_an_edit_only_its_runs(tiny_sweep):
         "run_view": 1,
         "aggregate": 1,
         "figures": 1,
+        "config_record": 1,  # the recorded configuration is the edited one
         "all": 1,
     }
     (new,) = planned_run_ids(done.stdout)

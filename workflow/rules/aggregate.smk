@@ -6,7 +6,7 @@ rule aggregate:
     input:
         expand(SUMMARY, run_id=SWEEP_RUNS),
     output:
-        "results/sweep.nc",
+        report("results/sweep.nc", caption="../report/sweep.rst", category="Data"),
     threads: 1
     resources:
         mem_mb=2000,
@@ -28,7 +28,7 @@ rule catalog:
     output:
         report(
             directory("results/catalog"),
-            patterns=["{name}.png"],
+            patterns=["{name}.png", "{name}.csv"],
             caption="../report/catalog.rst",
             category="Equilibrium shapes",
         ),
@@ -46,6 +46,28 @@ rule catalog:
         "../envs/vesicle.yaml"
     script:
         "../scripts/catalog.py"
+
+
+rule config_record:
+    """Write the configuration this sweep ran with (the config files merged and validated, with
+    the schema's defaults) to results/config.yaml, for the report; re-written whenever it changes
+    (params trigger). A local job: on a cluster it is written where Snakemake runs, not submitted."""
+    localrule: True
+    output:
+        report("results/config.yaml", caption="../report/config.rst", category="Data"),
+    params:
+        config=config,
+        configfiles=[str(path) for path in workflow.configfiles],
+    threads: 1
+    resources:
+        mem_mb=500,
+        runtime=5,
+    log:
+        "logs/config_record.log",
+    conda:
+        "../envs/vesicle.yaml"
+    script:
+        "../scripts/config_record.py"
 
 
 rule figures:

@@ -88,7 +88,7 @@ CATALOG_RUNS = RUNS.index[RUNS["capillary_number"] == 0].tolist()
 
 def final_targets():
     """Return the products of the workflow that the config has data for."""
-    targets = []
+    targets = ["results/config.yaml"]
     if SWEEP_RUNS:
         targets += ["results/sweep.nc", "results/figures"]
     if CATALOG_RUNS:
