@@ -12,7 +12,11 @@ A quantity is judged only on its *settled window*, never on the transient:
    and there is no settled window. A candidate whose whole range (max − min) is within
    ``drift_tolerance`` has no transient left to cut and is kept whole: MSER was made for noisy
    output, and on the smooth, noise-free approach of a simulation (θ∞ − A e^(−t/T)) it puts d* at
-   the end of its search range however small A has become.
+   the end of its search range however small A has become. When that truncation reaches its
+   limit, the last half of the candidate (by default the last quarter of the run) is tried the
+   same way, whole or not at all: a run that its solver stopped once θ had settled (an
+   exponential approach whose tail is flat, but whose last half still holds the end of the
+   approach) is settled there if that window moves by no more than ``drift_tolerance``.
 3. The remaining window is checked for drift: the least-squares line through it changes by
    |slope| × duration, which must not exceed ``drift_tolerance`` plus three standard errors of that
    change (so that noise alone does not reject a settled series).
@@ -171,6 +175,12 @@ def find_settled_window(
     start += cut
     start_time = float(t[start])
     n_window = t.size - start
+    if hit_limit:
+        tail = int(np.searchsorted(t, t[-1] - 0.5 * fraction * (t[-1] - t[0]), side="left"))
+        if t.size - tail >= min_samples and np.ptp(y[tail:]) <= drift_tolerance:
+            start, hit_limit = tail, False  # the flat tail of a finished approach (step 2)
+            start_time = float(t[start])
+            n_window = t.size - start
     if hit_limit:
         return SettledWindow(int(index_map[start]), start_time, False, math.nan, math.nan,
                              "still relaxing: the MSER-5 truncation reaches the middle of the "

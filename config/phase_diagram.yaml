@@ -93,12 +93,27 @@ sweeps:
 
   shear_c5:
     description: C_kappa = 5, strain 33.
-    grid: *viscosity_ratios
+    grid:
+      viscosity_ratio: [1.0, 3.0, 5.0, 7.0, 10.0, 15.0]
     parameters:
       <<: *shear
       capillary_number: 5.0
       end_time: 6.6
       settle_window: 1.0
+      output_interval: 0.005
+      snapshot_interval: 0.2
+    seed_from: equilibrium
+    seed_match: [reduced_volume, interface_width]
+
+  shear_c5_swinging:
+    description: C_kappa = 5 at lambda = 12.5, strain 66, where theta swings (several periods).
+    grid:
+      viscosity_ratio: 12.5
+    parameters:
+      <<: *shear
+      capillary_number: 5.0
+      end_time: 13.2
+      settle_window: 1.0          # as shear_c5: a swinging θ never settles, so it runs to the end
       output_interval: 0.005
       snapshot_interval: 0.2
     seed_from: equilibrium

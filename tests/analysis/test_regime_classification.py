@@ -186,3 +186,21 @@ def test_a_smooth_approach_within_the_tolerance_is_settled_over_the_whole_window
     relaxing = 26.2 * DEG - 26.0 * DEG * np.exp(-t / 2.0)  # varies by 3.6° over t >= 3
     assert not find_settled_window(t, relaxing, drift_tolerance=0.5 * DEG).settled
     assert classify_series(t, relaxing, 0.5).regime == "undetermined"
+
+
+def test_the_flat_tail_of_a_run_stopped_once_settled_is_its_window():
+    """A run its solver stopped once θ had settled: the last half of the run still holds the end
+    of the approach (0.6°, more than the tolerance) and MSER-5 calls it relaxing, but the last
+    quarter moves by 0.1°, so that quarter is the settled window. A steady drift of 1° over the
+    last quarter stays unsettled."""
+    t = np.linspace(0.0, 19.5, 391)
+    stopped = 11.76 * DEG - 22.0 * DEG * np.exp(-t / 2.7)
+    assert np.ptp(stopped[t >= 9.75]) > 0.5 * DEG
+    window = find_settled_window(t, stopped, drift_tolerance=0.5 * DEG)
+    assert window.settled and window.start_time == pytest.approx(14.625, abs=0.05)
+    result = classify_series(t, stopped, 0.5)
+    assert result.regime == "tank_treading"
+    assert result.inclination_angle == pytest.approx(11.76 * DEG, abs=0.1 * DEG)
+    drifting = stopped + 0.2 * DEG * t  # 1° per 4.9 τ_κ
+    assert not find_settled_window(t, drifting, drift_tolerance=0.5 * DEG).settled
+    assert classify_series(t, drifting, 0.5).regime == "undetermined"
