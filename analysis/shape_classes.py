@@ -15,14 +15,17 @@ Measures (all from :mod:`vesiclecore.shape_measures` plus a convex hull):
 * asymmetry: the largest |skewness| ⟨ξ³⟩/⟨ξ²⟩^{3/2} of the interior (weight (1 − φ)/2) along a
   principal axis ξ: 0 for shapes with three mirror planes (ellipsoids, discocytes), large for a
   cup-shaped stomatocyte whose invagination opens on one side;
+* centre phase field: φ at the interior's centroid (trilinear): −1 when the centroid lies in the
+  vesicle (ellipsoids, discocytes, dumbbells), > 0 when it lies in outside fluid, as in the
+  invagination of a stomatocyte, whose wall surrounds it;
 * area, volume and reduced volume τ = 6√π V/A^{3/2} of the φ = 0 mesh (docs/physics.md,
   "Measured quantities": what users are told, not the diffuse integrals).
 
 Classes (``shape_class``, docs/analysis.md) and the finer ``variant``:
 
 * ``sphere``: convex and (a1 − a3)/a1 below ``sphere_tolerance``;
-* concave (convexity < ``convex_threshold``) and asymmetric (> ``asymmetry_threshold``):
-  ``stomatocyte`` (variant ``cup``);
+* concave (convexity < ``convex_threshold``) and asymmetric (> ``asymmetry_threshold``) or
+  hollow (centre phase field > 0): ``stomatocyte`` (variant ``cup``);
 * otherwise by triaxiality: T ≥ 2/3 ``prolate`` (variant ``convex`` or, if concave, ``dumbbell``),
   T ≤ 1/3 ``oblate`` (``convex``, or ``discocyte`` if concave or its dimple exceeds
   ``dimple_threshold``), in between ``other`` (``triaxial``).
@@ -76,6 +79,7 @@ class ShapeDescription:
     volume: float
     reduced_volume: float
     dimple: float = math.nan
+    centre_phase_field: float = math.nan
 
     def as_dict(self) -> dict:
         """Return the fields as a plain dict."""
@@ -107,11 +111,14 @@ def classify_shape(
     asymmetry: float = math.nan,
     thresholds: ShapeThresholds | None = None,
     dimple: float = math.nan,
+    centre_phase_field: float = math.nan,
 ) -> tuple[str, str]:
-    """Return (shape_class, variant) from semi-axes (R), convexity, asymmetry and dimple.
+    """Return (shape_class, variant) from semi-axes (R), convexity, asymmetry, dimple and the
+    phase field at the interior's centroid.
 
-    NaN convexity, asymmetry or dimple (not measured) are treated as convex, symmetric and without
-    dimple; the variant then says ``unknown convexity``.
+    NaN convexity, asymmetry, dimple or centre phase field (not measured) are treated as convex,
+    symmetric, without dimple and with the centroid inside; the variant then says ``unknown
+    convexity``.
     """
     th = thresholds or ShapeThresholds()
     a = np.sort(np.asarray(semi_axes, dtype=float))[::-1]
@@ -120,10 +127,11 @@ def classify_shape(
     measured = np.isfinite(convexity)
     concave = measured and convexity < th.convex_threshold
     asymmetric = np.isfinite(asymmetry) and asymmetry > th.asymmetry_threshold
+    hollow = np.isfinite(centre_phase_field) and centre_phase_field > 0.0
     convex_word = "convex" if measured else "unknown convexity"
     if not concave and (a[0] - a[2]) / a[0] < th.sphere_tolerance:
         return "sphere", convex_word
-    if concave and asymmetric:
+    if concave and (asymmetric or hollow):
         return "stomatocyte", "cup"
     t = triaxiality(a)
     if t >= th.prolate_triaxiality:
@@ -171,6 +179,19 @@ def _interior_skewness(phi, spacing, axes) -> float:
     return float(np.max(np.abs(m3) / np.maximum(m2, 1e-300) ** 1.5))
 
 
+def _centre_phase_field(phi, spacing) -> float:
+    """φ at the centroid of the interior (weight (1 − φ)/2), interpolated trilinearly."""
+    from scipy.ndimage import map_coordinates
+
+    weight = np.clip(0.5 * (1.0 - phi), 0.0, 1.0)
+    total = weight.sum()
+    if total <= 0.0:
+        return math.nan
+    centroid = [float((weight.sum(axis=tuple(a for a in range(3) if a != axis))
+                       * np.arange(phi.shape[axis])).sum() / total) for axis in range(3)]
+    return float(map_coordinates(phi, np.reshape(centroid, (3, 1)), order=1, mode="nearest")[0])
+
+
 def describe_shape(phi, spacing: float, thresholds: ShapeThresholds | None = None
                    ) -> ShapeDescription:
     """Measure and classify the vesicle of a phase field φ(z, y, x) with grid spacing h (R)."""
@@ -186,7 +207,9 @@ def describe_shape(phi, spacing: float, thresholds: ShapeThresholds | None = Non
         convexity = math.nan
     asymmetry = _interior_skewness(phi, spacing, axes)
     dimple = _dimple_depth(vertices, axes, spacing)
-    shape_class, variant = classify_shape(semi_axes, convexity, asymmetry, thresholds, dimple)
+    centre = _centre_phase_field(phi, spacing)
+    shape_class, variant = classify_shape(semi_axes, convexity, asymmetry, thresholds, dimple,
+                                          centre)
     return ShapeDescription(
         shape_class=shape_class,
         variant=variant,
@@ -199,6 +222,7 @@ def describe_shape(phi, spacing: float, thresholds: ShapeThresholds | None = Non
         volume=volume,
         reduced_volume=float(6.0 * math.sqrt(math.pi) * volume / area**1.5),
         dimple=dimple,
+        centre_phase_field=centre,
     )
 
 

@@ -3,7 +3,8 @@
 d is the Euclidean signed distance to the initial surface (positive outside), so the φ = 0
 surface is exactly that surface and carries the target volume and reduced volume
 (docs/physics.md, "Initial shapes"). The geometry of the shapes is :mod:`vesiclecore.shapes`; the
-distance to an ellipsoid is a Numba kernel, the distance to a discocyte its profile's k-d tree.
+distance to an ellipsoid is a Numba kernel, the distance to a discocyte its profile's k-d tree,
+the distance to a stomatocyte (a cup) closed-form.
 
 Orientation: the semi-axes (a ≥ b ≥ c) lie along (x, y, z), then the shape is rotated about z by
 ``inclination`` (rad, from +x towards +y).
@@ -17,7 +18,12 @@ import numba
 import numpy as np
 
 from vesiclecore._runtime import jit_parallel
-from vesiclecore.shapes import DEFAULT_DIMPLE_DEPTH, discocyte_profile_for, semi_axes_for
+from vesiclecore.shapes import (
+    DEFAULT_DIMPLE_DEPTH,
+    discocyte_profile_for,
+    semi_axes_for,
+    stomatocyte_profile_for,
+)
 
 __all__ = [
     "signed_distance_to_ellipsoid",
@@ -108,10 +114,13 @@ def initial_phase_field(initial_shape: str, reduced_volume: float, coordinates,
                         interface_width: float, inclination: float = 0.0, axis_ratios=None,
                         dimple_depth: float = DEFAULT_DIMPLE_DEPTH) -> np.ndarray:
     """Return φ = tanh(d/(√2 ε)) on the grid (z, y, x) of the named initial shape (V = 4π/3)."""
-    if initial_shape != "discocyte":
+    if initial_shape not in ("discocyte", "stomatocyte"):
         axes = semi_axes_for(initial_shape, reduced_volume, axis_ratios)
         return ellipsoid_phase_field(coordinates, axes, interface_width, inclination)
-    profile = discocyte_profile_for(reduced_volume, dimple_depth)
+    if initial_shape == "discocyte":
+        profile = discocyte_profile_for(reduced_volume, dimple_depth)
+    else:
+        profile = stomatocyte_profile_for(reduced_volume)
     body_x, body_y, z = _body_coordinates(coordinates, inclination)
     d = profile.signed_distance(np.hypot(body_x, z), body_y)
     return np.tanh(d / (math.sqrt(2.0) * interface_width))

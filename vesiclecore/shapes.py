@@ -3,9 +3,11 @@
 Pure geometry, free of Numba, so that the parameter checks of :mod:`vesiclecore.config` can use
 it anywhere; the phase field of a shape on the grid is built by :mod:`vesiclecore.initial_state`
 from the true signed distance (docs/physics.md, "Initial shapes"). The surfaces are ellipsoids
-(prolate, oblate, triaxial) and a biconcave disc (``discocyte``, :class:`DiscocyteProfile`), the
+(prolate, oblate, triaxial), a biconcave disc (``discocyte``, :class:`DiscocyteProfile`), the
 start of the oblate branch below τ ≈ 0.88, where a relaxation from the convex oblate spheroid
-needs ≈ 25 τ_κ to form the dimples (docs/physics.md, "Phase-field relaxation and the oblate rim").
+needs ≈ 25 τ_κ to form the dimples (docs/physics.md, "Phase-field relaxation and the oblate rim"),
+and a cup (``stomatocyte``, :class:`StomatocyteProfile`), the start of the stomatocyte branch,
+the ground state below τ ≈ 0.59 (Seifert, Berndl & Lipowsky, Phys. Rev. A 44, 1182 (1991)).
 
 Orientation: the semi-axes (a ≥ b ≥ c) lie along (x, y, z), then the shape is rotated about z by
 ``inclination`` (rad, from +x towards +y). A prolate spheroid has its long axis along x; an oblate
@@ -29,6 +31,10 @@ __all__ = [
     "check_dimple_depth",
     "DiscocyteProfile",
     "discocyte_profile_for",
+    "STOMATOCYTE_OPENING_ANGLE",
+    "StomatocyteProfile",
+    "stomatocyte_profile_for",
+    "stomatocyte_reduced_volume_limit",
     "discocyte_reduced_volume_limit",
     "initial_extents",
     "ellipsoid_area",
@@ -38,10 +44,18 @@ __all__ = [
 
 
 #: The initial shapes a run can start from (``initial_shape``).
-INITIAL_SHAPES = ("prolate", "oblate", "sphere", "ellipsoid", "discocyte")
+INITIAL_SHAPES = ("prolate", "oblate", "sphere", "ellipsoid", "discocyte", "stomatocyte")
 #: Default relative depth of a discocyte initial shape's dimple, 1 − centre/rim thickness: a
 #: shallow dimple, so the relaxation only has to deepen it (docs/physics.md, "Initial shapes").
 DEFAULT_DIMPLE_DEPTH = 0.25
+#: Half-angle α (rad, from the symmetry axis) of the opening of a stomatocyte initial shape: at
+#: τ = 0.5–0.65 it leaves an opening of radius 0.3–0.45 R and a wall 0.5–0.6 R thick, both
+#: several interface widths, so the phase field resolves the cup from its first step; the
+#: relaxation then finds the neck and the invagination of the equilibrium shape.
+STOMATOCYTE_OPENING_ANGLE = math.radians(50.0)
+#: Largest wall half-thickness of a stomatocyte initial shape relative to R_c sin α (the rim
+#: circle's radius): beyond it the opening would close to less than a tenth of that radius.
+_STOMATOCYTE_MAX_OPENING_FILL = 0.9
 
 
 def check_dimple_depth(dimple_depth) -> float:
@@ -257,10 +271,109 @@ def discocyte_profile_for(reduced_volume: float,
     return DiscocyteProfile(radius, s, c)
 
 
+class StomatocyteProfile:
+    """Axisymmetric cup, symmetry axis along y, opening towards +y: the points within a distance
+    t of a spherical cap.
+
+    The cap is the part of the sphere of radius R_c about the origin at polar angles θ ∈ [α, π]
+    from +y. The cup's surface is the outer sphere R_c + t and the inner sphere R_c − t (the
+    invagination, outside fluid) over θ ≥ α, joined at the opening by a half torus of tube
+    radius t about the rim circle (radius R_c sin α at height R_c cos α). The opening's radius is
+    R_c sin α − t. The distance to a cap is exact: for a point at polar angle θ ≥ α it is
+    |ρ − R_c| (ρ the distance from the origin), otherwise the distance to the rim circle in the
+    point's meridian plane; the signed distance to the cup is that minus t. Volume and area in
+    closed form (Pappus for the rim's half disc and half circle, whose centroids lie 4t/(3π) and
+    2t/π from the rim circle towards the axis side of the cone θ = α):
+
+        V = (2π/3) ((R_c + t)³ − (R_c − t)³)(1 + cos α) + π² t² (R_c sin α − 4t cos α/(3π)),
+        A = 2π ((R_c + t)² + (R_c − t)²)(1 + cos α) + 2π² t (R_c sin α − 2t cos α/π).
+    """
+
+    def __init__(self, cap_radius: float, half_thickness: float,
+                 opening_angle: float = STOMATOCYTE_OPENING_ANGLE):
+        self.cap_radius = float(cap_radius)
+        self.half_thickness = float(half_thickness)
+        self.opening_angle = float(opening_angle)
+        if not 0.0 < self.half_thickness < self.cap_radius * math.sin(self.opening_angle):
+            raise ValueError(
+                f"half_thickness = {half_thickness!r}: a cup needs 0 < t < R_c sin α = "
+                f"{self.cap_radius * math.sin(self.opening_angle):.4g} (an open cup)")
+
+    @property
+    def volume(self) -> float:
+        """Enclosed volume (units of the profile's lengths cubed)."""
+        rc, t, a = self.cap_radius, self.half_thickness, self.opening_angle
+        shell = (2.0 * math.pi / 3.0) * ((rc + t) ** 3 - (rc - t) ** 3) * (1.0 + math.cos(a))
+        rim = math.pi**2 * t**2 * (rc * math.sin(a) - 4.0 * t * math.cos(a) / (3.0 * math.pi))
+        return shell + rim
+
+    @property
+    def area(self) -> float:
+        """Surface area: the two spherical zones and the rim's half torus."""
+        rc, t, a = self.cap_radius, self.half_thickness, self.opening_angle
+        zones = 2.0 * math.pi * ((rc + t) ** 2 + (rc - t) ** 2) * (1.0 + math.cos(a))
+        rim = 2.0 * math.pi**2 * t * (rc * math.sin(a) - 2.0 * t * math.cos(a) / math.pi)
+        return zones + rim
+
+    @property
+    def reduced_volume(self) -> float:
+        """τ = V/((4π/3)(A/4π)^{3/2}) (Eq. 58)."""
+        return self.volume / ((4.0 * math.pi / 3.0) * (self.area / (4.0 * math.pi)) ** 1.5)
+
+    @property
+    def opening_radius(self) -> float:
+        """Radius of the opening of the invagination, R_c sin α − t."""
+        return self.cap_radius * math.sin(self.opening_angle) - self.half_thickness
+
+    def extents(self) -> np.ndarray:
+        """Half-extents along (x, y, z) before the rotation: R_c + t on every axis (the outer
+        sphere reaches its equator and its bottom pole; the rim lies lower than the top)."""
+        return np.full(3, self.cap_radius + self.half_thickness)
+
+    def signed_distance(self, radial: np.ndarray, axial: np.ndarray) -> np.ndarray:
+        """Signed distance (positive outside) of points at distance ``radial`` from the symmetry
+        axis and height ``axial`` along it (class docstring)."""
+        r = np.abs(np.asarray(radial, dtype=float))
+        y = np.asarray(axial, dtype=float)
+        rc, a = self.cap_radius, self.opening_angle
+        polar = np.arctan2(r, y)  # from +y, in [0, π]
+        to_rim = np.hypot(r - rc * math.sin(a), y - rc * math.cos(a))
+        to_cap = np.where(polar >= a, np.abs(np.hypot(r, y) - rc), to_rim)
+        return to_cap - self.half_thickness
+
+
+def stomatocyte_reduced_volume_limit(opening_angle: float = STOMATOCYTE_OPENING_ANGLE) -> float:
+    """Largest reduced volume of a stomatocyte initial shape with this opening angle: the wall
+    at its thickest (:data:`_STOMATOCYTE_MAX_OPENING_FILL`)."""
+    thickest = _STOMATOCYTE_MAX_OPENING_FILL * math.sin(opening_angle)
+    return StomatocyteProfile(1.0, thickest, opening_angle).reduced_volume
+
+
+def stomatocyte_profile_for(reduced_volume: float,
+                            opening_angle: float = STOMATOCYTE_OPENING_ANGLE) -> StomatocyteProfile:
+    """Return the cup with V = 4π/3, the target τ and this opening angle.
+
+    At fixed α, τ rises monotonically with the relative wall thickness t/R_c, from 0 (a thin
+    spherical bowl) to :func:`stomatocyte_reduced_volume_limit`.
+    """
+    limit = stomatocyte_reduced_volume_limit(opening_angle)
+    if not 0.0 < reduced_volume < limit:
+        raise ValueError(
+            f"reduced_volume = {reduced_volume!r}: a stomatocyte initial shape has reduced "
+            f"volume in (0, {limit:.4f}); the stomatocyte branch is the ground state below "
+            "τ ≈ 0.59, use initial_shape = 'discocyte' or 'prolate' above")
+    thickest = _STOMATOCYTE_MAX_OPENING_FILL * math.sin(opening_angle)
+    x = brentq(lambda x: StomatocyteProfile(1.0, x, opening_angle).reduced_volume
+               - reduced_volume, 1e-6, thickest, xtol=1e-14, rtol=1e-13)
+    unit = StomatocyteProfile(1.0, x, opening_angle)
+    scale = (4.0 * math.pi / 3.0 / unit.volume) ** (1.0 / 3.0)
+    return StomatocyteProfile(scale, scale * x, opening_angle)
+
+
 def initial_extents(initial_shape: str, reduced_volume: float, axis_ratios=None,
                     dimple_depth: float = DEFAULT_DIMPLE_DEPTH) -> np.ndarray:
     """Half-extents along (x, y, z) of the initial shape before its rotation (R): the semi-axes
-    of an ellipsoid, (R, max |y|, R) of the discocyte."""
+    of an ellipsoid, (R, max |y|, R) of the discocyte, R_c + t of the stomatocyte."""
     ratios = None if axis_ratios is None else tuple(float(r) for r in axis_ratios)
     return np.array(_cached_extents(initial_shape, float(reduced_volume), ratios,
                                     float(dimple_depth)))
@@ -272,4 +385,6 @@ def _cached_extents(initial_shape, reduced_volume, axis_ratios, dimple_depth) ->
     it several times while it derives its box and grid, and a sweep plan for every run."""
     if initial_shape == "discocyte":
         return tuple(discocyte_profile_for(reduced_volume, dimple_depth).extents())
+    if initial_shape == "stomatocyte":
+        return tuple(stomatocyte_profile_for(reduced_volume).extents())
     return tuple(semi_axes_for(initial_shape, reduced_volume, axis_ratios))

@@ -1,5 +1,5 @@
-"""Initial shapes: spheroid axes and discocyte profiles for a target reduced volume, true signed
-distance."""
+"""Initial shapes: spheroid axes, discocyte and stomatocyte profiles for a target reduced volume,
+true signed distance."""
 
 import numpy as np
 import pytest
@@ -21,10 +21,13 @@ from vesiclecore.shape_measures import (
 )
 from vesiclecore.shapes import (
     DiscocyteProfile,
+    StomatocyteProfile,
     discocyte_profile_for,
     discocyte_reduced_volume_limit,
     ellipsoid_reduced_volume,
     semi_axes_for,
+    stomatocyte_profile_for,
+    stomatocyte_reduced_volume_limit,
 )
 
 # docs/references.md, section 3: τ → (prolate a, c), (oblate a, c)
@@ -169,3 +172,83 @@ def test_discocyte_limits_and_errors():
                                   interface_width=0.15)
     extents = params.initial_semi_axes()
     assert extents[0] == extents[2] > extents[1]
+
+
+# ------------------------------------------------------------------ stomatocyte
+
+
+def _cup_meridian(profile, samples=200001):
+    """The cup's meridian (r ≥ 0) as a fine polyline: outer arc, rim semicircle, inner arc."""
+    rc, t, a = profile.cap_radius, profile.half_thickness, profile.opening_angle
+    polar = np.linspace(np.pi, a, samples)
+    outer = np.column_stack([(rc + t) * np.sin(polar), (rc + t) * np.cos(polar)])
+    rim_angle = np.linspace(0.0, np.pi, samples)  # about the rim point, from outward to inward
+    centre = rc * np.array([np.sin(a), np.cos(a)])
+    radial, towards_axis = np.array([np.sin(a), np.cos(a)]), np.array([-np.cos(a), np.sin(a)])
+    rim = centre + t * (np.cos(rim_angle)[:, None] * radial
+                        + np.sin(rim_angle)[:, None] * towards_axis)
+    inner = np.column_stack([(rc - t) * np.sin(polar[::-1]), (rc - t) * np.cos(polar[::-1])])
+    return np.vstack([outer, rim, inner])
+
+
+@pytest.mark.parametrize("tau", [0.5, 0.55, 0.6, 0.65])
+def test_stomatocyte_hits_volume_and_reduced_volume(tau):
+    profile = stomatocyte_profile_for(tau)
+    assert profile.volume == pytest.approx(4 * np.pi / 3, rel=1e-12)
+    assert profile.reduced_volume == pytest.approx(tau, abs=1e-10)
+    assert profile.opening_radius > 0.25  # open, by several interface widths
+
+
+def test_stomatocyte_closed_forms_against_the_swept_meridian():
+    """Area and volume of the closed forms equal a fine polygonal meridian swept around the axis
+    (Pappus: A = 2π ∫ r ds, V = π ∫ r² dy around the closed meridian)."""
+    profile = stomatocyte_profile_for(0.58)
+    curve = _cup_meridian(profile)
+    r, y = curve[:, 0], curve[:, 1]
+    segment = np.hypot(np.diff(r), np.diff(y))
+    area = np.sum(2 * np.pi * 0.5 * (r[1:] + r[:-1]) * segment)
+    volume = abs(np.sum(np.pi * 0.25 * (r[1:] + r[:-1]) ** 2 * np.diff(y)))
+    assert profile.area == pytest.approx(area, rel=1e-7)
+    assert profile.volume == pytest.approx(volume, rel=1e-7)
+
+
+def test_stomatocyte_signed_distance_against_brute_force():
+    profile = stomatocyte_profile_for(0.55)
+    curve = _cup_meridian(profile, samples=100001)
+    rng = np.random.default_rng(5)
+    points = rng.uniform([0.0, -1.3], [1.4, 1.3], size=(80, 2))
+    points[0] = (0.0, 0.0)  # the centre of the invagination: outside fluid
+    points[1] = (0.0, -profile.cap_radius)  # the bottom of the wall: inside
+    d = profile.signed_distance(points[:, 0], points[:, 1])
+    for (r, y), value in zip(points, d, strict=True):
+        brute = np.hypot(curve[:, 0] - r, curve[:, 1] - y).min()
+        assert abs(value) == pytest.approx(brute, abs=1e-5)
+    assert d[1] < 0 < d[0]
+    assert d[0] == pytest.approx(profile.cap_radius - profile.half_thickness, rel=1e-12)
+
+
+def test_stomatocyte_phase_field_is_a_cup_at_its_reduced_volume():
+    from analysis.shape_classes import describe_shape
+
+    grid = Grid(48, 2.4 * 1.15)
+    phi = initial_phase_field("stomatocyte", 0.58, grid.coordinates, 0.08, inclination=0.4)
+    area, volume = mesh_area_volume(*membrane_mesh(phi, grid.spacing))
+    assert volume == pytest.approx(4 * np.pi / 3, rel=0.01)
+    assert reduced_volume(volume, area) == pytest.approx(0.58, abs=0.006)
+    shape = describe_shape(phi, grid.spacing)
+    assert (shape.shape_class, shape.variant) == ("stomatocyte", "cup"), shape
+    centre = grid.shape[0] // 2
+    assert phi[centre, centre, centre] > 0  # the invagination holds outside fluid
+
+
+def test_stomatocyte_limits_and_errors():
+    assert 0.85 < stomatocyte_reduced_volume_limit() < 0.95
+    with pytest.raises(ValueError, match=r"reduced_volume = 0.95: a stomatocyte initial shape "
+                                         r"has reduced volume in \(0, 0\.9"):
+        SimulationParameters(initial_shape="stomatocyte", reduced_volume=0.95)
+    with pytest.raises(ValueError, match=r"half_thickness = 0.8: a cup needs"):
+        StomatocyteProfile(1.0, 0.8)
+    params = SimulationParameters(initial_shape="stomatocyte", reduced_volume=0.55,
+                                  interface_width=0.1)
+    extents = params.initial_semi_axes()
+    assert extents[0] == extents[1] == extents[2] == pytest.approx(1.0964, abs=1e-4)

@@ -241,6 +241,7 @@ $defs:
         - sphere
         - ellipsoid
         - discocyte
+        - stomatocyte
       initial_axis_ratios:
         description: b/a and c/a of an `ellipsoid` initial shape
         type:
