@@ -1,0 +1,84 @@
+# The equilibrium shape catalog: every branch relaxed across the reduced volume, at three interface
+# widths for the ε -> 0 extrapolation (docs/validation.md, docs/physics.md "Initial shapes").
+#
+#   snakemake --cores all --configfile config/catalog.yaml results/catalog
+#   snakemake --cores all --configfile config/catalog.yaml results/summaries/<run_id>.nc ...
+#                                             # a part of it (ids: the same command with -n)
+#
+# Branches (one sweep each, the branch is the run's initial_shape):
+#   prolate      τ = 0.6-0.95 from the prolate spheroid;
+#   oblate       τ = 0.9, 0.95 from the oblate spheroid (convex there);
+#   discocyte    τ = 0.6-0.85 from the biconcave disc, the oblate branch below τ ≈ 0.88, where a
+#                relaxation from the spheroid needs ≈ 25 τ_κ to form the dimples;
+#   stomatocyte  τ = 0.5-0.65 from the cup, the ground state below τ ≈ 0.59 (Seifert, Berndl &
+#                Lipowsky 1991, who find the prolate/oblate crossing at 0.652 and the
+#                oblate/stomatocyte one at 0.591).
+# The branches share their (τ, ε) points, which the sweep dataset (one point per parameter set of
+# the four sweep axes) cannot tell apart, so the catalog (results/catalog/, every run without
+# flow, labelled by branch) is this config's product and results/sweep.nc is not made.
+# Each run relaxes until its bending energy has settled (1e-3 over settle_window) and at most
+# end_time. The area constraint holds the area the initial shape has on its grid, so the measured
+# τ stays at the nominal one (docs/physics.md, "Area constraint").
+#
+# Cost: the prolate and oblate runs take 1-5 min each on one core at ε = 0.1; the grids grow as
+# ε⁻³ (ε = 0.075: 2.4 times the points of ε = 0.1), and the discocytes need τ_φ = 1 and up to
+# 6 τ_κ. The whole catalog is ≈ 10 core-hours.
+
+sweeps:
+  prolate:
+    description: The prolate branch, tau = 0.6-0.95.
+    grid:
+      reduced_volume: [0.6, 0.7, 0.8, 0.85, 0.9, 0.95]
+      interface_width: [0.15, 0.1, 0.075]
+    parameters:
+      initial_shape: prolate
+      end_time: 4.0
+    in_sweep_dataset: false
+
+  oblate:
+    description: The convex oblate branch, tau = 0.9 and 0.95.
+    grid:
+      reduced_volume: [0.9, 0.95]
+      interface_width: [0.15, 0.1, 0.075]
+    parameters:
+      initial_shape: oblate
+      end_time: 4.0
+    in_sweep_dataset: false
+
+  discocyte:
+    description: The biconcave oblate branch, tau = 0.6-0.85, from the discocyte.
+    grid:
+      reduced_volume: [0.6, 0.7, 0.8, 0.85]
+      interface_width: [0.15, 0.1, 0.075]
+    parameters:
+      initial_shape: discocyte
+      end_time: 6.0
+      phase_field_relaxation_time: 1.0   # the thin centre survives (docs/physics.md)
+    in_sweep_dataset: false
+
+  stomatocyte:
+    description: The stomatocyte branch, tau = 0.5-0.65, from the cup.
+    grid:
+      reduced_volume: [0.5, 0.55, 0.6, 0.65]
+      interface_width: [0.15, 0.1, 0.075]
+    parameters:
+      initial_shape: stomatocyte
+      end_time: 4.0
+      conserve_volume: true   # without it the cup loses 5 % of its volume per τ_κ (docs/physics.md)
+    in_sweep_dataset: false
+
+parameters:
+  capillary_number: 0.0
+  viscosity_ratio: 1.0
+  width_to_spacing: 1.2
+  tension_source_weight: profile
+  area_relaxation_time: 0.02
+  stop_when_settled: true
+  settle_window: 1.0
+  output_interval: 0.02
+  snapshot_interval: 0.5
+  max_area_drift: 0.25        # a far-from-equilibrium start (the cup) changes its area while σ builds
+  max_volume_drift: 0.25
+
+simulate:
+  threads: 1
