@@ -6,7 +6,8 @@ For each such run (docs/analysis.md, the equilibrium-shape catalog): the initial
 the φ = 0 surface, the regime check (equilibrium = settled energy) and the reference energy of the
 same branch at the measured reduced volume (analysis.reference).
 
-Outputs in ``out_dir``: ``catalog.nc`` and ``catalog.csv`` (one row per run), ``shapes.png``/
+Outputs in ``out_dir``: ``catalog.nc`` and ``catalog.csv`` (one row per run), ``crossings.csv``
+(where two branches exchange the ground state, :mod:`analysis.branch_crossings`), ``shapes.png``/
 ``.svg`` (φ = 0 isosurfaces in their principal frame, one column per reduced volume, one row per
 branch, as Figs 1–2 of Biben, Kassner & Misbah 2005; the surfaces are rasterised inside the SVG to
 keep it small) and ``energy_vs_reduced_volume.png``/``.svg`` (with the reference curves and, where
@@ -24,6 +25,7 @@ import pandas as pd
 import xarray as xr
 
 from analysis import files, plotting
+from analysis.branch_crossings import catalog_crossings
 from analysis.extrapolation import fit_sharp_interface_limit
 from analysis.inclination import grid_spacing
 from analysis.reference import (
@@ -240,8 +242,10 @@ def build_catalog(run_paths, out_dir) -> xr.Dataset:
     encoding = {name: {"dtype": str} for name in _STRING_COLUMNS}
     files.write_netcdf(ds, out / "catalog.nc", encoding=encoding)
     files.write_csv(frame, out / "catalog.csv")
+    crossings = catalog_crossings(frame)
+    files.write_csv(crossings, out / "crossings.csv")
     plot_shapes(frame, meshes, out / "shapes")
-    plot_energy(frame, out / "energy_vs_reduced_volume")
+    plot_energy(frame, out / "energy_vs_reduced_volume", crossings)
     return ds
 
 
@@ -305,8 +309,10 @@ def plot_shapes(frame: pd.DataFrame, meshes, path_stem) -> list:
     return plotting.save_figure(fig, path_stem)
 
 
-def plot_energy(frame: pd.DataFrame, path_stem) -> list:
-    """Plot E_b/(8πκ) against the measured reduced volume with the reference branches."""
+def plot_energy(frame: pd.DataFrame, path_stem, crossings: pd.DataFrame | None = None) -> list:
+    """Plot E_b/(8πκ) against the measured reduced volume with the reference branches, and the
+    branch crossings (:mod:`analysis.branch_crossings`) at the finest width or ε → 0 beside the
+    published ones."""
     fig, (ax,) = plotting.new_figure(width_per_panel=5.6, height_per_panel=4.2)
     table = equilibrium_reference()
     styles = {"prolate": ("#1f77b4", "o"), "oblate": ("#d62728", "s")}
@@ -340,6 +346,18 @@ def plot_energy(frame: pd.DataFrame, path_stem) -> list:
                             fmt="*", ms=10, color=color, capsize=3,
                             label=f"{branch}, $\\epsilon\\to 0$" if volume == group[
                                 "reduced_volume"].max() else None)
+    if crossings is not None and not crossings.empty:
+        for (first, second), found in crossings.groupby(["first", "second"]):
+            finest = found.sort_values("interface_width").iloc[0]
+            label = ("ε → 0" if finest["interface_width"] == 0.0
+                     else f"ε = {finest['interface_width']:g}")
+            ax.axvspan(finest["reduced_volume"] - finest["uncertainty"],
+                       finest["reduced_volume"] + finest["uncertainty"], color="0.5", alpha=0.25,
+                       lw=0, label=f"{first}/{second} crossing, {label}: "
+                                   f"{finest['reduced_volume']:.3f} ± {finest['uncertainty']:.3f}")
+            ax.axvline(finest["published"], color="0.3", ls=":", lw=1,
+                       label=f"{first}/{second}, Seifert, Berndl & Lipowsky (1991): "
+                             f"{finest['published']:g}")
     if ok.empty:
         ax.text(0.5, 0.5, "no equilibrium run with an energy", ha="center", va="center",
                 transform=ax.transAxes)

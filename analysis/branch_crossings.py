@@ -1,0 +1,140 @@
+"""Where two branches of the equilibrium catalog exchange the ground state: the crossings of their
+relaxed energies in the reduced volume.
+
+The catalog (:mod:`analysis.catalog`) holds one row per relaxed run: its branch (the initial
+shape, with the ``discocyte`` start on the oblate branch, :func:`analysis.reference.reference_branch`),
+its measured reduced volume τ of the φ = 0 surface and its E_b/(8πκ). For each pair of adjacent
+branches in :data:`BRANCH_PAIRS` and each interface width ε (and ε → 0 where every point of both
+branches was relaxed at two or more widths, :func:`analysis.extrapolation.fit_sharp_interface_limit`
+on the energy and on τ_meas at each nominal τ), the energy difference
+
+    ΔE(τ) = E_first(τ) − E_second(τ)
+
+on the overlap of the two branches' τ ranges is interpolated from each branch's points and its
+sign changes are the crossings τ*. The crossing is the root of the monotone cubic (PCHIP)
+interpolants; its uncertainty is the larger of two estimates added in quadrature: the interpolation
+error |τ*_PCHIP − τ*_linear| and the energies' errors, √(δE_first² + δE_second²)/|dΔE/dτ| (ε → 0
+fits only; 0 at a single width). Seifert, Berndl & Lipowsky (Phys. Rev. A 44, 1182 (1991)) find
+the prolate/oblate crossing at τ = 0.652 and the oblate/stomatocyte one at 0.591
+(:data:`PUBLISHED_CROSSINGS`).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pandas as pd
+from scipy.interpolate import PchipInterpolator
+
+from analysis.extrapolation import fit_sharp_interface_limit
+from analysis.reference import reference_branch
+
+__all__ = ["BRANCH_PAIRS", "PUBLISHED_CROSSINGS", "SHARP_LIMIT", "branch_energies",
+           "find_crossings", "catalog_crossings"]
+
+#: Pairs of branches whose energy crossings are sought (first, second).
+BRANCH_PAIRS = (("prolate", "oblate"), ("oblate", "stomatocyte"))
+#: τ of the published crossings (Seifert, Berndl & Lipowsky 1991), by pair.
+PUBLISHED_CROSSINGS = {("prolate", "oblate"): 0.652, ("oblate", "stomatocyte"): 0.591}
+#: The ``interface_width`` label of crossings from the ε → 0 energies.
+SHARP_LIMIT = 0.0
+
+_COLUMNS = ["first", "second", "interface_width", "reduced_volume", "uncertainty",
+            "published", "points_first", "points_second"]
+
+
+def _branch_of(initial_shape: str) -> str:
+    return reference_branch(initial_shape) or str(initial_shape)
+
+
+def branch_energies(frame: pd.DataFrame) -> dict:
+    """Return {(branch, ε): (τ, E, δE)} from a catalog frame (sorted by τ), for every width, and
+    for ε = :data:`SHARP_LIMIT` the ε → 0 values where each nominal τ of the branch has ≥ 2 widths.
+
+    Rows without a finite energy or τ_meas (failed runs) are left out."""
+    ok = frame[np.isfinite(frame["reduced_bending_energy"].to_numpy(dtype=float))
+               & np.isfinite(frame["final_reduced_volume"].to_numpy(dtype=float))].copy()
+    ok["reference_branch"] = [_branch_of(b) for b in ok["branch"]]
+    out = {}
+    for branch, group in ok.groupby("reference_branch"):
+        for eps, same in group.groupby("interface_width"):
+            order = np.argsort(same["final_reduced_volume"].to_numpy(dtype=float))
+            out[(branch, float(eps))] = (
+                same["final_reduced_volume"].to_numpy(dtype=float)[order],
+                same["reduced_bending_energy"].to_numpy(dtype=float)[order],
+                np.zeros(order.size))
+        limit = []
+        for _, same in group.groupby("reduced_volume"):
+            if same["interface_width"].nunique() < 2:
+                limit = None
+                break
+            energy = fit_sharp_interface_limit(same["interface_width"],
+                                               same["reduced_bending_energy"])
+            volume = fit_sharp_interface_limit(same["interface_width"],
+                                               same["final_reduced_volume"])
+            limit.append((volume.value, energy.value,
+                          energy.error if math.isfinite(energy.error) else 0.0))
+        if limit and all(math.isfinite(v) and math.isfinite(e) for v, e, _ in limit):
+            tau, energy, error = (np.asarray(c, dtype=float) for c in zip(*sorted(limit),
+                                                                          strict=True))
+            out[(branch, SHARP_LIMIT)] = (tau, energy, error)
+    return out
+
+
+def _roots(x, y):
+    """Roots of the piecewise-linear y(x) (sign changes between samples)."""
+    roots = []
+    for i in range(len(x) - 1):
+        if y[i] == 0.0:
+            roots.append(x[i])
+        elif y[i] * y[i + 1] < 0.0:
+            roots.append(x[i] - y[i] * (x[i + 1] - x[i]) / (y[i + 1] - y[i]))
+    return roots
+
+
+def find_crossings(first, second) -> list[tuple[float, float]]:
+    """Return [(τ*, uncertainty)] where the energies of two branches, each (τ, E, δE) with τ
+    increasing (:func:`branch_energies`), cross on the overlap of their τ ranges."""
+    (t1, e1, d1), (t2, e2, d2) = first, second
+    if t1.size < 2 or t2.size < 2:
+        return []
+    low, high = max(t1[0], t2[0]), min(t1[-1], t2[-1])
+    if not high > low:
+        return []
+    nodes = np.unique(np.concatenate([t1, t2]))
+    nodes = nodes[(nodes >= low) & (nodes <= high)]
+    linear = np.interp(nodes, t1, e1) - np.interp(nodes, t2, e2)
+    smooth1, smooth2 = PchipInterpolator(t1, e1), PchipInterpolator(t2, e2)
+    fine = np.linspace(low, high, 4001)
+    smooth = smooth1(fine) - smooth2(fine)
+    crossings = []
+    for root in _roots(fine, smooth):
+        near_linear = _roots(nodes, linear)
+        interpolation = min((abs(root - r) for r in near_linear), default=math.nan)
+        slope = float(smooth1.derivative()(root) - smooth2.derivative()(root))
+        energy_error = math.hypot(float(np.interp(root, t1, d1)), float(np.interp(root, t2, d2)))
+        from_energy = energy_error / abs(slope) if slope != 0.0 else math.inf
+        uncertainty = math.hypot(interpolation if math.isfinite(interpolation) else 0.0,
+                                 from_energy)
+        crossings.append((float(root), float(uncertainty)))
+    return crossings
+
+
+def catalog_crossings(frame: pd.DataFrame) -> pd.DataFrame:
+    """Return the crossings of every pair of :data:`BRANCH_PAIRS` at every width the two branches
+    share (and ε → 0, ``interface_width`` = 0), one row each (columns: first, second,
+    interface_width, reduced_volume, uncertainty, published, points_first, points_second)."""
+    energies = branch_energies(frame)
+    rows = []
+    for first, second in BRANCH_PAIRS:
+        widths = sorted({eps for branch, eps in energies if branch == first}
+                        & {eps for branch, eps in energies if branch == second})
+        for eps in widths:
+            a, b = energies[(first, eps)], energies[(second, eps)]
+            for tau, uncertainty in find_crossings(a, b):
+                rows.append({"first": first, "second": second, "interface_width": eps,
+                             "reduced_volume": tau, "uncertainty": uncertainty,
+                             "published": PUBLISHED_CROSSINGS[(first, second)],
+                             "points_first": a[0].size, "points_second": b[0].size})
+    return pd.DataFrame(rows, columns=_COLUMNS)
