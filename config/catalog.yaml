@@ -6,10 +6,11 @@
 #                                             # a part of it (ids: the same command with -n)
 #
 # Branches (one sweep each, the branch is the run's initial_shape):
-#   prolate      τ = 0.6-0.95 from the prolate spheroid;
+#   prolate      τ = 0.6-0.95 from the prolate spheroid (0.65 for the crossing at 0.652);
 #   oblate       τ = 0.9, 0.95 from the oblate spheroid (convex there);
-#   discocyte    τ = 0.6-0.85 from the biconcave disc, the oblate branch below τ ≈ 0.88, where a
-#                relaxation from the spheroid needs ≈ 25 τ_κ to form the dimples;
+#   discocyte    τ = 0.55-0.85 from the biconcave disc, the oblate branch below τ ≈ 0.88, where a
+#                relaxation from the spheroid needs ≈ 25 τ_κ to form the dimples (0.55 so that
+#                it overlaps the stomatocytes around their crossing at 0.591);
 #   stomatocyte  τ = 0.5-0.65 from the cup, the ground state below τ ≈ 0.59 (Seifert, Berndl &
 #                Lipowsky 1991, who find the prolate/oblate crossing at 0.652 and the
 #                oblate/stomatocyte one at 0.591).
@@ -28,7 +29,7 @@ sweeps:
   prolate:
     description: The prolate branch, tau = 0.6-0.95.
     grid:
-      reduced_volume: [0.6, 0.7, 0.8, 0.85, 0.9, 0.95]
+      reduced_volume: [0.6, 0.65, 0.7, 0.8, 0.85, 0.9, 0.95]
       interface_width: [0.15, 0.1, 0.075]
     parameters:
       initial_shape: prolate
@@ -46,9 +47,9 @@ sweeps:
     in_sweep_dataset: false
 
   discocyte:
-    description: The biconcave oblate branch, tau = 0.6-0.85, from the discocyte.
+    description: The biconcave oblate branch, tau = 0.55-0.85, from the discocyte.
     grid:
-      reduced_volume: [0.6, 0.7, 0.8, 0.85]
+      reduced_volume: [0.55, 0.6, 0.65, 0.7, 0.8, 0.85]
       interface_width: [0.15, 0.1, 0.075]
     parameters:
       initial_shape: discocyte
