@@ -106,9 +106,9 @@ sweeps:
     seed_match: [reduced_volume, interface_width]
 
   shear_c5_swinging:
-    description: C_kappa = 5 at lambda = 12.5, strain 66, where theta swings (several periods).
+    description: C_kappa = 5 at lambda = 11 and 12.5, strain 66, where theta swings.
     grid:
-      viscosity_ratio: 12.5
+      viscosity_ratio: [11.0, 12.5]
     parameters:
       <<: *shear
       capillary_number: 5.0
@@ -116,6 +116,20 @@ sweeps:
       settle_window: 1.0          # as shear_c5: a swinging θ never settles, so it runs to the end
       output_interval: 0.005
       snapshot_interval: 0.2
+    seed_from: equilibrium
+    seed_match: [reduced_volume, interface_width]
+
+  shear_c10_swinging:
+    description: C_kappa = 10 at lambda = 12.5, strain 66, where theta swings.
+    grid:
+      viscosity_ratio: 12.5
+    parameters:
+      <<: *shear
+      capillary_number: 10.0
+      end_time: 6.6
+      settle_window: 0.5
+      output_interval: 0.0025
+      snapshot_interval: 0.1
     seed_from: equilibrium
     seed_match: [reduced_volume, interface_width]
 
