@@ -315,7 +315,8 @@ def plot_energy(frame: pd.DataFrame, path_stem, crossings: pd.DataFrame | None =
     published ones."""
     fig, (ax,) = plotting.new_figure(width_per_panel=5.6, height_per_panel=4.2)
     table = equilibrium_reference()
-    styles = {"prolate": ("#1f77b4", "o"), "oblate": ("#d62728", "s")}
+    styles = {"prolate": ("#1f77b4", "o"), "oblate": ("#d62728", "s"),
+              "stomatocyte": ("#9467bd", "D")}
     v_fine = np.linspace(table["reduced_volume"].min(), 1.0, 200)
     for branch in BRANCHES:
         color, marker = styles[branch]
@@ -325,7 +326,8 @@ def plot_energy(frame: pd.DataFrame, path_stem, crossings: pd.DataFrame | None =
                 ms=3, alpha=0.6, label=f"{branch}, reference (axisymmetric minimisation)")
     ok = frame[np.isfinite(frame["reduced_bending_energy"].to_numpy(dtype=float))]
     for branch, group in ok.groupby("branch"):
-        color, marker = styles.get(branch, ("#2ca02c", "^"))
+        # a branch is drawn like its reference branch (the discocyte start like the oblate one)
+        color, marker = styles.get(reference_branch(branch) or branch, ("#2ca02c", "^"))
         eps_values = sorted(group["interface_width"].unique())
         for k, eps in enumerate(eps_values):
             points = group[group["interface_width"] == eps]
