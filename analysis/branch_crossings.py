@@ -108,10 +108,10 @@ def find_crossings(first, second) -> list[tuple[float, float]]:
     smooth1, smooth2 = PchipInterpolator(t1, e1), PchipInterpolator(t2, e2)
     fine = np.linspace(low, high, 4001)
     smooth = smooth1(fine) - smooth2(fine)
+    linear_roots = _roots(nodes, linear)
     crossings = []
     for root in _roots(fine, smooth):
-        near_linear = _roots(nodes, linear)
-        interpolation = min((abs(root - r) for r in near_linear), default=math.nan)
+        interpolation = min((abs(root - r) for r in linear_roots), default=math.nan)
         slope = float(smooth1.derivative()(root) - smooth2.derivative()(root))
         energy_error = math.hypot(float(np.interp(root, t1, d1)), float(np.interp(root, t2, d2)))
         from_energy = energy_error / abs(slope) if slope != 0.0 else math.inf

@@ -179,7 +179,7 @@ def _interior_skewness(phi, spacing, axes) -> float:
     return float(np.max(np.abs(m3) / np.maximum(m2, 1e-300) ** 1.5))
 
 
-def _centre_phase_field(phi, spacing) -> float:
+def _centre_phase_field(phi) -> float:
     """φ at the centroid of the interior (weight (1 − φ)/2), interpolated trilinearly."""
     from scipy.ndimage import map_coordinates
 
@@ -207,7 +207,7 @@ def describe_shape(phi, spacing: float, thresholds: ShapeThresholds | None = Non
         convexity = math.nan
     asymmetry = _interior_skewness(phi, spacing, axes)
     dimple = _dimple_depth(vertices, axes, spacing)
-    centre = _centre_phase_field(phi, spacing)
+    centre = _centre_phase_field(phi)
     shape_class, variant = classify_shape(semi_axes, convexity, asymmetry, thresholds, dimple,
                                           centre)
     return ShapeDescription(
