@@ -25,7 +25,7 @@ from matplotlib import animation
 
 from analysis import plotting
 from analysis.files import atomic_path
-from analysis.inclination import grid_spacing
+from analysis.inclination import grid_spacing, inclination_series
 from analysis.run_view import display_mesh, draw_membrane
 from analysis.runfile import RunFileError, open_run
 
@@ -76,15 +76,6 @@ def _snapshot_meshes(run: xr.Dataset):
     return meshes
 
 
-def _inclination_degrees(run: xr.Dataset) -> tuple[np.ndarray, np.ndarray]:
-    time = np.asarray(run["time"].values, dtype=float)
-    if "inclination_angle_unwrapped" in run:
-        theta = np.asarray(run["inclination_angle_unwrapped"].values, dtype=float)
-    else:
-        theta = np.unwrap(np.asarray(run["inclination_angle"].values, dtype=float), period=np.pi)
-    return time, np.degrees(theta)
-
-
 def animate_run(run: xr.Dataset, path, fps: float = 6.0, dpi: int = 80,
                 title: str = "run") -> Path:
     """Write the animation of ``run`` (module docstring; a dataset from
@@ -96,7 +87,9 @@ def animate_run(run: xr.Dataset, path, fps: float = 6.0, dpi: int = 80,
     writer = animation_writer(path, fps, dpi)
     meshes = _snapshot_meshes(run)
     extent = max((np.abs(v).max() for _, v, _ in meshes if v is not None), default=1.0)
-    time, theta = _inclination_degrees(run)
+    series = inclination_series(run)  # unwrapped θ(t), rad (the snapshots' when no series)
+    time = np.asarray(series[series.dims[0]].values, dtype=float)
+    theta = np.degrees(np.asarray(series.values, dtype=float))
 
     fig = plotting.blank_figure(10.0, 4.5)
     fig.set_layout_engine("none")
