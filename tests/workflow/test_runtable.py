@@ -204,6 +204,25 @@ def test_default_config_is_valid_and_small():
     assert (table["capillary_number"] == 0).any() and (table["capillary_number"] > 0).any()
 
 
+def test_the_threshold_study_reuses_the_regime_maps_runs_at_its_width():
+    """config/threshold.yaml has the numerics of config/phase_diagram.yaml, so its ε = 0.15 runs at
+    C_κ = 0.5 are the map's own runs (same ids) and every width is seeded from its own shape."""
+    def table(name):
+        return runtable.build_run_table(validated(load_config_file(REPO / "config" / name)),
+                                        check=False)
+
+    threshold, regime_map = table("threshold.yaml"), table("phase_diagram.yaml")
+    shared = set(threshold.index) & set(regime_map.index)
+    at_width = threshold[(threshold["interface_width"] == 0.15)
+                         & (threshold["capillary_number"] == 0.5)]
+    assert set(at_width.index) <= shared and len(at_width) == 4  # λ = 3, 5, 7 and the bound 10
+    shear = threshold[threshold["capillary_number"] > 0]
+    assert sorted(set(shear["interface_width"])) == [0.1, 0.15, 0.2]
+    for _, row in shear.iterrows():
+        seed = threshold.loc[row["seed_run_id"]]
+        assert seed["capillary_number"] == 0 and seed["interface_width"] == row["interface_width"]
+
+
 def load_config_file(path):
     import yaml
 

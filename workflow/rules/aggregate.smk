@@ -118,3 +118,29 @@ rule phase_diagram_report:
         "../envs/vesicle.yaml"
     script:
         "../scripts/phase_diagram_report.py"
+
+
+rule threshold_report:
+    """Write docs/threshold.md (λ_c per interface width from the settled tank-treading angles, its
+    limit ε → 0, one figure per C_κ) from the shear runs whose summaries exist, listing the others
+    as not yet run; it runs again whenever the set of finished runs has changed (input trigger).
+    Not part of `all`: ask for it by name (config/threshold.yaml)."""
+    input:
+        lambda wildcards: [path for path in shear_summaries() if os.path.exists(path)],
+    output:
+        report="docs/threshold.md",
+        figures=directory("docs/threshold"),
+    params:
+        summaries=shear_summaries(),
+        configfiles=[str(path) for path in workflow.configfiles],
+        parameters=config.get("parameters", {}),
+    threads: 1
+    resources:
+        mem_mb=2000,
+        runtime=30,
+    log:
+        "logs/threshold_report.log",
+    conda:
+        "../envs/vesicle.yaml"
+    script:
+        "../scripts/threshold_report.py"

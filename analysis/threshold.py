@@ -1,0 +1,195 @@
+"""The tumbling threshold λ_c from settled tank-treading angles, and its sharp-interface limit.
+
+Near the threshold the steady inclination closes continuously. In Keller & Skalak's theory
+(docs/references.md) cos 2θ = 1/B with B(λ) falling linearly in λ through 1 at λ_c, so that
+θ² ≈ (1 − 1/B)/2 ∝ (λ_c − λ) to leading order: θ² is linear in λ near λ_c. The threshold of one
+width is therefore found from tank-treading runs below it, each with a settled angle (a verdict,
+not a fit to an unsettled θ(t)):
+
+- ``linear``: the root of the line θ²(λ) through the two largest viscosity ratios;
+- ``parabola``: the root beyond them of the parabola through the three largest, which carries the
+  curvature of θ²(λ) (θ² is convex in λ for these shapes, so the line lies below the parabola);
+- the estimate is the linear root; its uncertainty is the distance to the parabola's root,
+  combined in quadrature with the propagated spread of the settled angles.
+
+The bounds that the runs prove without any extrapolation are reported beside it: the largest λ
+that tank-treads at a positive angle (λ_c is above it) and the smallest λ that tumbles, swings or
+settles at θ ≤ 0 (λ_c is at most it).
+
+λ_c(ε) of three widths is then extrapolated to ε → 0 by :func:`analysis.extrapolation.
+fit_sharp_interface_limit` (a line in ε), weighted by the per-width uncertainties.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from analysis.extrapolation import ExtrapolationResult, fit_sharp_interface_limit
+
+__all__ = [
+    "ThresholdEstimate",
+    "threshold_from_angles",
+    "threshold_rows",
+    "sharp_interface_thresholds",
+]
+
+#: Regimes that place a run at or beyond the threshold.
+_BEYOND = ("tumbling", "vacillating_breathing")
+
+
+@dataclass(frozen=True)
+class ThresholdEstimate:
+    """λ_c of one (τ, C_κ, ε) from its tank-treading angles.
+
+    Attributes
+    ----------
+    value : the estimate (the linear root), NaN when fewer than two usable runs.
+    uncertainty : 1-σ-like error of ``value``: |parabola − linear| ⊕ propagated θ spread (NaN
+        with only two runs, where no curvature can be judged).
+    linear, parabola : the two roots (NaN where undetermined).
+    viscosity_ratios, angles : the runs used (λ ascending; θ in rad).
+    reason : empty when ``value`` is finite, else why not.
+    """
+
+    value: float
+    uncertainty: float
+    linear: float
+    parabola: float
+    viscosity_ratios: tuple[float, ...]
+    angles: tuple[float, ...]
+    reason: str = ""
+
+
+def _linear_root(lam, theta_sq) -> float:
+    """Root of the line through the last two points of θ²(λ); NaN unless it falls with λ."""
+    slope = (theta_sq[-1] - theta_sq[-2]) / (lam[-1] - lam[-2])
+    if not slope < 0.0:
+        return math.nan
+    return float(lam[-1] - theta_sq[-1] / slope)
+
+
+def _parabola_root(lam, theta_sq) -> float:
+    """The smallest root above the largest λ of the parabola through the last three points."""
+    coefficients = np.polyfit(lam[-3:], theta_sq[-3:], 2)
+    roots = np.roots(coefficients)
+    beyond = [float(r.real) for r in roots if abs(r.imag) < 1e-12 and r.real > lam[-1]]
+    return min(beyond) if beyond else math.nan
+
+
+def threshold_from_angles(viscosity_ratios, angles, angle_errors=None) -> ThresholdEstimate:
+    """Estimate λ_c from tank-treading angles below it (module docstring).
+
+    Parameters
+    ----------
+    viscosity_ratios : λ of each tank-treading run (any order, distinct).
+    angles : its settled inclination θ (rad), > 0.
+    angle_errors : optional spread of each θ (rad), propagated into the uncertainty.
+
+    Returns
+    -------
+    ThresholdEstimate; ``reason`` says why ``value`` is NaN (too few runs, θ not falling).
+    """
+    lam = np.asarray(viscosity_ratios, dtype=float)
+    theta = np.asarray(angles, dtype=float)
+    if lam.shape != theta.shape:
+        raise ValueError(f"viscosity_ratios and angles: shapes differ ({lam.shape} vs {theta.shape})")
+    spread = (np.zeros_like(theta) if angle_errors is None
+              else np.nan_to_num(np.asarray(angle_errors, dtype=float)))
+    order = np.argsort(lam)
+    lam, theta, spread = lam[order], theta[order], spread[order]
+    if np.unique(lam).size != lam.size:
+        raise ValueError(f"viscosity_ratios = {lam.tolist()}: each λ at most once per width")
+    used = (tuple(lam.tolist()), tuple(theta.tolist()))
+    if lam.size < 2:
+        return ThresholdEstimate(math.nan, math.nan, math.nan, math.nan, *used,
+                                 reason=f"{lam.size} tank-treading run(s) at θ > 0; need 2")
+    theta_sq = theta**2
+    linear = _linear_root(lam, theta_sq)
+    if not math.isfinite(linear):
+        return ThresholdEstimate(math.nan, math.nan, math.nan, math.nan, *used,
+                                 reason="θ does not fall between the two largest λ")
+    parabola = _parabola_root(lam, theta_sq) if lam.size >= 3 else math.nan
+    # Propagated spread of the angles: the linear root moved by each θ at its spread.
+    propagated = 0.0
+    for i in (-2, -1):
+        shifted = theta.copy()
+        shifted[i] += spread[i]
+        moved = _linear_root(lam, shifted**2)
+        if math.isfinite(moved):
+            propagated += (moved - linear) ** 2
+    curvature = abs(parabola - linear) if math.isfinite(parabola) else math.nan
+    uncertainty = math.hypot(curvature, math.sqrt(propagated)) if lam.size >= 3 else math.nan
+    return ThresholdEstimate(linear, uncertainty, linear, parabola, *used)
+
+
+def threshold_rows(table) -> list[dict]:
+    """λ_c of every (τ, C_κ, ε) of a summary table (:func:`analysis.summary_table.read_summaries`).
+
+    Tank-treading runs at θ > 0 enter the estimate; the others set the bounds.
+
+    Returns
+    -------
+    One dict per (reduced_volume, capillary_number, interface_width), sorted: the axes, the
+    :class:`ThresholdEstimate` under ``estimate``, ``lower_bound`` (largest λ tank-treading at
+    θ > 0), ``upper_bound`` (smallest λ tumbling, swinging or settled at θ ≤ 0; NaN if none),
+    ``wall_time`` (s, all runs of the group) and ``runs`` (the group's rows).
+    """
+    from analysis.variables import REGIMES
+
+    rows = []
+    keys = ["reduced_volume", "capillary_number", "interface_width"]
+    for key, group in table.groupby(keys, sort=True):
+        group = group.sort_values("viscosity_ratio")
+        names = [REGIMES[int(code)] for code in group["regime"]]
+        treading = [(name == "tank_treading" and float(theta) > 0.0)
+                    for name, theta in zip(names, group["inclination_angle"], strict=True)]
+        beyond = [(name in _BEYOND or (name == "tank_treading" and float(theta) <= 0.0))
+                  for name, theta in zip(names, group["inclination_angle"], strict=True)]
+        tt = group[treading]
+        estimate = threshold_from_angles(tt["viscosity_ratio"], tt["inclination_angle"],
+                                         tt["inclination_angle_std"])
+        lam_beyond = group["viscosity_ratio"][beyond]
+        rows.append({
+            **dict(zip(keys, (float(k) for k in key), strict=True)),
+            "estimate": estimate,
+            "lower_bound": float(tt["viscosity_ratio"].max()) if len(tt) else math.nan,
+            "upper_bound": float(lam_beyond.min()) if len(lam_beyond) else math.nan,
+            "wall_time": float(np.nansum(group["wall_time"])),
+            "runs": group.assign(regime_name=names),
+        })
+    return rows
+
+
+def sharp_interface_thresholds(rows: list[dict]) -> list[dict]:
+    """λ_c(ε → 0) of each (τ, C_κ) from the per-width estimates of :func:`threshold_rows`.
+
+    The fit is a line in ε weighted by the per-width uncertainties; its error is the larger of the
+    propagated one and the one from the residuals (the data may scatter more than the estimates'
+    uncertainties say).
+
+    Returns
+    -------
+    One dict per (reduced_volume, capillary_number): the axes, ``widths`` and ``thresholds`` (the
+    finite per-width estimates), ``fit`` (:class:`~analysis.extrapolation.ExtrapolationResult`)
+    and ``error`` (the error bar of λ_c(0) described above).
+    """
+    groups: dict[tuple[float, float], list[dict]] = {}
+    for row in rows:
+        groups.setdefault((row["reduced_volume"], row["capillary_number"]), []).append(row)
+    limits = []
+    for (tau, capillary), members in sorted(groups.items()):
+        usable = [m for m in members if math.isfinite(m["estimate"].value)]
+        widths = [m["interface_width"] for m in usable]
+        values = [m["estimate"].value for m in usable]
+        errors = [m["estimate"].uncertainty for m in usable]
+        weighted = all(math.isfinite(e) and e > 0 for e in errors) and len(errors) > 0
+        fit: ExtrapolationResult = fit_sharp_interface_limit(
+            widths, values, degree=1, errors=errors if weighted else None)
+        unweighted = fit_sharp_interface_limit(widths, values, degree=1)
+        error = float(np.nanmax([fit.error, unweighted.error])) if len(usable) >= 2 else math.nan
+        limits.append({"reduced_volume": tau, "capillary_number": capillary,
+                       "widths": widths, "thresholds": values, "fit": fit, "error": error})
+    return limits

@@ -1,0 +1,131 @@
+"""λ_c from settled tank-treading angles (analysis.threshold) and docs/threshold.md."""
+
+import math
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from analysis import theory
+from analysis.threshold import sharp_interface_thresholds, threshold_from_angles, threshold_rows
+from analysis.threshold_report import write_threshold_report
+from analysis.variables import REGIME_CODES
+
+TAU = 0.9
+KS_THRESHOLD = theory.keller_skalak_prolate_critical_viscosity_ratio(TAU)  # 5.27
+
+
+def test_keller_skalak_angles_give_keller_skalaks_threshold():
+    lam = [3.0, 4.0, 5.0]
+    theta = [theory.keller_skalak_prolate_angle(TAU, value) for value in lam]
+    estimate = threshold_from_angles(lam, theta)
+    assert estimate.reason == ""
+    # θ² closes linearly near λ_c: the line from λ = 4 and 5 lands within 2 % of it ...
+    assert estimate.value == pytest.approx(KS_THRESHOLD, rel=0.02)
+    # ... and the parabola's root, which carries the curvature, closer still
+    assert abs(estimate.parabola - KS_THRESHOLD) < abs(estimate.linear - KS_THRESHOLD)
+    assert estimate.uncertainty == pytest.approx(abs(estimate.parabola - estimate.linear))
+    assert abs(estimate.value - KS_THRESHOLD) <= estimate.uncertainty
+
+
+def test_a_threshold_far_from_the_runs_is_less_certain():
+    near = threshold_from_angles([3.0, 4.0, 5.0], [theory.keller_skalak_prolate_angle(TAU, v)
+                                                   for v in (3.0, 4.0, 5.0)])
+    far = threshold_from_angles([1.0, 2.0, 3.0], [theory.keller_skalak_prolate_angle(TAU, v)
+                                                  for v in (1.0, 2.0, 3.0)])
+    # from λ ≤ 3 the parabola curves up before reaching θ = 0: no root, no error bar claimed
+    assert math.isnan(far.parabola) and math.isnan(far.uncertainty)
+    assert abs(far.value - KS_THRESHOLD) > 10 * abs(near.value - KS_THRESHOLD)
+
+
+def test_the_spread_of_the_angles_widens_the_uncertainty():
+    lam, theta = [3.0, 5.0, 7.0], np.radians([21.80, 16.97, 11.72])
+    exact = threshold_from_angles(lam, theta)
+    noisy = threshold_from_angles(lam, theta, angle_errors=np.radians([0.1, 0.1, 0.5]))
+    assert exact.value == pytest.approx(8.83, abs=0.01)  # the ε = 0.15 runs of docs/threshold.md
+    assert exact.parabola == pytest.approx(9.53, abs=0.03)  # inputs rounded to 0.01°
+    assert noisy.value == exact.value and noisy.uncertainty > exact.uncertainty
+
+
+def test_too_few_or_rising_angles_give_no_threshold_and_say_why():
+    one = threshold_from_angles([3.0], [0.3])
+    assert math.isnan(one.value) and "need 2" in one.reason
+    rising = threshold_from_angles([3.0, 5.0], [0.2, 0.3])
+    assert math.isnan(rising.value) and "does not fall" in rising.reason
+    two = threshold_from_angles([5.0, 3.0], [0.2, 0.3])  # any order; no curvature to judge
+    assert two.viscosity_ratios == (3.0, 5.0) and math.isfinite(two.value)
+    assert math.isnan(two.uncertainty) and math.isnan(two.parabola)
+    with pytest.raises(ValueError, match="at most once"):
+        threshold_from_angles([3.0, 3.0], [0.3, 0.2])
+
+
+def _table(thresholds: dict[float, float]) -> pd.DataFrame:
+    """Runs at λ = 2, 4, 6 (tank-treading, θ² = 0.02 (λ_c − λ)) and 12 (tumbling) per width."""
+    rows = []
+    for eps, lam_c in thresholds.items():
+        for lam in (2.0, 4.0, 6.0, 12.0):
+            treading = lam < lam_c
+            rows.append({
+                "reduced_volume": TAU, "capillary_number": 0.5, "viscosity_ratio": lam,
+                "interface_width": eps,
+                "regime": REGIME_CODES["tank_treading" if treading else "tumbling"],
+                "inclination_angle": math.sqrt(0.02 * (lam_c - lam)) if treading else math.nan,
+                "inclination_angle_std": 1e-4, "settled_start_time": 5.0, "end_time": 10.0,
+                "final_reduced_volume": TAU, "wall_time": 60.0, "run_id": f"r{eps}_{lam}",
+            })
+    return pd.DataFrame(rows)
+
+
+def test_thresholds_of_three_widths_extrapolate_to_the_sharp_limit():
+    # λ_c(ε) = 5 + 20 ε: the line in ε returns 5 at ε = 0
+    widths = (0.2, 0.15, 0.1)
+    rows = threshold_rows(_table({eps: 5.0 + 20.0 * eps for eps in widths}))
+    assert [row["interface_width"] for row in rows] == sorted(widths)
+    for row in rows:
+        assert row["estimate"].value == pytest.approx(5.0 + 20.0 * row["interface_width"])
+        assert row["lower_bound"] == 6.0 and row["upper_bound"] == 12.0
+        assert row["wall_time"] == 240.0
+    (limit,) = sharp_interface_thresholds(rows)
+    assert limit["fit"].value == pytest.approx(5.0, abs=1e-6)
+    assert limit["widths"] == sorted(widths)
+
+
+def test_a_run_settled_at_a_negative_angle_bounds_the_threshold_from_above():
+    table = _table({0.15: 8.0})
+    beyond = table["viscosity_ratio"] == 12.0
+    table.loc[beyond, ["regime", "inclination_angle"]] = [REGIME_CODES["tank_treading"], -0.03]
+    (row,) = threshold_rows(table)
+    assert row["upper_bound"] == 12.0 and row["estimate"].viscosity_ratios == (2.0, 4.0, 6.0)
+
+
+def test_report_has_the_tables_the_figure_and_what_is_left(tmp_path):
+    from synthetic_runs import write_summary_files
+
+    directory = write_summary_files(tmp_path / "summaries", reduced_volume=(TAU,),
+                                    capillary_number=(0.5,), viscosity_ratio=(2.0, 3.0, 4.0, 8.0),
+                                    interface_width=(0.1, 0.15, 0.2))
+    summaries = {str(path): {"capillary_number": 0.5, "interface_width": 0.1,
+                             "viscosity_ratio": 0.0} for path in sorted(directory.glob("*.nc"))}
+    summaries[str(tmp_path / "later.nc")] = {"capillary_number": 2.0, "interface_width": 0.1,
+                                             "viscosity_ratio": 7.0}
+    report = write_threshold_report(summaries, tmp_path / "docs" / "threshold.md",
+                                    tmp_path / "docs" / "threshold", title="Threshold",
+                                    preamble="Synthetic.")
+    text = report.read_text()
+    assert text.startswith("# Threshold\n") and "Synthetic." in text
+    assert "](threshold/threshold_tau0.9_Ck0.5.png)" in text
+    assert (tmp_path / "docs" / "threshold" / "threshold_tau0.9_Ck0.5.png").stat().st_size > 1000
+    width_rows = [line for line in text.split("## The sharp")[0].splitlines()
+                  if line.startswith("| 0.9 ")]
+    assert len(width_rows) == 3
+    assert "(2, 0.1, 7)." in text
+    # θ = θ_KS + 0.3 ε: wider interfaces tank-tread at larger angles, so λ_c grows with ε
+    rows = threshold_rows(_synthetic(directory))
+    values = [row["estimate"].value for row in rows]
+    assert values == sorted(values)
+
+
+def _synthetic(directory) -> pd.DataFrame:
+    from analysis.summary_table import read_summaries
+
+    return read_summaries(sorted(directory.glob("*.nc")))
