@@ -106,16 +106,26 @@ sweeps:
     seed_match: [reduced_volume, interface_width]
 
   shear_c5_swinging:
-    description: C_kappa = 5 at lambda = 11 and 12.5, strain 66, where theta swings.
+    description: C_kappa = 5 at lambda = 11, strain 132, where theta swings.
     grid:
-      viscosity_ratio: [11.0, 12.5]
-    parameters:
+      viscosity_ratio: 11.0
+    parameters: &c5_swinging
       <<: *shear
       capillary_number: 5.0
-      end_time: 13.2
+      end_time: 26.4              # six swings: three to settle into the swinging, three to classify
       settle_window: 1.0          # as shear_c5: a swinging θ never settles, so it runs to the end
       output_interval: 0.005
       snapshot_interval: 0.2
+    seed_from: equilibrium
+    seed_match: [reduced_volume, interface_width]
+
+  shear_c5_beyond:
+    description: C_kappa = 5 at lambda = 12.5, strain 66, two swings before it tumbles.
+    grid:
+      viscosity_ratio: 12.5
+    parameters:
+      <<: *c5_swinging
+      end_time: 13.2
     seed_from: equilibrium
     seed_match: [reduced_volume, interface_width]
 
