@@ -29,7 +29,7 @@ sweeps:
       initial_shape: prolate
       tension_source: interface  # holds the area, so τ stays at its target (docs/physics.md)
       end_time: 6.0            # τ_κ at most
-      stop_when_settled: true  # stop once E_b varies by < 1e-3 over settle_window
+      stop_when_settled: true  # stop once E_b is within 1e-3 of the limit it approaches
       settle_window: 1.0
       output_interval: 0.02
       snapshot_interval: 0.5

@@ -42,6 +42,8 @@ STOKES_SOLVERS = ("auto", "direct", "relaxation")
 BENDING_FORCES = ("helfrich", "variational")
 TENSION_SOURCES = ("flow", "interface")
 TENSION_SOURCE_WEIGHTS = ("gate", "profile")
+#: How a relaxation run (C_κ = 0) decides that E_b has settled (:class:`vesiclecore.observers.SettleTest`).
+SETTLE_CRITERIA = ("approach", "window")
 FFTW_PLANNING = ("measure", "estimate", "patient")
 TIME_INTEGRATORS = ("rk4", "rkc2")
 #: T (κ/R²) of relaxation runs and the floor of the T derived from C_T under shear
@@ -180,10 +182,15 @@ class SimulationParameters:
     stop_when_settled: bool = parameter(
         False, "", "run control", "stop once θ (shear) or E_b (relaxation) has settled")
     settle_tolerance: float = parameter(
-        1e-3, "1", "run control", "variation allowed over settle_window (rad of θ, or relative "
-        "E_b)", exclusive_minimum=0)
+        1e-3, "1", "run control", "variation allowed over settle_window (rad of θ), or the relative "
+        "distance of E_b from its limit (relaxation, settle_criterion)", exclusive_minimum=0)
     settle_window: float = parameter(
         2.0, "τ_κ", "run control", "window of the settle test", exclusive_minimum=0)
+    settle_criterion: str = parameter(
+        "approach", "", "run control", "relaxation runs: approach (the distance of E_b from the "
+        "limit of its geometric approach over the last two windows) or window (E_b's variation "
+        "over the last window); docs/physics.md, \"Settled relaxations\"",
+        choices=SETTLE_CRITERIA)
     max_area_drift: float = parameter(
         0.05, "1", "run control", "relative drift of the φ = 0 area that fails the run",
         exclusive_minimum=0)

@@ -121,12 +121,49 @@ class HealthCheck(Observer):
                                  f"max_local_stretch_limit = {p.max_local_stretch_limit:g} {where}")
 
 
+def remaining_approach(times, energies, window: float) -> float:
+    """Relative distance of E_b from the limit of its approach, from the last two windows.
+
+    With E_1, E_2, E_3 the energies at t − 2w, t − w and t (nearest samples), the differences
+    d_1 = E_2 − E_1 and d_2 = E_3 − E_2 of an exponential approach E∞ + A e^{−t/T} fall by
+    r = d_2/d_1 = e^{−w/T} per window, so what is left is the geometric tail
+    E_3 − E∞ = d_2 r/(1 − r) (Aitken's Δ²). Returned: |E_3 − E∞| / |E_3|, plus the variation over
+    the last window (what a window test alone measures), so that noise at the floor counts too.
+
+    A slow approach (T ≫ w) changes little per window while far from its limit; this measure
+    stays large there, where a window of small changes would call it settled.
+
+    Returns
+    -------
+    float ≥ 0; ``inf`` while E_b is not yet decelerating (r ≥ 1, same signs: a drift or the early
+    transient). When d_1 and d_2 differ in sign (an oscillation or noise), the variation over the
+    last window alone.
+    """
+    times = np.asarray(times, dtype=float)
+    energies = np.asarray(energies, dtype=float)
+    t_now = times[-1]
+    indices = [int(np.argmin(np.abs(times - (t_now - k * window)))) for k in (2, 1, 0)]
+    e1, e2, e3 = energies[indices]
+    scale = abs(e3)
+    last = energies[times >= t_now - window]
+    variation = float(last.max() - last.min()) / scale
+    d1, d2 = e2 - e1, e3 - e2
+    if d1 == 0.0 or d2 == 0.0 or (d1 > 0) != (d2 > 0):
+        return variation
+    ratio = d2 / d1
+    if ratio >= 1.0:
+        return math.inf
+    return abs(d2 * ratio / (1.0 - ratio)) / scale + variation
+
+
 class SettleTest(Observer):
     """Stop the run once it has reached its steady regime (``stop_when_settled``).
 
     Shear: the unwrapped angle varies by less than ``settle_tolerance`` (rad) over the last
-    ``settle_window`` (τ_κ). Relaxation: the bending energy varies by less than
-    ``settle_tolerance`` (relative) over that window. Not before two windows have passed.
+    ``settle_window`` (τ_κ). Relaxation, ``settle_criterion = approach`` (default): the bending
+    energy is within ``settle_tolerance`` (relative) of the limit of its approach,
+    :func:`remaining_approach`; ``window``: it varies by less than that over the last window.
+    Not before two windows have passed.
     """
 
     def __call__(self, simulation):
@@ -134,14 +171,20 @@ class SettleTest(Observer):
         if samples[-1].time - samples[0].time < 2.0 * p.settle_window:
             return None
         t_now = samples[-1].time
-        window = [i for i, s in enumerate(samples) if s.time >= t_now - p.settle_window]
         if p.capillary_number > 0:
+            window = [i for i, s in enumerate(samples) if s.time >= t_now - p.settle_window]
             values = np.array([simulation.unwrapped[i] for i in window])
-            variation = float(values.max() - values.min())
+            distance = float(values.max() - values.min())
         else:
-            energies = np.array([samples[i].bending_energy for i in window])
-            variation = float((energies.max() - energies.min()) / abs(energies[-1]))
-        return "settled" if variation < p.settle_tolerance else None
+            recent = [s for s in samples if s.time >= t_now - 2.0 * p.settle_window - 1e-12]
+            times = np.array([s.time for s in recent])
+            energies = np.array([s.bending_energy for s in recent])
+            if p.settle_criterion == "approach":
+                distance = remaining_approach(times, energies, p.settle_window)
+            else:
+                last = energies[times >= t_now - p.settle_window]
+                distance = float((last.max() - last.min()) / abs(energies[-1]))
+        return "settled" if distance < p.settle_tolerance else None
 
 
 class Checkpointer(Observer):

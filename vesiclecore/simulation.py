@@ -64,8 +64,10 @@ __all__ = ["Simulation", "RunResult", "checkpoint_path", "RunInterrupted"]
 
 log = logging.getLogger(__name__)
 
-#: parameters that may differ between a checkpoint and the run that resumes it
-_RESUME_IGNORED = {"threads", "checkpoint_interval", "checkpoint_wall_seconds", "end_time"}
+#: parameters that may differ between a checkpoint and the run continuing it: they change where
+#: and how the work is done or when it stops, not the trajectory
+_RESUME_IGNORED = {"threads", "checkpoint_interval", "checkpoint_wall_seconds", "end_time",
+                   "settle_criterion"}
 _PROGRESS_SECONDS = 10.0
 #: the scalar diagnostics of a :class:`Sample`, stored as time series of the same names
 SCALAR_SAMPLE_FIELDS = tuple(

@@ -418,13 +418,21 @@ $defs:
         description: stop once θ (shear) or E_b (relaxation) has settled
         type: boolean
       settle_tolerance:
-        description: variation allowed over settle_window (rad of θ, or relative E_b)
+        description: variation allowed over settle_window (rad of θ), or the relative distance of E_b from
+          its limit (relaxation, settle_criterion)
         type: number
         exclusiveMinimum: 0
       settle_window:
         description: window of the settle test [τ_κ]
         type: number
         exclusiveMinimum: 0
+      settle_criterion:
+        description: 'relaxation runs: approach (the distance of E_b from the limit of its geometric approach
+          over the last two windows) or window (E_b''s variation over the last window); docs/physics.md,
+          "Settled relaxations"'
+        enum:
+        - approach
+        - window
       max_area_drift:
         description: relative drift of the φ = 0 area that fails the run
         type: number
