@@ -32,6 +32,8 @@ COLUMNS = {
     "strain_period": "γT",
     "keller_skalak_strain_period": "γT Keller–Skalak",
     "oscillation_amplitude_degrees": "swing Δθ (°)",
+    "oscillation_strain_period": "swing γT_θ",
+    "shape_oscillation_amplitude": "breathing Δa₁ (R)",
     "settled_start_time": "settled from t (τ_κ)",
     "end_time": "end t (τ_κ)",
     "final_reduced_volume": "τ measured at the end",
@@ -50,8 +52,9 @@ def _keller_skalak(reduced_volume: float, viscosity_ratio: float) -> tuple[float
 def regime_table(sweep: xr.Dataset) -> pd.DataFrame:
     """One row per run with C_κ > 0, sorted by (τ, ε, C_κ, λ); the columns of :data:`COLUMNS`.
 
-    θ is given for tank-treading runs (the settled mean), γT for tumbling ones, the swing
-    amplitude for swinging ones; every run is listed, failed and undetermined ones included.
+    θ is given for tank-treading runs (the settled mean), γT for tumbling ones, the swing's
+    amplitude and period (strain units) and the long semi-axis's amplitude for swinging
+    (vacillating-breathing) ones; every run is listed, failed and undetermined ones included.
     """
     names = regime_names(sweep).values
     rows = []
@@ -65,6 +68,7 @@ def regime_table(sweep: xr.Dataset) -> pd.DataFrame:
         regime = str(names[index])
         theta = float(point["inclination_angle"])
         period = float(point["tumbling_period"])
+        swinging = regime == "vacillating_breathing"
         swing = float(point["oscillation_amplitude"])
         ks_theta, ks_period = _keller_skalak(tau, ratio)
         wall = float(point["wall_time"]) if "wall_time" in point else math.nan
@@ -78,8 +82,11 @@ def regime_table(sweep: xr.Dataset) -> pd.DataFrame:
             "keller_skalak_theta_degrees": ks_theta,
             "strain_period": capillary * period if regime == "tumbling" else math.nan,
             "keller_skalak_strain_period": ks_period,
-            "oscillation_amplitude_degrees": math.degrees(swing) if regime == "swinging"
-            else math.nan,
+            "oscillation_amplitude_degrees": math.degrees(swing) if swinging else math.nan,
+            "oscillation_strain_period": capillary * float(point["oscillation_period"])
+            if swinging else math.nan,
+            "shape_oscillation_amplitude": float(point["shape_oscillation_amplitude"])
+            if swinging else math.nan,
             "settled_start_time": float(point["settled_start_time"]),
             "end_time": float(point["end_time"]),
             "final_reduced_volume": float(point["final_reduced_volume"]),

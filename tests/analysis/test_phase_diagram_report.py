@@ -64,3 +64,26 @@ def test_report_without_finished_runs_says_so(tmp_path):
                                         tmp_path / "pd.md", tmp_path / "pd", title="Regimes")
     text = report.read_text()
     assert "No run of the config has finished yet." in text and "(1, 1)." in text
+
+
+def test_a_swinging_run_shows_its_swing_and_breathing_not_an_angle(summary_directory):
+    from analysis.variables import REGIME_CODES
+
+    sweep = combine_summaries(sorted(summary_directory.glob("*.nc")))
+    index = int(np.flatnonzero(sweep["viscosity_ratio"].values == 8.0)[0])
+    capillary = float(sweep["capillary_number"].values[index])
+    for name, value in (("regime", REGIME_CODES["vacillating_breathing"]),
+                        ("oscillation_amplitude", math.radians(7.0)), ("oscillation_period", 4.0),
+                        ("shape_oscillation_amplitude", 0.065)):
+        values = sweep[name].values.copy()
+        values[index] = value
+        sweep[name] = (sweep[name].dims, values)
+    table = regime_table(sweep)
+    row = table[table["regime"] == "vacillating_breathing"].iloc[0]
+    assert row["oscillation_amplitude_degrees"] == pytest.approx(7.0)
+    assert row["oscillation_strain_period"] == pytest.approx(4.0 * capillary)
+    assert row["shape_oscillation_amplitude"] == pytest.approx(0.065)
+    assert math.isnan(row["theta_degrees"]) and math.isnan(row["strain_period"])
+    others = table[table["regime"] != "vacillating_breathing"]
+    assert others["oscillation_amplitude_degrees"].isna().all()
+    assert "swing γT_θ" in regime_table_markdown(table)
