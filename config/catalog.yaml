@@ -17,8 +17,8 @@
 # The branches share their (τ, ε) points, which the sweep dataset (one point per parameter set of
 # the four sweep axes) cannot tell apart, so the catalog (results/catalog/, every run without
 # flow, labelled by branch) is this config's product and results/sweep.nc is not made.
-# Each run relaxes until its bending energy has settled (1e-3 over settle_window) and at most
-# end_time. The area constraint holds the area the initial shape has on its grid, so the measured
+# Each run relaxes until its bending energy is within 1e-3 of the limit of its approach
+# (settle_criterion: approach; docs/physics.md, "Settled relaxations") and at most end_time. The area constraint holds the area the initial shape has on its grid, so the measured
 # τ stays at the nominal one (docs/physics.md, "Area constraint").
 #
 # Cost: the prolate and oblate runs take 1-5 min each on one core at ε = 0.1; the grids grow as
@@ -33,7 +33,7 @@ sweeps:
       interface_width: [0.15, 0.1, 0.075]
     parameters:
       initial_shape: prolate
-      end_time: 4.0
+      end_time: 10.0   # at t = 4 the shapes below τ = 0.75 are still 0.35-1.4 % above their limit
     in_sweep_dataset: false
 
   oblate:
@@ -64,7 +64,7 @@ sweeps:
       interface_width: [0.15, 0.1, 0.075]
     parameters:
       initial_shape: stomatocyte
-      end_time: 4.0
+      end_time: 8.0    # still relaxing at t = 4 (docs/physics.md, "Settled relaxations")
       conserve_volume: true   # without it the cup loses 5 % of its volume per τ_κ (docs/physics.md)
     in_sweep_dataset: false
 
