@@ -1,16 +1,21 @@
 """The tumbling threshold λ_c from settled tank-treading angles, and its sharp-interface limit.
 
 Near the threshold the steady inclination closes continuously. In Keller & Skalak's theory
-(docs/references.md) cos 2θ = 1/B with B(λ) falling linearly in λ through 1 at λ_c, so that
-θ² ≈ (1 − 1/B)/2 ∝ (λ_c − λ) to leading order: θ² is linear in λ near λ_c. The threshold of one
-width is therefore found from tank-treading runs below it, each with a settled angle (a verdict,
-not a fit to an unsettled θ(t)):
+(docs/references.md) cos 2θ = 1/B with B(λ) = r + (1 − r²)/(r[1 + f2(λ − 1)]), r and f2 the
+shape constants, and λ_c = 1 + 1/(r f2) where B = 1; near λ_c, θ² ≈ (1 − 1/B)/2 ∝ (λ_c − λ).
+The threshold of one width is therefore found from tank-treading runs below it, each with a
+settled angle (a verdict, not a fit to an unsettled θ(t)), in three ways:
 
+- ``keller_skalak_form``: B = 1/cos 2θ of every run fitted by B(λ) above (r and f2 free, as in
+  :func:`analysis.validation.keller_skalak.fit_keller_skalak_threshold`), λ_c = 1 + 1/(r f2);
 - ``linear``: the root of the line θ²(λ) through the two largest viscosity ratios;
 - ``parabola``: the root beyond them of the parabola through the three largest, which carries the
-  curvature of θ²(λ) (θ² is convex in λ for these shapes, so the line lies below the parabola);
-- the estimate is the linear root; its uncertainty is the distance to the parabola's root,
-  combined in quadrature with the propagated spread of the settled angles.
+  curvature of θ²(λ) (θ² is convex in λ for these shapes, so the line lies below the parabola).
+
+The estimate is the Keller–Skalak form, exact for a vesicle that moves like a rigid ellipsoid of
+fixed shape however far the runs are from λ_c; its uncertainty is the largest distance to the
+other two roots (the near-threshold forms, which assume nothing about the shape), combined in
+quadrature with the propagated spread of the settled angles.
 
 The bounds that the runs prove without any extrapolation are reported beside it: the largest λ
 that tank-treads at a positive angle (λ_c is above it) and the smallest λ that tumbles, swings or
@@ -28,6 +33,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from analysis.extrapolation import ExtrapolationResult, fit_sharp_interface_limit
+from analysis.validation.keller_skalak import fit_keller_skalak_threshold
 
 __all__ = [
     "ThresholdEstimate",
@@ -46,16 +52,17 @@ class ThresholdEstimate:
 
     Attributes
     ----------
-    value : the estimate (the linear root), NaN when fewer than two usable runs.
-    uncertainty : 1-σ-like error of ``value``: |parabola − linear| ⊕ propagated θ spread (NaN
-        with only two runs, where no curvature can be judged).
-    linear, parabola : the two roots (NaN where undetermined).
+    value : the estimate (the Keller–Skalak form), NaN when fewer than two usable runs.
+    uncertainty : error of ``value``: the largest distance to the linear and parabolic roots ⊕
+        the propagated θ spread (NaN when neither root exists).
+    keller_skalak_form, linear, parabola : the three roots (NaN where undetermined).
     viscosity_ratios, angles : the runs used (λ ascending; θ in rad).
     reason : empty when ``value`` is finite, else why not.
     """
 
     value: float
     uncertainty: float
+    keller_skalak_form: float
     linear: float
     parabola: float
     viscosity_ratios: tuple[float, ...]
@@ -79,13 +86,18 @@ def _parabola_root(lam, theta_sq) -> float:
     return min(beyond) if beyond else math.nan
 
 
+def _keller_skalak_root(lam, theta) -> float:
+    """λ_c of the Keller–Skalak form B(λ) fitted to B = 1/cos 2θ (module docstring)."""
+    return float(fit_keller_skalak_threshold(lam, 1.0 / np.cos(2.0 * theta))["estimate"])
+
+
 def threshold_from_angles(viscosity_ratios, angles, angle_errors=None) -> ThresholdEstimate:
     """Estimate λ_c from tank-treading angles below it (module docstring).
 
     Parameters
     ----------
     viscosity_ratios : λ of each tank-treading run (any order, distinct).
-    angles : its settled inclination θ (rad), > 0.
+    angles : its settled inclination θ (rad), in (0, π/4).
     angle_errors : optional spread of each θ (rad), propagated into the uncertainty.
 
     Returns
@@ -103,26 +115,27 @@ def threshold_from_angles(viscosity_ratios, angles, angle_errors=None) -> Thresh
     if np.unique(lam).size != lam.size:
         raise ValueError(f"viscosity_ratios = {lam.tolist()}: each λ at most once per width")
     used = (tuple(lam.tolist()), tuple(theta.tolist()))
+    nothing = (math.nan,) * 5
     if lam.size < 2:
-        return ThresholdEstimate(math.nan, math.nan, math.nan, math.nan, *used,
+        return ThresholdEstimate(*nothing, *used,
                                  reason=f"{lam.size} tank-treading run(s) at θ > 0; need 2")
-    theta_sq = theta**2
-    linear = _linear_root(lam, theta_sq)
+    linear = _linear_root(lam, theta**2)
     if not math.isfinite(linear):
-        return ThresholdEstimate(math.nan, math.nan, math.nan, math.nan, *used,
+        return ThresholdEstimate(*nothing, *used,
                                  reason="θ does not fall between the two largest λ")
-    parabola = _parabola_root(lam, theta_sq) if lam.size >= 3 else math.nan
-    # Propagated spread of the angles: the linear root moved by each θ at its spread.
+    parabola = _parabola_root(lam, theta**2) if lam.size >= 3 else math.nan
+    value = _keller_skalak_root(lam, theta)
+    # Propagated spread of the angles: the estimate moved by each θ at its spread.
     propagated = 0.0
-    for i in (-2, -1):
+    for i in range(lam.size):
         shifted = theta.copy()
         shifted[i] += spread[i]
-        moved = _linear_root(lam, shifted**2)
+        moved = _keller_skalak_root(lam, shifted) if spread[i] > 0 else value
         if math.isfinite(moved):
-            propagated += (moved - linear) ** 2
-    curvature = abs(parabola - linear) if math.isfinite(parabola) else math.nan
-    uncertainty = math.hypot(curvature, math.sqrt(propagated)) if lam.size >= 3 else math.nan
-    return ThresholdEstimate(linear, uncertainty, linear, parabola, *used)
+            propagated += (moved - value) ** 2
+    distances = [abs(root - value) for root in (linear, parabola) if math.isfinite(root)]
+    uncertainty = math.hypot(max(distances), math.sqrt(propagated)) if distances else math.nan
+    return ThresholdEstimate(value, uncertainty, value, linear, parabola, *used)
 
 
 def threshold_rows(table) -> list[dict]:

@@ -21,6 +21,7 @@ import numpy as np
 from analysis import theory
 from analysis.summary_table import read_summaries
 from analysis.threshold import sharp_interface_thresholds, threshold_rows
+from analysis.validation.keller_skalak import fit_keller_skalak_threshold
 
 __all__ = ["write_threshold_report", "plot_threshold"]
 
@@ -61,6 +62,12 @@ def plot_threshold(rows: list[dict], limit: dict, path_stem: Path) -> list[Path]
             fit = np.polyfit(lam[-3:], theta_sq[-3:], 2)
             x = np.linspace(lam[-3], est.parabola, 60)
             ax_theta.plot(x, np.polyval(fit, x), ":", color=colour, lw=1)
+        if math.isfinite(est.keller_skalak_form):
+            x = np.linspace(lam[0], est.keller_skalak_form, 80)
+            fit = fit_keller_skalak_threshold(lam, 1.0 / np.cos(2.0 * np.asarray(est.angles)))
+            b = theory.keller_skalak_b_of(fit["r"], fit["f2"], x)
+            ax_theta.plot(x, np.degrees(0.5 * np.arccos(np.clip(1.0 / b, -1.0, 1.0))) ** 2, "--",
+                          color=colour, lw=1)
         if math.isfinite(row["upper_bound"]):
             ax_theta.axvline(row["upper_bound"], color=colour, ls="--", lw=0.8)
     ks = theory.keller_skalak_prolate_critical_viscosity_ratio(tau)
@@ -69,7 +76,8 @@ def plot_threshold(rows: list[dict], limit: dict, path_stem: Path) -> list[Path]
     ax_theta.set_xlabel("viscosity ratio λ")
     ax_theta.set_ylabel("θ² (deg²)")
     ax_theta.set_ylim(bottom=0.0)
-    ax_theta.set_title("tank-treading angles: line (—) and parabola (⋯) to θ = 0", fontsize=9)
+    ax_theta.set_title("tank-treading angles to θ = 0: Keller–Skalak form (- -), line (—), "
+                       "parabola (⋯)", fontsize=8)
     ax_theta.legend(fontsize=8)
 
     widths = np.asarray(limit["widths"], dtype=float)
@@ -102,9 +110,9 @@ def plot_threshold(rows: list[dict], limit: dict, path_stem: Path) -> list[Path]
 
 
 def _width_table(rows: list[dict]) -> str:
-    lines = ["| τ | C_κ | ε | tank-treading runs: λ (θ°) | λ_c line | λ_c parabola | λ_c | "
-             "bounds from verdicts | wall time (min) |",
-             "|---|---|---|---|---|---|---|---|---|"]
+    lines = ["| τ | C_κ | ε | tank-treading runs: λ (θ°) | λ_c Keller–Skalak form | λ_c line | "
+             "λ_c parabola | λ_c | bounds from verdicts | wall time (min) |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
     for row in rows:
         est = row["estimate"]
         runs = ", ".join(f"{lam:g} ({math.degrees(theta):.2f})"
@@ -113,7 +121,8 @@ def _width_table(rows: list[dict]) -> str:
                  else est.reason)
         lines.append(
             f"| {row['reduced_volume']:g} | {row['capillary_number']:g} | "
-            f"{row['interface_width']:g} | {runs} | {_number(est.linear)} | "
+            f"{row['interface_width']:g} | {runs} | {_number(est.keller_skalak_form)} | "
+            f"{_number(est.linear)} | "
             f"{_number(est.parabola)} | {value} | ({_bound(row['lower_bound'])}, "
             f"{_bound(row['upper_bound'])}] | {row['wall_time'] / 60.0:.0f} |")
     return "\n".join(lines) + "\n"

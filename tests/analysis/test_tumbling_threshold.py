@@ -15,35 +15,47 @@ TAU = 0.9
 KS_THRESHOLD = theory.keller_skalak_prolate_critical_viscosity_ratio(TAU)  # 5.27
 
 
+def _keller_skalak_angles(lam, threshold, r=0.59):
+    """θ of the Keller–Skalak form with shape constant r and f2 set by λ_c = 1 + 1/(r f2)."""
+    f2 = 1.0 / (r * (threshold - 1.0))
+    b = theory.keller_skalak_b_of(r, f2, np.asarray(lam, dtype=float))
+    return 0.5 * np.arccos(1.0 / b)
+
+
 def test_keller_skalak_angles_give_keller_skalaks_threshold():
     lam = [3.0, 4.0, 5.0]
     theta = [theory.keller_skalak_prolate_angle(TAU, value) for value in lam]
     estimate = threshold_from_angles(lam, theta)
     assert estimate.reason == ""
-    # θ² closes linearly near λ_c: the line from λ = 4 and 5 lands within 2 % of it ...
-    assert estimate.value == pytest.approx(KS_THRESHOLD, rel=0.02)
-    # ... and the parabola's root, which carries the curvature, closer still
+    assert estimate.value == pytest.approx(KS_THRESHOLD, rel=1e-4)
+    # θ² closes linearly near λ_c: the line from λ = 4 and 5 lands within 1 % of it, the
+    # parabola (which carries the curvature) closer still; the uncertainty is the larger miss
+    assert estimate.linear == pytest.approx(KS_THRESHOLD, rel=0.01)
     assert abs(estimate.parabola - KS_THRESHOLD) < abs(estimate.linear - KS_THRESHOLD)
-    assert estimate.uncertainty == pytest.approx(abs(estimate.parabola - estimate.linear))
-    assert abs(estimate.value - KS_THRESHOLD) <= estimate.uncertainty
+    assert estimate.uncertainty == pytest.approx(abs(estimate.linear - estimate.value), rel=1e-3)
 
 
-def test_a_threshold_far_from_the_runs_is_less_certain():
+def test_runs_far_below_the_threshold_still_find_it_but_with_a_wide_error_bar():
+    lam = [1.0, 2.0, 3.0]
     near = threshold_from_angles([3.0, 4.0, 5.0], [theory.keller_skalak_prolate_angle(TAU, v)
                                                    for v in (3.0, 4.0, 5.0)])
-    far = threshold_from_angles([1.0, 2.0, 3.0], [theory.keller_skalak_prolate_angle(TAU, v)
-                                                  for v in (1.0, 2.0, 3.0)])
-    # from λ ≤ 3 the parabola curves up before reaching θ = 0: no root, no error bar claimed
-    assert math.isnan(far.parabola) and math.isnan(far.uncertainty)
-    assert abs(far.value - KS_THRESHOLD) > 10 * abs(near.value - KS_THRESHOLD)
+    far = threshold_from_angles(lam, [theory.keller_skalak_prolate_angle(TAU, v) for v in lam])
+    assert far.value == pytest.approx(KS_THRESHOLD, rel=1e-3)  # the form holds at any λ
+    # from λ ≤ 3 the parabola curves up before reaching θ = 0, and the line misses by 14 %
+    assert math.isnan(far.parabola)
+    assert far.uncertainty == pytest.approx(KS_THRESHOLD - far.linear, rel=1e-2)
+    assert far.uncertainty > 10 * near.uncertainty
 
 
 def test_the_spread_of_the_angles_widens_the_uncertainty():
     lam, theta = [3.0, 5.0, 7.0], np.radians([21.80, 16.97, 11.72])
     exact = threshold_from_angles(lam, theta)
     noisy = threshold_from_angles(lam, theta, angle_errors=np.radians([0.1, 0.1, 0.5]))
-    assert exact.value == pytest.approx(8.83, abs=0.01)  # the ε = 0.15 runs of docs/threshold.md
-    assert exact.parabola == pytest.approx(9.53, abs=0.03)  # inputs rounded to 0.01°
+    # the ε = 0.15 runs of docs/threshold.md (inputs rounded to 0.01°)
+    assert exact.linear == pytest.approx(8.83, abs=0.01)
+    assert exact.parabola == pytest.approx(9.53, abs=0.03)
+    assert exact.value == pytest.approx(9.41, abs=0.03)
+    assert exact.linear < exact.value < exact.parabola
     assert noisy.value == exact.value and noisy.uncertainty > exact.uncertainty
 
 
@@ -52,15 +64,17 @@ def test_too_few_or_rising_angles_give_no_threshold_and_say_why():
     assert math.isnan(one.value) and "need 2" in one.reason
     rising = threshold_from_angles([3.0, 5.0], [0.2, 0.3])
     assert math.isnan(rising.value) and "does not fall" in rising.reason
-    two = threshold_from_angles([5.0, 3.0], [0.2, 0.3])  # any order; no curvature to judge
-    assert two.viscosity_ratios == (3.0, 5.0) and math.isfinite(two.value)
-    assert math.isnan(two.uncertainty) and math.isnan(two.parabola)
+    lam = [5.0, 3.0]  # any order; two runs fix the form's two constants, no parabola
+    two = threshold_from_angles(lam, _keller_skalak_angles(lam, threshold=8.0))
+    assert two.viscosity_ratios == (3.0, 5.0) and math.isnan(two.parabola)
+    assert two.value == pytest.approx(8.0, rel=1e-3)
+    assert two.uncertainty == pytest.approx(abs(two.linear - two.value))
     with pytest.raises(ValueError, match="at most once"):
         threshold_from_angles([3.0, 3.0], [0.3, 0.2])
 
 
 def _table(thresholds: dict[float, float]) -> pd.DataFrame:
-    """Runs at λ = 2, 4, 6 (tank-treading, θ² = 0.02 (λ_c − λ)) and 12 (tumbling) per width."""
+    """Runs at λ = 2, 4, 6 (tank-treading, Keller–Skalak angles of λ_c) and 12 (tumbling)."""
     rows = []
     for eps, lam_c in thresholds.items():
         for lam in (2.0, 4.0, 6.0, 12.0):
@@ -69,7 +83,8 @@ def _table(thresholds: dict[float, float]) -> pd.DataFrame:
                 "reduced_volume": TAU, "capillary_number": 0.5, "viscosity_ratio": lam,
                 "interface_width": eps,
                 "regime": REGIME_CODES["tank_treading" if treading else "tumbling"],
-                "inclination_angle": math.sqrt(0.02 * (lam_c - lam)) if treading else math.nan,
+                "inclination_angle": float(_keller_skalak_angles([lam], lam_c)[0]) if treading
+                else math.nan,
                 "inclination_angle_std": 1e-4, "settled_start_time": 5.0, "end_time": 10.0,
                 "final_reduced_volume": TAU, "wall_time": 60.0, "run_id": f"r{eps}_{lam}",
             })
@@ -82,11 +97,12 @@ def test_thresholds_of_three_widths_extrapolate_to_the_sharp_limit():
     rows = threshold_rows(_table({eps: 5.0 + 20.0 * eps for eps in widths}))
     assert [row["interface_width"] for row in rows] == sorted(widths)
     for row in rows:
-        assert row["estimate"].value == pytest.approx(5.0 + 20.0 * row["interface_width"])
+        assert row["estimate"].value == pytest.approx(5.0 + 20.0 * row["interface_width"],
+                                                      rel=1e-4)
         assert row["lower_bound"] == 6.0 and row["upper_bound"] == 12.0
         assert row["wall_time"] == 240.0
     (limit,) = sharp_interface_thresholds(rows)
-    assert limit["fit"].value == pytest.approx(5.0, abs=1e-6)
+    assert limit["fit"].value == pytest.approx(5.0, abs=1e-3)
     assert limit["widths"] == sorted(widths)
 
 
