@@ -116,6 +116,10 @@ class SimulationParameters:
         "A_d⁰)/(A_d⁰ τ_A), which returns the diffuse area to that of the initial shape at the "
         "target τ; null: off, the paper's σ (docs/physics.md, \"Area constraint\")",
         exclusive_minimum=0)
+    tension_warm_start: float = parameter(
+        0.0, "τ_κ", "membrane", "pseudo-time over which σ is relaxed with φ held fixed before "
+        "t = 0, so that the run starts with the tension of its initial shape; 0: off, σ starts at "
+        "zero as in the paper (docs/physics.md, \"Area constraint\")", minimum=0)
     spontaneous_curvature: float = parameter(0.0, "1/R", "membrane", "spontaneous curvature c0")
     phase_field_relaxation_time: float = parameter(
         0.2, "τ_κ", "membrane", "τ_φ = 1/ε_φ of the phase-field relaxation (Eq. C11)",
@@ -446,6 +450,12 @@ class SimulationParameters:
     @classmethod
     def field_names(cls) -> list[str]:
         return [f.name for f in dataclasses.fields(cls)]
+
+    @classmethod
+    def defaults(cls) -> dict[str, Any]:
+        """Every parameter's default value, as :meth:`to_dict` writes it."""
+        return {f.name: list(f.default) if isinstance(f.default, tuple) else f.default
+                for f in dataclasses.fields(cls)}
 
     @classmethod
     def from_mapping(cls, mapping: Mapping[str, Any]) -> SimulationParameters:

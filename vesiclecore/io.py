@@ -159,11 +159,20 @@ def _same_attribute(stored, value) -> bool:
 
 
 def mismatched_parameters(attributes: Mapping[str, object], parameters: Mapping[str, object],
-                          ignored=()) -> list[str]:
+                          ignored=(), defaults: Mapping[str, object] | None = None) -> list[str]:
     """Names of ``parameters`` whose value differs from the run file's global attribute of that
-    name (as :func:`write_run_file` stores it), ``ignored`` names left out."""
-    return [key for key, value in parameters.items()
-            if key not in ignored and not _same_attribute(attributes.get(key), value)]
+    name (as :func:`write_run_file` stores it), ``ignored`` names left out.
+
+    With ``defaults``, a parameter the file has no attribute for matches while it is at its
+    default: the file was written before the parameter existed, and a parameter is added with a
+    default that keeps the behaviour from before it (docs/contributing.md).
+    """
+    def matches(key, value) -> bool:
+        if key not in attributes and defaults is not None and key in defaults and value is not None:
+            return _same_attribute(defaults[key], value)
+        return _same_attribute(attributes.get(key), value)
+
+    return [key for key, value in parameters.items() if key not in ignored and not matches(key, value)]
 
 
 @contextlib.contextmanager

@@ -204,6 +204,8 @@ class VesicleModel:
         self._viscosity_profile = self._viscosity_gradient = None
         self._laplacians = None
         self.evaluations = 0
+        #: True while the tension's warm start holds φ fixed (``rates`` then gives ∂φ/∂t = 0)
+        self.phase_field_frozen = False
         #: A_d⁰ (R²): the diffuse area of the initial shape at the target τ on this grid
         self.target_diffuse_area = (
             self._initial_diffuse_area() if parameters.area_relaxation_time is not None else None)
@@ -354,6 +356,8 @@ class VesicleModel:
             self._add_area_constraint(dsigma)
         if p.conserve_volume:
             self._enforce_volume(dphi)
+        if self.phase_field_frozen:
+            dphi[...] = 0.0
         self.evaluations += 1
 
     def _add_relaxation_stretch(self, dsigma: np.ndarray) -> None:

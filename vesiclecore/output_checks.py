@@ -135,10 +135,11 @@ def _plain(value):
 
 
 def check_existing_output(path: str | os.PathLike, parameters: Mapping[str, object],
-                          ignored=()) -> str | None:
+                          ignored=(), defaults: Mapping[str, object] | None = None) -> str | None:
     """Refuse, with :class:`OutputRefused`, to replace an existing file at ``path`` unless it is a
     run file of the same ``parameters`` (compared with the file's global attributes as in
-    :func:`mismatched_parameters`, ``ignored`` names left out).
+    :func:`mismatched_parameters`, ``ignored`` names left out, ``defaults`` for the parameters
+    the file predates).
 
     A run file of the same parameters is recomputed over (a workflow reruns its jobs); any other
     file (a run of other parameters, a text file, a damaged file) is only replaced on request:
@@ -159,7 +160,7 @@ def check_existing_output(path: str | os.PathLike, parameters: Mapping[str, obje
     if "run_file_version" not in attributes or "status" not in attributes:
         raise OutputRefused(f"output = {path}: exists and is a netCDF file but not a vesicle run "
                             f"file; {hint}")
-    mismatched = mismatched_parameters(attributes, parameters, ignored)
+    mismatched = mismatched_parameters(attributes, parameters, ignored, defaults)
     if mismatched:
         shown = ", ".join(f"{name} = {_plain(attributes.get(name))!r} in the file, "
                           f"{parameters[name]!r} here" for name in mismatched[:3])

@@ -195,7 +195,8 @@ class Simulation:
             return False
         stored = {k: v for k, v in dataset.attrs.items()}
         mine = self._attributes_of_parameters()
-        mismatched = mismatched_parameters(stored, mine, _RESUME_IGNORED)
+        mismatched = mismatched_parameters(stored, mine, _RESUME_IGNORED,
+                                           SimulationParameters.defaults())
         if mismatched or int(stored.get("grid_points", -1)) != self.grid.points:
             log.warning("ignoring checkpoint %s: parameters differ (%s); this run replaces it with "
                         "its own checkpoints and removes it once the run file is written", path,
@@ -224,6 +225,27 @@ class Simulation:
         log.info("resuming from checkpoint %s at t = %.6g (step %d)", path, self.time,
                  self.step_index)
         return True
+
+    def _warm_start_tension(self) -> None:
+        """Relax σ from zero with φ held fixed for ``tension_warm_start`` (pseudo-time, τ_κ).
+
+        The model's φ rate is switched off and the time stepper advances σ alone: the local
+        penalty, the area constraint and the flow (shear included) build the tension that the
+        initial shape needs, instead of the area the shape loses while σ grows from zero in the
+        first steps of the run (docs/physics.md, "Area constraint"). The run's clock and its
+        samples start afterwards; φ is restored bit for bit.
+        """
+        steps = max(1, math.ceil(self.parameters.tension_warm_start / self.time_step - 1e-9))
+        phi = self.phi.copy()
+        self.model.phase_field_frozen = True
+        try:
+            for _ in range(steps):
+                self.stepper.step(self.phi, self.sigma, self.time_step)
+        finally:
+            self.model.phase_field_frozen = False
+        self.phi[...] = phi
+        log.info("tension warm start: %d steps of dt = %.3g with φ fixed; σ in [%.4g, %.4g]",
+                 steps, self.time_step, float(self.sigma.min()), float(self.sigma.max()))
 
     # ------------------------------------------------------------------ the loop
     def run(self, resume: bool = True, overwrite: bool = False) -> RunResult:
@@ -255,7 +277,8 @@ class Simulation:
                 log.warning("overwrite: %s is replaced by this run's file", self.output_path)
         else:  # before the lock, so that a refused run leaves nothing behind, not even a lock file
             status = check_existing_output(self.output_path, self._attributes_of_parameters(),
-                                           _RESUME_IGNORED | {"end_time"})
+                                           _RESUME_IGNORED | {"end_time"},
+                                           SimulationParameters.defaults())
             if status is not None:
                 log.info("%s holds a run of the same parameters (status %s): recomputing it",
                          self.output_path, status)
@@ -284,6 +307,8 @@ class Simulation:
         p = self.parameters
         self._wall_start = _time.perf_counter()
         resumed = resume and self._resume_from_checkpoint()
+        if not resumed and self.step_index == 0 and p.seed_run is None and p.tension_warm_start > 0:
+            self._warm_start_tension()
         sample_observers, step_observers = self._observers(first_step=self.step_index)
         previous = {sig: signal.getsignal(sig) for sig in (signal.SIGTERM, signal.SIGINT)}
         for sig in previous:

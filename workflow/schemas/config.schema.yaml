@@ -307,6 +307,12 @@ $defs:
         - number
         - 'null'
         exclusiveMinimum: 0
+      tension_warm_start:
+        description: 'pseudo-time over which σ is relaxed with φ held fixed before t = 0, so that the run
+          starts with the tension of its initial shape; 0: off, σ starts at zero as in the paper (docs/physics.md,
+          "Area constraint") [τ_κ]'
+        type: number
+        minimum: 0
       spontaneous_curvature:
         description: spontaneous curvature c0 [1/R]
         type: number
