@@ -214,10 +214,12 @@ def test_the_threshold_study_reuses_the_regime_maps_runs_at_its_width():
     threshold, regime_map = table("threshold.yaml"), table("phase_diagram.yaml")
     shared = set(threshold.index) & set(regime_map.index)
     at_width = threshold[(threshold["interface_width"] == 0.15)
-                         & (threshold["capillary_number"] == 0.5)]
+                         & (threshold["capillary_number"] == 0.5) & threshold["in_sweep_dataset"]]
     assert set(at_width.index) <= shared and len(at_width) == 4  # λ = 3, 5, 7 and the bound 10
     shear = threshold[threshold["capillary_number"] > 0]
     assert sorted(set(shear["interface_width"])) == [0.1, 0.15, 0.2]
+    (box,) = shear.index[~shear["in_sweep_dataset"]]  # λ = 7 in the larger box, its own seed
+    assert threshold.loc[threshold.loc[box, "seed_run_id"], "sweeps"] == ("equilibrium_box",)
     for _, row in shear.iterrows():
         seed = threshold.loc[row["seed_run_id"]]
         assert seed["capillary_number"] == 0 and seed["interface_width"] == row["interface_width"]
