@@ -20,7 +20,8 @@ Regimes and how each is decided (docs/analysis.md, "Conventions"), in this order
     θ stays bounded and oscillates coherently in the candidate window: a fitted sinusoid explains
     at least ``min_r_squared`` of the variance, its amplitude exceeds ``amplitude_tolerance``, the
     window holds at least ``min_periods`` periods, and the amplitude is stationary (first and second
-    halves of the window within ``amplitude_stationarity``). A fit with less than one cycle in the
+    halves of the window within ``amplitude_stationarity``, both the fundamental's amplitude and
+    half the range of θ). A fit with less than one cycle in the
     window is a trend, not an oscillation; one with 1 to ``min_periods`` cycles, or a changing
     amplitude, makes the run ``undetermined`` ("run longer"). The amplitude is that of the
     fundamental harmonic; the shape oscillation is fitted the same way on the longest semi-axis.
@@ -250,13 +251,19 @@ def classify_series(
         half = tw.size // 2
         a_first = fixed_frequency_amplitude(tw[:half], uw[:half], fit.period)
         a_second = fixed_frequency_amplitude(tw[half:], uw[half:], fit.period)
-        change = abs(a_second - a_first) / fit.amplitude
+        # the swing's extent too: a swing whose extremes grow while it sharpens can keep its
+        # fundamental harmonic (the tip of a vesicle about to tumble)
+        r_first = 0.5 * float(np.ptp(uw[:half]))
+        r_second = 0.5 * float(np.ptp(uw[half:]))
+        change = max(abs(a_second - a_first) / fit.amplitude,
+                     abs(r_second - r_first) / (0.5 * (r_first + r_second)))
         if change > settings.amplitude_stationarity:
             return RegimeResult(
                 "undetermined",
                 f"theta oscillates with period {fit.period:.4g} but the amplitude changes from "
-                f"{math.degrees(a_first):.3g} to {math.degrees(a_second):.3g} deg across the "
-                f"settled window: not yet stationary, run longer",
+                f"{math.degrees(a_first):.3g} to {math.degrees(a_second):.3g} deg (half its range "
+                f"from {math.degrees(r_first):.3g} to {math.degrees(r_second):.3g} deg) across "
+                f"the settled window: not yet stationary, run longer",
                 settled_start_time=float(tw[0]),
             )
         shape_amp, shape_period = _shape_oscillation(tw, None if axes is None else axes[w],

@@ -118,6 +118,19 @@ def test_decaying_oscillation_is_undetermined():
     assert "amplitude changes" in result.reason
 
 
+def test_a_swing_whose_extremes_grow_is_undetermined_even_if_its_fundamental_does_not():
+    # a sharpening swing: the fundamental keeps its amplitude while a growing third harmonic
+    # deepens the extremes (as at λ = 11, C_κ = 5 in docs/physics.md)
+    phase = 2 * np.pi * T / 2.0
+    growth = np.clip((T - 15.0) / 15.0, 0.0, 1.0)  # over the settled window, the last half
+    theta = 10 * DEG * np.sin(phase) - 12 * DEG * growth * np.sin(3 * phase)  # extremes 10° → 22°
+    result = classify_series(T, theta, capillary_number=1.0)
+    assert result.regime == "undetermined", result.reason
+    assert "half its range" in result.reason
+    steady = 10 * DEG * np.sin(phase) - 6 * DEG * np.sin(3 * phase)  # sharp but stationary
+    assert classify_series(T, steady, capillary_number=1.0).regime == "vacillating_breathing"
+
+
 def test_less_than_a_half_turn_is_not_called_tumbling():
     t = np.arange(0.0, 10.0, 0.01)
     theta = -0.25 * t  # only 1.25 rad in the last half
