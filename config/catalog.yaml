@@ -21,9 +21,10 @@
 # (settle_criterion: approach; docs/physics.md, "Settled relaxations") and at most end_time. The area constraint holds the area the initial shape has on its grid, so the measured
 # τ stays at the nominal one (docs/physics.md, "Area constraint").
 #
-# Cost: the prolate and oblate runs take 1-5 min each on one core at ε = 0.1; the grids grow as
-# ε⁻³ (ε = 0.075: 2.4 times the points of ε = 0.1), and the discocytes need τ_φ = 1 and up to
-# 6 τ_κ. The whole catalog is ≈ 10 core-hours.
+# Cost on one core at ε = 0.1: 1-5 min for the runs that settle early (τ ≥ 0.8, the discocytes),
+# ≈ 3 min per τ_κ for the prolate shapes below τ = 0.75, which now run to t = 10 (≈ 30 min each);
+# the grids grow as ε⁻³ (ε = 0.075: 2.4 times the points of ε = 0.1), and the discocytes need
+# τ_φ = 1 and up to 6 τ_κ. The whole catalog is ≈ 15 core-hours.
 
 sweeps:
   prolate:
