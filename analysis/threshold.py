@@ -34,6 +34,7 @@ import numpy as np
 
 from analysis.extrapolation import ExtrapolationResult, fit_sharp_interface_limit
 from analysis.validation.keller_skalak import fit_keller_skalak_threshold
+from analysis.variables import REGIMES
 
 __all__ = [
     "ThresholdEstimate",
@@ -150,8 +151,6 @@ def threshold_rows(table) -> list[dict]:
     θ > 0), ``upper_bound`` (smallest λ tumbling, swinging or settled at θ ≤ 0; NaN if none),
     ``wall_time`` (s, all runs of the group) and ``runs`` (the group's rows).
     """
-    from analysis.variables import REGIMES
-
     rows = []
     keys = ["reduced_volume", "capillary_number", "interface_width"]
     for key, group in table.groupby(keys, sort=True):
@@ -202,7 +201,8 @@ def sharp_interface_thresholds(rows: list[dict]) -> list[dict]:
         fit: ExtrapolationResult = fit_sharp_interface_limit(
             widths, values, degree=1, errors=errors if weighted else None)
         unweighted = fit_sharp_interface_limit(widths, values, degree=1)
-        error = float(np.nanmax([fit.error, unweighted.error])) if len(usable) >= 2 else math.nan
+        finite = [e for e in (fit.error, unweighted.error) if math.isfinite(e)]
+        error = max(finite) if finite else math.nan
         limits.append({"reduced_volume": tau, "capillary_number": capillary,
                        "widths": widths, "thresholds": values, "fit": fit, "error": error})
     return limits
