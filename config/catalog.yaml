@@ -34,7 +34,7 @@ sweeps:
       interface_width: [0.15, 0.1, 0.075]
     parameters:
       initial_shape: prolate
-      end_time: 10.0   # at t = 4 the shapes below τ = 0.75 are still 0.35-1.4 % above their limit
+      end_time: 10.0   # below τ = 0.75 the shapes still drift at t = 4 (docs/physics.md, "Settled relaxations")
     in_sweep_dataset: false
 
   oblate:
