@@ -118,8 +118,9 @@ class SimulationParameters:
         exclusive_minimum=0)
     tension_warm_start: float = parameter(
         0.0, "τ_κ", "membrane", "pseudo-time over which σ is relaxed with φ held fixed before "
-        "t = 0, so that the run starts with the tension of its initial shape; 0: off, σ starts at "
-        "zero as in the paper (docs/physics.md, \"Area constraint\")", minimum=0)
+        "t = 0, so that the run starts with the tension of its initial state (a seed run's σ is "
+        "relaxed the same way; a resumed run keeps its checkpoint's); 0: off, σ starts at zero "
+        "as in the paper, or at the seed's (docs/physics.md, \"Area constraint\")", minimum=0)
     spontaneous_curvature: float = parameter(0.0, "1/R", "membrane", "spontaneous curvature c0")
     phase_field_relaxation_time: float = parameter(
         0.2, "τ_κ", "membrane", "τ_φ = 1/ε_φ of the phase-field relaxation (Eq. C11)",

@@ -232,8 +232,9 @@ class Simulation:
         The model's φ rate is switched off and the time stepper advances σ alone: the local
         penalty, the area constraint and the flow (shear included) build the tension that the
         initial shape needs, instead of the area the shape loses while σ grows from zero in the
-        first steps of the run (docs/physics.md, "Area constraint"). The run's clock and its
-        samples start afterwards; φ is restored bit for bit.
+        first steps of the run (docs/physics.md, "Area constraint"); a seeded run starts from
+        its seed's σ and relaxes it the same way (under a flow the seed did not have). The run's
+        clock and its samples start afterwards; φ is restored bit for bit.
         """
         steps = max(1, math.ceil(self.parameters.tension_warm_start / self.time_step - 1e-9))
         phi = self.phi.copy()
@@ -307,7 +308,7 @@ class Simulation:
         p = self.parameters
         self._wall_start = _time.perf_counter()
         resumed = resume and self._resume_from_checkpoint()
-        if not resumed and self.step_index == 0 and p.seed_run is None and p.tension_warm_start > 0:
+        if not resumed and p.tension_warm_start > 0:  # a checkpoint holds its own σ
             self._warm_start_tension()
         sample_observers, step_observers = self._observers(first_step=self.step_index)
         previous = {sig: signal.getsignal(sig) for sig in (signal.SIGTERM, signal.SIGINT)}

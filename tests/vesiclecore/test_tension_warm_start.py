@@ -53,3 +53,24 @@ def test_a_run_file_older_than_a_parameter_matches_it_at_its_default():
 def test_a_negative_warm_start_is_refused_naming_the_parameter():
     with pytest.raises(ValueError, match="tension_warm_start"):
         SimulationParameters(tension_warm_start=-0.1)
+
+
+def test_a_seeded_run_relaxes_its_seeds_tension_under_its_own_flow(tmp_path):
+    _, _, _ = _area_series(tmp_path, "seed.nc")
+    seeded = dict(SMALL, capillary_number=1.0, seed_run=str(tmp_path / "seed.nc"), end_time=0.01)
+    seeded.pop("interface_width")  # the seed's
+    runs = {}
+    for name, warm in (("cold", 0.0), ("warm", 0.02)):
+        params = SimulationParameters(**seeded, interface_width=SMALL["interface_width"],
+                                      tension_warm_start=warm)
+        simulation = Simulation(params, tmp_path / f"{name}.nc")
+        phi = simulation.phi.copy()
+        assert simulation.run().status == "completed"
+        runs[name] = open_run_file(tmp_path / f"{name}.nc")
+        if warm:
+            np.testing.assert_array_equal(simulation.snapshots[0], phi.astype(np.float32))
+    # both start from the seed's shape; the warm one with σ already answering the shear
+    assert float(runs["warm"]["area"][0]) == pytest.approx(float(runs["cold"]["area"][0]),
+                                                           rel=1e-12)
+    assert float(runs["warm"]["tension_mean"][0]) != pytest.approx(
+        float(runs["cold"]["tension_mean"][0]), rel=1e-3)

@@ -309,7 +309,8 @@ $defs:
         exclusiveMinimum: 0
       tension_warm_start:
         description: 'pseudo-time over which σ is relaxed with φ held fixed before t = 0, so that the run
-          starts with the tension of its initial shape; 0: off, σ starts at zero as in the paper (docs/physics.md,
+          starts with the tension of its initial state (a seed run''s σ is relaxed the same way; a resumed
+          run keeps its checkpoint''s); 0: off, σ starts at zero as in the paper, or at the seed''s (docs/physics.md,
           "Area constraint") [τ_κ]'
         type: number
         minimum: 0
