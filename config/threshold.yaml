@@ -85,6 +85,20 @@ sweeps:
     seed_from: equilibrium
     seed_match: [reduced_volume, interface_width]
 
+  # Tumbling observed at the finest width, not only bounded: λ = 15, twice that width's λ_c,
+  # to a strain of 30 (two half-turns of ≈ 12 strain units after the first passage through 0).
+  tumbling_c2_fine:
+    description: C_kappa = 2, lambda = 15 at eps = 0.1, strain 30 without a settle stop.
+    grid:
+      viscosity_ratio: 15.0
+      interface_width: 0.1
+    parameters:
+      <<: *c2
+      end_time: 15.0
+      stop_when_settled: false
+    seed_from: equilibrium
+    seed_match: [reduced_volume, interface_width]
+
   # What the box adds to the shift: λ = 7 at ε = 0.15 in a box of 7.5 R (60³) instead of 6 R,
   # from a relaxed shape in the same box. Not in the sweep dataset: the threshold table groups
   # the runs by (τ, C_κ, ε) and must not mix two boxes.
