@@ -1,6 +1,6 @@
 """The ``vesicle`` entry point: the solver's commands and the per-run views of the analysis.
 
-    vesicle run | warmup | bench ...         the solver (vesiclecore.cli, unchanged)
+    vesicle run | warmup | bench | tension-budget ...   the solver (vesiclecore.cli, unchanged)
     vesicle show RUN.nc [-o FIGURE.png]      the figure of one run (analysis.run_view)
     vesicle export RUN.nc OUT_DIR            the run as ParaView files (analysis.export)
     vesicle animate RUN.nc -o MOVIE.gif      the membrane in time beside θ(t) (analysis.animation)

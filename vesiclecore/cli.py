@@ -4,6 +4,8 @@
                 [--no-resume] [--overwrite]
     vesicle warmup [--threads N]    compile (and cache) every kernel on a tiny grid
     vesicle bench [--json]          performance figures (see docs/performance.md)
+    vesicle tension-budget RUN.nc [--json]
+                                    the terms of ∂σ/∂t on the membrane at the run's final state
 
 Every parameter of :class:`vesiclecore.config.SimulationParameters` is an option
 (``--reduced-volume 0.9``); options override the YAML file. Exit status: 0 completed, 1 the run
@@ -121,6 +123,12 @@ def build_parser(add_commands: Callable[..., None] | None = None) -> argparse.Ar
                        help="--time-to-solution: RKC2's settle tolerance on θ (rad)")
     bench.add_argument("--accuracy", type=float, default=0.2,
                        help="--time-to-solution: the accuracy band around θ_ref (degrees)")
+    budget = commands.add_parser(
+        "tension-budget", allow_abbrev=False,
+        help="the terms of the tension equation on the φ = 0 surface at a run's final state: "
+             "which one the membrane's residual stretch balances (docs/physics.md)")
+    budget.add_argument("run_file", type=Path, metavar="RUN.nc", help="run file to read")
+    budget.add_argument("--json", action="store_true", help="print one JSON object")
     if add_commands is not None:
         add_commands(commands)
     return parser
@@ -281,7 +289,47 @@ def dispatch(args: argparse.Namespace) -> int:
         return _warmup(args.threads)
     if args.command == "bench":
         return _bench(args)
+    if args.command == "tension-budget":
+        return _tension_budget(args)
     return EXIT_BAD_INPUT
+
+
+def _tension_budget(args) -> int:
+    """Print the largest and the root-mean-square value on the membrane of every term of ∂σ/∂t at
+    the run's final state, in units of T γ (the source of a stretch equal to the shear rate),
+    or of T where C_κ = 0."""
+    import numpy as np
+
+    from vesiclecore.diagnostics import tension_budget
+    from vesiclecore.io import RunFileError, load_state, parameters_from_attributes
+    from vesiclecore.model import VesicleModel
+
+    try:
+        dataset, phi, sigma, _u = load_state(args.run_file)
+        parameters = parameters_from_attributes(dataset.attrs).replace(fftw_planning="estimate")
+    except (OSError, RunFileError, ValueError) as error:
+        print(f"vesicle: error: {args.run_file}: {error}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    model = VesicleModel(parameters, parameters.grid())
+    terms = tension_budget(phi, sigma, model)
+    rate = parameters.shear_rate if parameters.shear_rate > 0.0 else 1.0
+    scale = parameters.resolved_tension_stiffness * rate
+    report = {"run_file": str(args.run_file), "time": float(dataset["time"].values[-1]),
+              "unit": "T*shear_rate" if parameters.shear_rate > 0.0 else "T",
+              "vertices": int(terms["total"].size), "terms": {}}
+    for name, values in terms.items():
+        scaled = np.abs(values) / (rate if name == "stretch" else scale)
+        report["terms"][name] = {"max": float(scaled.max()),
+                                 "rms": float(np.sqrt(np.mean(scaled**2)))}
+    if args.json:
+        print(json.dumps(report, indent=2))
+        return 0
+    print(f"{args.run_file} at t = {report['time']:g}: ∂σ/∂t on the φ = 0 surface "
+          f"({report['vertices']} vertices), in units of {report['unit']}; stretch ∇_s·v in "
+          f"units of {'the shear rate' if parameters.shear_rate > 0.0 else '1/τ_κ'}")
+    for name, values in report["terms"].items():
+        print(f"  {name:<20} max {values['max']:.4f}  rms {values['rms']:.4f}")
+    return 0
 
 
 def main(argv=None) -> int:

@@ -99,10 +99,17 @@ class SimulationParameters:
         400.0, "τ_κ", "membrane", "R²/D_σ; about 1 is needed for C_κ ≳ 2 (docs/physics.md, "
         "\"Tension regularisation at high C_κ\")", exclusive_minimum=0)
     tension_grid_damping: float = parameter(
-        0.0, "1/τ_κ", "membrane", "rate at which σ's grid-scale modes are damped by the "
-        "hyperdiffusion −D₄∇⁴σ, D₄ = rate/Λ² with Λ = 16/(3h²) the largest eigenvalue of the "
-        "discrete Laplacian; smooth tension is left alone (D₄q⁴ ≪ rate for qh ≪ 1); 0: none, the "
-        "paper (docs/physics.md, \"Tension regularisation at high C_κ\")", minimum=0)
+        0.0, "1/τ_κ", "membrane", "rate at which σ's grid-scale modes are damped by "
+        "−D(−∇²)^m σ, D = rate/Λ^m with Λ = 16/(3h²) the largest eigenvalue of the discrete "
+        "Laplacian and m = tension_grid_damping_order (2: the hyperdiffusion ∇⁴); smooth "
+        "tension is left alone (D q^(2m) ≪ rate for qh ≪ 1); 0: none, the paper "
+        "(docs/physics.md, \"Tension regularisation at high C_κ\")", minimum=0)
+    tension_grid_damping_order: int = parameter(
+        2, "1", "membrane", "m of the grid damping −rate·(−∇²/Λ)^m σ: 2 is the hyperdiffusion "
+        "∇⁴ (the default); 3 (∇⁶) and 4 (∇⁸) damp the 2h modes at the same rate and σ's "
+        "profile across the membrane (a scale ≈ ε) less, which otherwise sets the membrane's "
+        "residual stretch (docs/physics.md, \"Tension regularisation at high C_κ\")",
+        minimum=2, maximum=4)
     tension_source: str = parameter(
         "flow", "", "membrane", "what stretches the membrane in the σ equation: the flow "
         "(∇_s·v, Eq. 12) or the interface's motion (the flow plus the phase-field relaxation; "
@@ -437,9 +444,13 @@ class SimulationParameters:
         return 1.0 / self.tension_diffusion_time
 
     def tension_hyperdiffusivity(self, spacing: float) -> float:
-        """D₄ = rate/Λ² (R⁴/τ_κ) of ``tension_grid_damping`` on a grid of spacing h, with
-        Λ = 16/(3h²) the largest eigenvalue of the 19-point Laplacian."""
-        return self.tension_grid_damping / LAPLACIAN_MAX_EIGENVALUE_FACTOR**2 * spacing**4
+        """D = rate/Λ^m (R^(2m)/τ_κ) of ``tension_grid_damping`` of order m
+        (``tension_grid_damping_order``) on a grid of spacing h, with Λ = 16/(3h²) the largest
+        eigenvalue of the 19-point Laplacian: the damping −D(−∇²)^m σ decays the grid's
+        largest-eigenvalue mode at the rate itself."""
+        order = self.tension_grid_damping_order
+        return (self.tension_grid_damping / LAPLACIAN_MAX_EIGENVALUE_FACTOR**order
+                * spacing**(2 * order))
 
     @property
     def uses_direct_stokes(self) -> bool:

@@ -12,6 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from vesiclecore.model import VesicleModel
+from vesiclecore.operators import gradient, laplacian
 from vesiclecore.shape_measures import (
     gyration_tensor,
     inclination_angle,
@@ -19,9 +20,10 @@ from vesiclecore.shape_measures import (
     mesh_area_volume,
     principal_semi_axes,
     reduced_volume,
+    values_on_membrane,
 )
 
-__all__ = ["Sample", "measure", "MEMBRANE_PHI"]
+__all__ = ["Sample", "measure", "MEMBRANE_PHI", "tension_budget", "TENSION_BUDGET_TERMS"]
 
 #: points with |φ| below this value (|r| ≲ 0.8 ε) count as "on the membrane" for the local stretch
 MEMBRANE_PHI = 0.5
@@ -41,6 +43,7 @@ class Sample:
     inclination_angle: float
     semi_axes: tuple[float, float, float]
     max_local_stretch: float
+    membrane_stretch: float
     tension_mean: float
     velocity_max: float
 
@@ -61,6 +64,10 @@ def measure(time: float, phi: np.ndarray, sigma: np.ndarray, model: VesicleModel
     semi_axes, _axes = principal_semi_axes(gyration)
     membrane = np.abs(phi) < MEMBRANE_PHI
     stretch = float(np.max(np.abs(model.surface_divergence[membrane]))) if membrane.any() else 0.0
+    # the same on the φ = 0 surface itself: the shell |φ| < 0.5 adds the O(ε) stretch of the
+    # level sets off the membrane, which the sharp limit does not have
+    membrane_stretch = float(np.max(np.abs(values_on_membrane(model.surface_divergence,
+                                                              vertices, h))))
     weight = float(np.sum(delta))
     tension = float(np.sum(sigma * delta)) / weight if weight > 0 else 0.0
     speed = float(np.sqrt(np.max(np.sum(model.velocity**2, axis=0))))
@@ -75,6 +82,55 @@ def measure(time: float, phi: np.ndarray, sigma: np.ndarray, model: VesicleModel
         inclination_angle=inclination_angle(gyration),
         semi_axes=tuple(float(a) for a in semi_axes),
         max_local_stretch=stretch,
+        membrane_stretch=membrane_stretch,
         tension_mean=tension,
         velocity_max=speed,
     )
+
+
+#: the terms of ∂σ/∂t that :func:`tension_budget` separates, in the order of Eq. 12 and its options
+TENSION_BUDGET_TERMS = ("source", "advection", "diffusion", "grid_damping",
+                        "relaxation_stretch", "area_constraint")
+
+
+def tension_budget(phi: np.ndarray, sigma: np.ndarray, model: VesicleModel) -> dict[str, np.ndarray]:
+    """Return the terms of ∂σ/∂t (κ/R²/τ_κ) on the φ = 0 surface, one value per mesh vertex.
+
+    ∂σ/∂t = T f (1 − wφ²)∇_s·v − v·∇σ + D_σ∇²σ − D(−∇²)^m σ [+ T f ε̇_φ] [+ area constraint]
+    (Eq. 12 with the options of :mod:`vesiclecore.model`), each term under its name in
+    :data:`TENSION_BUDGET_TERMS` (absent options as zeros), ``total`` the model's own ∂σ/∂t and
+    ``stretch`` ∇_s·v (1/τ_κ). Where σ is steady the source, and so the membrane's stretch
+    ∇_s·v, balances the others: the budget says which one sets the residual stretch.
+    Evaluates the rates of (φ, σ) once (the model then holds that state's geometry and flow).
+    """
+    p = model.parameters
+    grid = model.grid
+    h = grid.spacing
+    dphi = np.zeros_like(phi)
+    total = np.zeros_like(sigma)
+    model.rates(phi, sigma, dphi, total)
+    stiffness = p.resolved_tension_stiffness
+    profile_weight = 1.0 if p.tension_source_weight == "profile" else 0.0
+    terms = {"source": stiffness * model.gate * (1.0 - profile_weight * phi * phi)
+             * model.surface_divergence}
+    grad_sigma = gradient(sigma, h)
+    u = model.velocity
+    applied = p.shear_rate * grid.coordinates[None, :, None]
+    terms["advection"] = -((u[0] + applied) * grad_sigma[0] + u[1] * grad_sigma[1]
+                           + u[2] * grad_sigma[2])
+    terms["diffusion"] = p.tension_diffusivity * laplacian(sigma, h)
+    optional = {
+        "grid_damping": (p.tension_grid_damping > 0.0,
+                         lambda out: model._add_grid_damping(sigma, out)),
+        "relaxation_stretch": (p.tension_source == "interface", model._add_relaxation_stretch),
+        "area_constraint": (p.area_relaxation_time is not None, model._add_area_constraint),
+    }
+    for name, (active, add) in optional.items():
+        term = np.zeros_like(sigma)
+        if active:
+            add(term)
+        terms[name] = term
+    terms["total"] = total
+    terms["stretch"] = model.surface_divergence
+    vertices, _faces = membrane_mesh(phi, h)
+    return {name: values_on_membrane(field, vertices, h) for name, field in terms.items()}

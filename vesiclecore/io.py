@@ -58,7 +58,9 @@ SERIES_VARIABLES = {
     "bending_energy": ("Helfrich bending energy", "kappa"),
     "inclination_angle": ("inclination angle of the long axis in the flow-gradient plane", "rad"),
     "inclination_angle_unwrapped": ("inclination angle unwrapped in time", "rad"),
-    "max_local_stretch": ("largest |surface divergence of v| on the membrane", "1/tau_kappa"),
+    "max_local_stretch": ("largest |surface divergence of v| where |phi| < 0.5", "1/tau_kappa"),
+    "membrane_stretch": ("largest |surface divergence of v| on the phi = 0 surface",
+                         "1/tau_kappa"),
     "tension_mean": ("membrane-averaged tension sigma", "kappa/R^2"),
     "velocity_max": ("largest disturbance velocity |u|", "R/tau_kappa"),
 }
@@ -156,6 +158,35 @@ def _same_attribute(stored, value) -> bool:
         except (TypeError, ValueError):
             return False
     return str(stored) == str(value)
+
+
+def parameters_from_attributes(attributes: Mapping[str, object]):
+    """Return the :class:`SimulationParameters` that a run file's global attributes record (as
+    :func:`write_run_file` stores them: bools as int8, pairs as arrays, None omitted).
+
+    A parameter without an attribute takes its default: it was None, or the file was written
+    before the parameter existed, which is added with a default that keeps the behaviour from
+    before it (docs/contributing.md). The run's thread count is not taken over (1).
+    """
+    from vesiclecore.config import SimulationParameters
+
+    defaults = SimulationParameters.defaults()
+    values = {}
+    for name, default in defaults.items():
+        if name not in attributes or name == "threads":
+            continue
+        stored = attributes[name]
+        if isinstance(default, bool):
+            values[name] = bool(int(stored))
+        elif isinstance(stored, np.ndarray):
+            values[name] = [float(v) for v in stored]
+        elif isinstance(stored, np.generic):
+            values[name] = stored.item()
+        else:
+            values[name] = stored
+        if isinstance(default, float) and isinstance(values[name], int):
+            values[name] = float(values[name])
+    return SimulationParameters.from_mapping(values)
 
 
 def mismatched_parameters(attributes: Mapping[str, object], parameters: Mapping[str, object],

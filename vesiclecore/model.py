@@ -22,8 +22,9 @@ Options of the σ equation (docs/physics.md; all off by default, the paper's mod
   profile of the force that answers σ ("Tension source weight");
 - ``area_relaxation_time`` τ_A: + T f (A_d − A_d⁰)/(A_d⁰ τ_A), a global area constraint
   (:meth:`VesicleModel._add_area_constraint`, "Area constraint");
-- ``tension_grid_damping``: − D₄∇⁴σ, which damps σ's grid-scale modes
-  (:meth:`VesicleModel._add_grid_damping`, "Tension regularisation at high C_κ");
+- ``tension_grid_damping``: − D(−∇²)^m σ (m = ``tension_grid_damping_order``, 2 by default:
+  −D₄∇⁴σ), which damps σ's grid-scale modes (:meth:`VesicleModel._add_grid_damping`, "Tension
+  regularisation at high C_κ");
 - ``tension_source = "interface"``: + T f ε̇_φ, the membrane average of the stretching −w ĉ of
   the level sets by their own motion w = −R_φ/|∇φ| under the phase-field relaxation
   R_φ = ε_φ[φ(1 − φ²) + ε²(∇²φ + ĉ|∇φ|)] (:meth:`VesicleModel._add_relaxation_stretch`,
@@ -377,23 +378,31 @@ class VesicleModel:
             dsigma += (self.parameters.resolved_tension_stiffness * strain_rate) * self.gate
 
     def _add_grid_damping(self, sigma: np.ndarray, dsigma: np.ndarray) -> None:
-        """Add −D₄∇⁴σ to ∂σ/∂t (``tension_grid_damping``; docs/physics.md, "Tension
-        regularisation at high C_κ").
+        """Add −D(−∇²)^m σ to ∂σ/∂t, D = rate/Λ^m (``tension_grid_damping``, m =
+        ``tension_grid_damping_order``; docs/physics.md, "Tension regularisation at high C_κ").
 
         The central differences of the force (∇_sσ) and of ∇_s·v do not see σ's 2h modes, so
         nothing in Eq. 12 damps them but the slow D_σ∇²σ, and under strong shear they grow. The
-        biharmonic damps them at the chosen rate while a mode of wavenumber q is damped at
-        (q²/Λ)² times that rate (9·10⁻⁶ for q = 1/R at h = R/8): the grid-scale regularisation
-        without the area cost of a large D_σ.
+        operator damps them at the chosen rate while a mode of Laplacian eigenvalue μ is damped
+        at (μ/Λ)^m times that rate (9·10⁻⁶ for q = 1/R at h = R/8 and m = 2): the grid-scale
+        regularisation without the area cost of a large D_σ. σ's profile across the membrane is
+        not that smooth: it varies over ≈ ε, close to the grid scale, and a sech² bump of width
+        √2 ε at ε/h = 1.2 is damped at 1.9 % of the rate for m = 2, 0.45 % for m = 4. What the
+        damping removes there the source T f (1 − φ²)∇_s·v restores, as a stretch of the
+        membrane: a higher m leaves a smaller residual stretch.
         """
         h = self.grid.spacing
         if self._laplacians is None:
             self._laplacians = (np.empty_like(sigma), np.empty_like(sigma))
-        once, twice = self._laplacians
-        laplacian(sigma, h, out=once)
-        laplacian(once, h, out=twice)
-        twice *= self.parameters.tension_hyperdiffusivity(h)
-        dsigma -= twice
+        first, second = self._laplacians
+        order = self.parameters.tension_grid_damping_order
+        laplacian(sigma, h, out=first)
+        for _ in range(order - 1):
+            laplacian(first, h, out=second)
+            first, second = second, first
+        # first = (∇²)^m σ; −D(−∇²)^m σ = −D(−1)^m (∇²)^m σ
+        first *= self.parameters.tension_hyperdiffusivity(h) * (-1.0) ** order
+        dsigma -= first
 
     def _add_area_constraint(self, dsigma: np.ndarray) -> None:
         """Add T f (A_d − A_d⁰)/(A_d⁰ τ_A) to ∂σ/∂t (``area_relaxation_time`` τ_A; docs/physics.md,

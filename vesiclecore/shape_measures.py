@@ -10,6 +10,7 @@ All arrays are indexed (z, y, x); vectors and tensors returned here are in (x, y
 from __future__ import annotations
 
 import numpy as np
+from scipy import ndimage
 from skimage import measure
 
 __all__ = [
@@ -18,6 +19,7 @@ __all__ = [
     "inclination_angle",
     "membrane_mesh",
     "mesh_area_volume",
+    "values_on_membrane",
     "reduced_volume",
 ]
 
@@ -110,6 +112,18 @@ def membrane_mesh(phi: np.ndarray, spacing: float) -> tuple[np.ndarray, np.ndarr
     origin = np.array([(n - 1) / 2.0 * spacing for n in phi.shape])
     verts = (verts_zyx - origin)[:, ::-1].copy()
     return verts, faces
+
+
+def values_on_membrane(field: np.ndarray, vertices: np.ndarray, spacing: float) -> np.ndarray:
+    """Return a grid field (z, y, x) at the vertices of :func:`membrane_mesh`, the φ = 0 surface.
+
+    The vertices lie on grid edges, where φ changes sign, so the (tri)linear interpolation is
+    the linear one along the edge: the field on the sharp membrane rather than in its shell.
+    """
+    origin = np.array([(n - 1) / 2.0 for n in field.shape[::-1]])  # (x, y, z) in cells
+    indices_xyz = vertices / spacing + origin
+    return ndimage.map_coordinates(np.asarray(field, dtype=np.float64), indices_xyz[:, ::-1].T,
+                                   order=1, mode="nearest")
 
 
 def mesh_area_volume(vertices: np.ndarray, faces: np.ndarray) -> tuple[float, float]:

@@ -216,8 +216,11 @@ class Simulation:
         self._earlier_wall_seconds = earlier if math.isfinite(earlier) else 0.0
         times = dataset["time"].values
         axes = dataset["semi_axes"].values
+        # a series that the checkpoint's version did not record yet resumes as NaN
+        series = {name: dataset[name].values if name in dataset else np.full(len(times), math.nan)
+                  for name in SCALAR_SAMPLE_FIELDS}
         for index, t in enumerate(times):
-            values = {name: float(dataset[name].values[index]) for name in SCALAR_SAMPLE_FIELDS}
+            values = {name: float(series[name][index]) for name in SCALAR_SAMPLE_FIELDS}
             self.samples.append(Sample(time=float(t), semi_axes=tuple(axes[index]), **values))
         self.unwrapped = [float(v) for v in dataset["inclination_angle_unwrapped"].values]
         self.snapshot_times = [float(v) for v in dataset["snapshot_time"].values]

@@ -56,7 +56,7 @@ def test_run_file_variables_are_nondimensional_and_name_their_scale(tmp_path):
     expected = {"volume": "R^3", "area": "R^2", "bending_energy": "kappa", "time": "tau_kappa",
                 "snapshot_time": "tau_kappa", "x": "R", "interface_width": "R",
                 "sigma_final": "kappa/R^2", "u_final": "R/tau_kappa",
-                "max_local_stretch": "1/tau_kappa", "semi_axes": "R"}
+                "max_local_stretch": "1/tau_kappa", "membrane_stretch": "1/tau_kappa", "semi_axes": "R"}
     for name, unit in expected.items():
         assert dataset[name].attrs["nondimensional_unit"] == unit, name
     assert "nondimensional_unit" not in dataset["reduced_volume_measured"].attrs

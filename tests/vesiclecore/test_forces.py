@@ -116,3 +116,41 @@ def test_grid_damping_of_the_tension_damps_the_grid_modes_only():
         damping = np.abs(dsigma).max()  # the mode's amplitude is 1
         assert low <= damping <= high, damping
         np.testing.assert_allclose(dsigma, -damping * mode, atol=1e-9 * rate)
+
+
+@pytest.mark.parametrize("order", [2, 3, 4])
+def test_grid_damping_of_every_order_damps_the_grid_mode_at_its_rate(order):
+    """−r(−∇²/Λ)^m σ decays the (π/h, π/h, 0) mode at exactly r for every order m, and leaves a
+    uniform tension alone."""
+    rate = 200.0
+    p = SimulationParameters(reduced_volume=1.0, initial_shape="sphere", interface_width=0.2,
+                             grid_points=32, box_length=5.0, tension_grid_damping=rate,
+                             tension_grid_damping_order=order, fftw_planning="estimate")
+    model = VesicleModel(p, p.grid())
+    i, j, _k = np.indices(p.grid().shape)
+    mode = (-1.0) ** (i + j)
+    dsigma = np.zeros_like(mode)
+    model._add_grid_damping(3.0 + mode, dsigma)
+    np.testing.assert_allclose(dsigma, -rate * mode, rtol=1e-9, atol=1e-9 * rate)
+
+
+def test_higher_order_grid_damping_spares_the_tension_profile_across_the_membrane():
+    """σ's profile across a membrane of width ε = 1.2 h (a sech² bump of width √2 ε along x) is
+    what the ∇⁴ damping erodes, and what the σ source then restores as a membrane stretch: the
+    ∇⁶ and ∇⁸ dampings of the same grid-mode rate erode it at least 2 and 4 times less."""
+    rate = 200.0
+    damping = {}
+    for order in (2, 3, 4):
+        p = SimulationParameters(reduced_volume=1.0, initial_shape="sphere", interface_width=0.15,
+                                 grid_points=40, box_length=5.0, tension_grid_damping=rate,
+                                 tension_grid_damping_order=order, fftw_planning="estimate")
+        grid = p.grid()
+        model = VesicleModel(p, grid)
+        x = grid.coordinates[None, None, :] * np.ones(grid.shape)
+        profile = 1.0 / np.cosh(x / (np.sqrt(2.0) * p.interface_width)) ** 2
+        dsigma = np.zeros_like(profile)
+        model._add_grid_damping(profile, dsigma)
+        damping[order] = np.abs(dsigma).max()
+    # measured: 1.9 %, 0.85 % and 0.45 % of the rate for m = 2, 3, 4
+    assert damping[2] > 2.0 * damping[3] > 3.6 * damping[4]
+    assert damping[2] < 0.03 * rate

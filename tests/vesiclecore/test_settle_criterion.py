@@ -61,7 +61,8 @@ class _Run:
         self.samples = [Sample(time=float(t), semi_axes=(1.0, 1.0, 1.0), volume=1.0, area=1.0,
                                reduced_volume_measured=0.9, diffuse_volume=1.0, diffuse_area=1.0,
                                bending_energy=float(e), inclination_angle=0.0,
-                               max_local_stretch=0.0, tension_mean=0.0, velocity_max=0.0)
+                               max_local_stretch=0.0, membrane_stretch=0.0,
+                               tension_mean=0.0, velocity_max=0.0)
                         for t, e in zip(times, energies, strict=True)]
         self.unwrapped = [0.0] * len(self.samples)
 

@@ -18,6 +18,7 @@ from vesiclecore.shape_measures import (
     membrane_mesh,
     mesh_area_volume,
     reduced_volume,
+    values_on_membrane,
 )
 from vesiclecore.shapes import (
     DiscocyteProfile,
@@ -252,3 +253,25 @@ def test_stomatocyte_limits_and_errors():
                                   interface_width=0.1)
     extents = params.initial_semi_axes()
     assert extents[0] == extents[1] == extents[2] == pytest.approx(1.0964, abs=1e-4)
+
+
+def test_values_on_the_membrane_are_the_field_on_the_phi_zero_surface():
+    """A field linear in the coordinates is reproduced exactly at the vertices of the φ = 0
+    mesh (they lie on grid edges), and a field that is large only off the membrane in the shell
+    is not seen there: the value on the membrane, not the shell's."""
+    grid = Grid(32, 4.0)
+    x = grid.coordinates
+    zz, yy, xx = np.meshgrid(x, x, x, indexing="ij")
+    radius = np.sqrt(xx**2 + yy**2 + zz**2)
+    phi = np.tanh((radius - 1.0) / (np.sqrt(2.0) * 0.15))
+    vertices, _faces = membrane_mesh(phi, grid.spacing)
+    linear = 2.0 * xx - 0.5 * yy + 3.0 * zz
+    expected = vertices @ np.array([2.0, -0.5, 3.0])
+    np.testing.assert_allclose(values_on_membrane(linear, vertices, grid.spacing), expected,
+                               atol=1e-12)
+    # a field of the shell, zero on r = 1: (r − 1)², at most (h/2)² at a crossing between two
+    # grid points, (0.78 ε)² where |φ| < 0.5
+    shell = (radius - 1.0) ** 2
+    on_membrane = np.abs(values_on_membrane(shell, vertices, grid.spacing)).max()
+    assert on_membrane <= 0.25 * grid.spacing**2 + 1e-12
+    assert shell[np.abs(phi) < 0.5].max() > 3.0 * on_membrane

@@ -281,12 +281,20 @@ $defs:
         type: number
         exclusiveMinimum: 0
       tension_grid_damping:
-        description: 'rate at which σ''s grid-scale modes are damped by the hyperdiffusion −D₄∇⁴σ, D₄ =
-          rate/Λ² with Λ = 16/(3h²) the largest eigenvalue of the discrete Laplacian; smooth tension is
-          left alone (D₄q⁴ ≪ rate for qh ≪ 1); 0: none, the paper (docs/physics.md, "Tension regularisation
-          at high C_κ") [1/τ_κ]'
+        description: 'rate at which σ''s grid-scale modes are damped by −D(−∇²)^m σ, D = rate/Λ^m with Λ
+          = 16/(3h²) the largest eigenvalue of the discrete Laplacian and m = tension_grid_damping_order
+          (2: the hyperdiffusion ∇⁴); smooth tension is left alone (D q^(2m) ≪ rate for qh ≪ 1); 0: none,
+          the paper (docs/physics.md, "Tension regularisation at high C_κ") [1/τ_κ]'
         type: number
         minimum: 0
+      tension_grid_damping_order:
+        description: 'm of the grid damping −rate·(−∇²/Λ)^m σ: 2 is the hyperdiffusion ∇⁴ (the default);
+          3 (∇⁶) and 4 (∇⁸) damp the 2h modes at the same rate and σ''s profile across the membrane (a scale
+          ≈ ε) less, which otherwise sets the membrane''s residual stretch (docs/physics.md, "Tension regularisation
+          at high C_κ")'
+        type: integer
+        minimum: 2
+        maximum: 4
       tension_source:
         description: 'what stretches the membrane in the σ equation: the flow (∇_s·v, Eq. 12) or the interface''s
           motion (the flow plus the phase-field relaxation; docs/physics.md, "Tension source")'

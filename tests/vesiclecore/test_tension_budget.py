@@ -1,0 +1,66 @@
+"""The tension budget: the terms of ∂σ/∂t on the membrane, and the parameters of a run file."""
+
+import json
+
+import numpy as np
+import pytest
+
+from vesiclecore import cli
+from vesiclecore.config import SimulationParameters
+from vesiclecore.diagnostics import TENSION_BUDGET_TERMS, tension_budget
+from vesiclecore.io import load_state, mismatched_parameters, parameters_from_attributes
+from vesiclecore.model import VesicleModel
+from vesiclecore.simulation import Simulation
+
+#: a short shear run with every option of the σ equation that the budget separates
+SHEAR = dict(reduced_volume=0.9, capillary_number=1.0, interface_width=0.25, grid_points=24,
+             width_to_spacing=1.0, fftw_planning="estimate", output_interval=0.02,
+             snapshot_interval=0.04, end_time=0.04, initial_inclination=0.4,
+             tension_source_weight="profile", tension_grid_damping=200.0,
+             tension_grid_damping_order=3, area_relaxation_time=0.02, conserve_volume=True)
+
+
+@pytest.fixture(scope="module")
+def shear_run(tmp_path_factory):
+    path = tmp_path_factory.mktemp("budget") / "shear.nc"
+    Simulation(SimulationParameters(**SHEAR), path).run()
+    return path
+
+
+def test_a_run_file_gives_back_the_parameters_it_was_run_with(shear_run):
+    dataset, *_ = load_state(shear_run)
+    parameters = parameters_from_attributes(dataset.attrs)
+    written = SimulationParameters(**SHEAR).to_dict()
+    assert mismatched_parameters(dataset.attrs, parameters.to_dict(), ("threads",)) == []
+    for name in SHEAR:
+        assert parameters.to_dict()[name] == pytest.approx(written[name]), name
+    assert parameters.conserve_volume is True and parameters.stop_when_settled is False
+
+
+def test_the_budget_terms_add_up_to_the_models_rate_on_the_membrane(shear_run):
+    """Every term of ∂σ/∂t is accounted for: their sum is the model's own ∂σ/∂t at the mesh
+    vertices, with each option's term present and non-zero."""
+    dataset, phi, sigma, _u = load_state(shear_run)
+    parameters = parameters_from_attributes(dataset.attrs)
+    terms = tension_budget(phi, sigma, VesicleModel(parameters, parameters.grid()))
+    total = sum(terms[name] for name in TENSION_BUDGET_TERMS)
+    scale = np.abs(terms["source"]).max()
+    np.testing.assert_allclose(total, terms["total"], atol=1e-9 * scale)
+    for name in ("source", "advection", "diffusion", "grid_damping", "area_constraint"):
+        assert np.abs(terms[name]).max() > 1e-6 * scale, name
+    assert not terms["relaxation_stretch"].any()  # tension_source "flow": no such term
+
+
+def test_the_budget_command_reports_every_term(shear_run, capsys):
+    assert cli.main(["tension-budget", str(shear_run), "--json"]) == 0
+    report = json.loads(capsys.readouterr().out)
+    assert report["unit"] == "T*shear_rate"
+    assert set(report["terms"]) == set(TENSION_BUDGET_TERMS) | {"total", "stretch"}
+    assert report["terms"]["stretch"]["max"] >= report["terms"]["stretch"]["rms"] > 0.0
+
+
+def test_the_budget_command_refuses_a_file_that_is_not_a_run_file(tmp_path, capsys):
+    bad = tmp_path / "not_a_run.nc"
+    bad.write_text("text")
+    assert cli.main(["tension-budget", str(bad)]) == cli.EXIT_BAD_INPUT
+    assert "not_a_run.nc" in capsys.readouterr().err
