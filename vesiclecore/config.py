@@ -110,6 +110,12 @@ class SimulationParameters:
         "profile across the membrane (a scale ≈ ε) less, which otherwise sets the membrane's "
         "residual stretch (docs/physics.md, \"Tension regularisation at high C_κ\")",
         minimum=2, maximum=4)
+    tension_normal_relaxation_time: float | None = parameter(
+        None, "τ_κ", "membrane", "τ_n of the normal relaxation ∇·(f D_n n̂ n̂·∇σ), D_n = ε²/τ_n, "
+        "which makes σ uniform along the normals across the shell in ≈ τ_n: the level sets off "
+        "the membrane carry the membrane's tension instead of their own, and nothing is left "
+        "for the grid damping to erode; null: off, the paper (docs/physics.md, \"Tension "
+        "regularisation at high C_κ\")", exclusive_minimum=0)
     tension_source: str = parameter(
         "flow", "", "membrane", "what stretches the membrane in the σ equation: the flow "
         "(∇_s·v, Eq. 12) or the interface's motion (the flow plus the phase-field relaxation; "
@@ -308,9 +314,11 @@ class SimulationParameters:
     @property
     def option_field_count(self) -> int:
         """Scalar fields the model's options add (vesiclecore.model): ψ and ∇ψ of a sharpened
-        viscosity profile (λ ≠ 1 only), the two Laplacians of the grid damping of σ."""
+        viscosity profile (λ ≠ 1 only), the two Laplacians of the grid damping of σ, the flux and
+        its divergence of the normal relaxation of σ."""
         sharpened = not self.uses_direct_stokes and self.viscosity_width_ratio != 1.0
-        return 4 * sharpened + 2 * (self.tension_grid_damping > 0.0)
+        return (4 * sharpened + 2 * (self.tension_grid_damping > 0.0)
+                + 4 * (self.tension_normal_relaxation_time is not None))
 
     @property
     def snapshot_count(self) -> int:
@@ -406,7 +414,8 @@ class SimulationParameters:
             self.phase_field_relaxation_time,
             box_length if box_length is not None else self.resolved_box_length,
             self.capillary_number,
-            self.tension_grid_damping,
+            self.tension_grid_damping + self.tension_normal_relaxation_rate(
+                spacing if spacing is not None else self.grid_spacing),
         )
 
     def resolved_time_step(self, spacing: float | None = None, box_length: float | None = None):
@@ -442,6 +451,19 @@ class SimulationParameters:
     def tension_diffusivity(self) -> float:
         """D_σ = R²/τ_σ in R²/τ_κ (Eq. C13 regularisation)."""
         return 1.0 / self.tension_diffusion_time
+
+    @property
+    def tension_normal_diffusivity(self) -> float:
+        """D_n = ε²/τ_n (R²/τ_κ) of ``tension_normal_relaxation_time``; 0 when it is off."""
+        if self.tension_normal_relaxation_time is None:
+            return 0.0
+        return self.interface_width**2 / self.tension_normal_relaxation_time
+
+    def tension_normal_relaxation_rate(self, spacing: float) -> float:
+        """Bound of the largest decay rate (1/τ_κ) of the normal relaxation on a grid of spacing
+        h: D_n Λ with Λ = 16/(3h²), the Laplacian's largest eigenvalue (the operator is the
+        Laplacian's normal part, weighted by f ≤ 1)."""
+        return self.tension_normal_diffusivity * LAPLACIAN_MAX_EIGENVALUE_FACTOR / spacing**2
 
     def tension_hyperdiffusivity(self, spacing: float) -> float:
         """D = rate/Λ^m (R^(2m)/τ_κ) of ``tension_grid_damping`` of order m

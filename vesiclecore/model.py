@@ -25,6 +25,9 @@ Options of the σ equation (docs/physics.md; all off by default, the paper's mod
 - ``tension_grid_damping``: − D(−∇²)^m σ (m = ``tension_grid_damping_order``, 2 by default:
   −D₄∇⁴σ), which damps σ's grid-scale modes (:meth:`VesicleModel._add_grid_damping`, "Tension
   regularisation at high C_κ");
+- ``tension_normal_relaxation_time`` τ_n: + ∇·(f D_n n̂ n̂·∇σ), D_n = ε²/τ_n, which makes σ
+  uniform along the normals across the shell (:meth:`VesicleModel._add_normal_relaxation`,
+  "Tension regularisation at high C_κ");
 - ``tension_source = "interface"``: + T f ε̇_φ, the membrane average of the stretching −w ĉ of
   the level sets by their own motion w = −R_φ/|∇φ| under the phase-field relaxation
   R_φ = ε_φ[φ(1 − φ²) + ε²(∇²φ + ĉ|∇φ|)] (:meth:`VesicleModel._add_relaxation_stretch`,
@@ -56,7 +59,7 @@ from vesiclecore.geometry import (
 from vesiclecore.grid import Grid
 from vesiclecore.initial_state import initial_phase_field_of
 from vesiclecore.limits import STOKES_HISTORY
-from vesiclecore.operators import grad_at, lap_at, laplacian, neighbour_tables
+from vesiclecore.operators import divergence, grad_at, gradient, lap_at, laplacian, neighbour_tables
 from vesiclecore.stokes import StokesSolver
 
 __all__ = ["VesicleModel"]
@@ -171,6 +174,22 @@ def _sharpened_profile(phi, grad_phi, sharpness, profile, grad_profile):
                 grad_profile[2, i, j, k] = slope * grad_phi[2, i, j, k]
 
 
+@jit_parallel
+def _normal_flux(grad_sigma, normal, gate, diffusivity, flux):
+    """flux = f D_n (n̂·∇σ) n̂, the flux of the normal relaxation of σ (in place over ∇σ allowed)."""
+    n = gate.shape[0]
+    for i in numba.prange(n):
+        for j in range(n):
+            for k in range(n):
+                nx, ny, nz = normal[0, i, j, k], normal[1, i, j, k], normal[2, i, j, k]
+                along = diffusivity * gate[i, j, k] * (
+                    nx * grad_sigma[0, i, j, k] + ny * grad_sigma[1, i, j, k]
+                    + nz * grad_sigma[2, i, j, k])
+                flux[0, i, j, k] = along * nx
+                flux[1, i, j, k] = along * ny
+                flux[2, i, j, k] = along * nz
+
+
 class VesicleModel:
     """Evaluate the rates of (φ, σ) for one parameter set on one grid; owns all scratch fields."""
 
@@ -204,6 +223,7 @@ class VesicleModel:
         self._direct = parameters.uses_direct_stokes
         self._viscosity_profile = self._viscosity_gradient = None
         self._laplacians = None
+        self._normal_flux = self._normal_relaxation = None
         self.evaluations = 0
         #: True while the tension's warm start holds φ fixed (``rates`` then gives ∂φ/∂t = 0)
         self.phase_field_frozen = False
@@ -351,6 +371,8 @@ class VesicleModel:
         )
         if p.tension_grid_damping > 0.0:
             self._add_grid_damping(sigma, dsigma)
+        if p.tension_normal_relaxation_time is not None:
+            self._add_normal_relaxation(sigma, dsigma)
         if p.tension_source == "interface":
             self._add_relaxation_stretch(dsigma)
         if p.area_relaxation_time is not None:
@@ -403,6 +425,30 @@ class VesicleModel:
         # first = (∇²)^m σ; −D(−∇²)^m σ = −D(−1)^m (∇²)^m σ
         first *= self.parameters.tension_hyperdiffusivity(h) * (-1.0) ** order
         dsigma -= first
+
+    def _add_normal_relaxation(self, sigma: np.ndarray, dsigma: np.ndarray) -> None:
+        """Add ∇·(f D_n n̂ n̂·∇σ) to ∂σ/∂t, D_n = ε²/τ_n (``tension_normal_relaxation_time``;
+        docs/physics.md, "Tension regularisation at high C_κ").
+
+        Eq. 12 gives every level set in the gate its own tension, driven by its own stretch,
+        while the force that answers σ is weighted by the profile: the outer level sets, weakly
+        held, grow tensions of their own, and σ varies across the shell on the scale ε, which
+        the grid damping then erodes at the cost of a stretch of the membrane. This diffusion
+        along n̂ only relaxes σ towards a field constant along the normals — the extension of
+        the membrane's tension off the membrane of sharp-interface methods — in a time ≈ τ_n,
+        and leaves its variation along the membrane alone: n̂·∇σ = 0 for σ constant along the
+        normals, so the sharp-interface limit is kept. Two stencil passes and a point-wise one.
+        """
+        h = self.grid.spacing
+        if self._normal_flux is None:
+            self._normal_flux = np.empty((3,) + sigma.shape)
+            self._normal_relaxation = np.empty_like(sigma)
+        flux = self._normal_flux
+        gradient(sigma, h, out=flux)
+        _normal_flux(flux, self.normal, self.gate, self.parameters.tension_normal_diffusivity,
+                     flux)
+        divergence(flux, h, out=self._normal_relaxation)
+        dsigma += self._normal_relaxation
 
     def _add_area_constraint(self, dsigma: np.ndarray) -> None:
         """Add T f (A_d − A_d⁰)/(A_d⁰ τ_A) to ∂σ/∂t (``area_relaxation_time`` τ_A; docs/physics.md,

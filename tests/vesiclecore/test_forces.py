@@ -154,3 +154,30 @@ def test_higher_order_grid_damping_spares_the_tension_profile_across_the_membran
     # measured: 1.9 %, 0.85 % and 0.45 % of the rate for m = 2, 3, 4
     assert damping[2] > 2.0 * damping[3] > 3.6 * damping[4]
     assert damping[2] < 0.03 * rate
+
+
+def test_normal_relaxation_of_the_tension_flattens_it_along_the_normals_only():
+    """``tension_normal_relaxation_time`` τ_n: ∇·(f D_n n̂ n̂·∇σ) relaxes a tension that varies
+    across the shell of a sphere (along n̂) at a rate ≈ 1/τ_n and leaves one that varies along
+    the membrane (constant along the normals) almost alone."""
+    p = SimulationParameters(reduced_volume=1.0, initial_shape="sphere", interface_width=0.15,
+                             grid_points=40, box_length=5.0, fftw_planning="estimate",
+                             tension_normal_relaxation_time=0.05)
+    grid = p.grid()
+    model = VesicleModel(p, grid)
+    x = grid.coordinates
+    zz, yy, xx = np.meshgrid(x, x, x, indexing="ij")
+    radius = np.sqrt(xx**2 + yy**2 + zz**2)
+    phi = np.tanh((radius - 1.0) / (np.sqrt(2.0) * p.interface_width))
+    model.geometry(phi)
+    shell = np.abs(phi) < 0.5
+    across = np.tanh((radius - 1.0) / p.interface_width)      # varies along n̂ only
+    along = zz / radius                                       # constant along n̂
+    rates = {}
+    for name, sigma in (("across", across), ("along", along)):
+        dsigma = np.zeros_like(sigma)
+        model._add_normal_relaxation(sigma, dsigma)
+        rates[name] = np.abs(dsigma[shell]).max()
+    # a tanh of width ε relaxes at ≈ D_n/ε² = 1/τ_n (its curvature term 2/ε at |r − 1| ≈ ε/2)
+    assert 0.3 / p.tension_normal_relaxation_time < rates["across"] < 3.0 / p.tension_normal_relaxation_time
+    assert rates["along"] < 0.02 * rates["across"]

@@ -225,6 +225,25 @@ def test_the_threshold_study_reuses_the_regime_maps_runs_at_its_width():
         assert seed["capillary_number"] == 0 and seed["interface_width"] == row["interface_width"]
 
 
+def test_the_order4_threshold_study_reuses_the_seeds_and_has_its_own_report():
+    """config/threshold_order4.yaml changes the grid damping of the shear runs only: its relaxed
+    shapes are those of config/threshold.yaml (same ids), its shear runs are new, and its report
+    goes to docs/threshold_order4 while the others keep the default paths."""
+    def config(name):
+        return validated(load_config_file(REPO / "config" / name))
+
+    order4, threshold = config("threshold_order4.yaml"), config("threshold.yaml")
+    assert order4["reports"]["threshold"] == "docs/threshold_order4"
+    assert threshold["reports"] == {"threshold": "docs/threshold",
+                                    "phase_diagram": "docs/phase_diagram"}
+    new, old = (runtable.build_run_table(c, check=False) for c in (order4, threshold))
+    seeds = new[new["capillary_number"] == 0]
+    assert len(seeds) == 3 and set(seeds.index) <= set(old.index)
+    shear = new[new["capillary_number"] > 0]
+    assert len(shear) == 9 and not set(shear.index) & set(old.index)
+    assert set(shear["seed_run_id"]) == set(seeds.index)
+
+
 def load_config_file(path):
     import yaml
 

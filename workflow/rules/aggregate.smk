@@ -96,14 +96,14 @@ rule figures:
 
 
 rule phase_diagram_report:
-    """Write docs/phase_diagram.md (the regime map λ × C_κ and the table of runs) from the shear
+    """Write docs/phase_diagram.md (or reports.phase_diagram; the regime map λ × C_κ and the table of runs) from the shear
     runs whose summaries exist, listing the others as not yet run; it runs again whenever the set
     of finished runs has changed (input trigger). Not part of `all`: ask for it by name."""
     input:
         lambda wildcards: [path for path in shear_summaries() if os.path.exists(path)],
     output:
-        report="docs/phase_diagram.md",
-        figures=directory("docs/phase_diagram"),
+        report=config["reports"]["phase_diagram"] + ".md",
+        figures=directory(config["reports"]["phase_diagram"]),
     params:
         summaries=shear_summaries(),
         configfiles=[str(path) for path in workflow.configfiles],
@@ -121,15 +121,15 @@ rule phase_diagram_report:
 
 
 rule threshold_report:
-    """Write docs/threshold.md (λ_c per interface width from the settled tank-treading angles, its
+    """Write docs/threshold.md (or reports.threshold; λ_c per interface width from the settled tank-treading angles, its
     limit ε → 0, one figure per C_κ) from the shear runs whose summaries exist, listing the others
     as not yet run; it runs again whenever the set of finished runs has changed (input trigger).
     Not part of `all`: ask for it by name (config/threshold.yaml)."""
     input:
         lambda wildcards: [path for path in shear_summaries() if os.path.exists(path)],
     output:
-        report="docs/threshold.md",
-        figures=directory("docs/threshold"),
+        report=config["reports"]["threshold"] + ".md",
+        figures=directory(config["reports"]["threshold"]),
     params:
         summaries=shear_summaries(),
         configfiles=[str(path) for path in workflow.configfiles],

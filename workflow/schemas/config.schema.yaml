@@ -36,6 +36,26 @@ properties:
       viscosity_ratio: {default: 1.0}
       interface_width: {default: 0.1}
 
+  reports:
+    description: >
+      Where the reports asked for by name are written: a path without suffix, the report being
+      <path>.md and its figures the directory <path>. A second config of the same study with
+      other numerics (e.g. config/threshold_order4.yaml) writes its own report this way.
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      threshold:
+        description: The threshold report (rule threshold_report).
+        type: string
+        pattern: "^[^ ]+$"
+        default: docs/threshold
+      phase_diagram:
+        description: The regime-map report (rule phase_diagram_report).
+        type: string
+        pattern: "^[^ ]+$"
+        default: docs/phase_diagram
+
   simulate:
     description: How each simulation job runs.
     type: object
@@ -295,6 +315,15 @@ $defs:
         type: integer
         minimum: 2
         maximum: 4
+      tension_normal_relaxation_time:
+        description: 'τ_n of the normal relaxation ∇·(f D_n n̂ n̂·∇σ), D_n = ε²/τ_n, which makes σ uniform
+          along the normals across the shell in ≈ τ_n: the level sets off the membrane carry the membrane''s
+          tension instead of their own, and nothing is left for the grid damping to erode; null: off, the
+          paper (docs/physics.md, "Tension regularisation at high C_κ") [τ_κ]'
+        type:
+        - number
+        - 'null'
+        exclusiveMinimum: 0
       tension_source:
         description: 'what stretches the membrane in the σ equation: the flow (∇_s·v, Eq. 12) or the interface''s
           motion (the flow plus the phase-field relaxation; docs/physics.md, "Tension source")'
