@@ -25,7 +25,7 @@ from dataclasses import dataclass
 from typing import Any
 
 __all__ = ["GROUPS", "ParameterSpec", "parameter", "spec_of", "check_field", "parameter_schema",
-           "parameter_table", "option_help", "is_number"]
+           "parameter_table", "option_help", "is_number", "integer_parameter_names"]
 
 #: the groups of parameters, in the order the docs and the help list them
 GROUPS = ("shape", "membrane", "flow", "discretisation", "integrator", "run control")
@@ -72,6 +72,12 @@ def _kind(field: dataclasses.Field) -> tuple[str, bool]:
     text = str(field.type)
     nullable = text.endswith("| None")
     return text.removesuffix("| None").strip(), nullable
+
+
+def integer_parameter_names(parameters_class) -> tuple[str, ...]:
+    """Names of the integer-valued fields of ``parameters_class`` (SimulationParameters): a
+    sweep config's ``2`` of one of them stays the integer 2, any other number is a float."""
+    return tuple(f.name for f in dataclasses.fields(parameters_class) if _kind(f)[0] == "int")
 
 
 def _number(value: float) -> str:

@@ -244,6 +244,19 @@ def test_the_order4_threshold_study_reuses_the_seeds_and_has_its_own_report():
     assert set(shear["seed_run_id"]) == set(seeds.index)
 
 
+def test_an_integer_solver_parameter_stays_an_integer():
+    """Every integer parameter of the solver's contract (not only grid_points) reaches the solver
+    as an int: a sweep's ``tension_grid_damping_order: 4`` was once turned into 4.0 and refused."""
+    assert set(runids.INTEGER_PARAMETERS) >= {"grid_points", "tension_grid_damping_order"}
+    config = validated({"sweeps": {"s": {"grid": {"capillary_number": 0.5},
+                                         "parameters": {"tension_grid_damping": 200.0,
+                                                        "tension_grid_damping_order": 4}}}})
+    table = runtable.build_run_table(config)
+    (parameters,) = table["parameters"]
+    assert parameters["tension_grid_damping_order"] == 4
+    assert isinstance(parameters["tension_grid_damping_order"], int)
+
+
 def load_config_file(path):
     import yaml
 

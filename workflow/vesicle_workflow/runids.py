@@ -19,6 +19,8 @@ import re
 from collections.abc import Mapping
 from typing import Any
 
+from vesiclecore.config import SimulationParameters
+from vesiclecore.contract import integer_parameter_names
 from vesiclecore.io import SWEEP_AXES  # the four axes, in the order of the run id and of the sweep dataset
 
 #: Short labels of the axes in the readable part of a run id.
@@ -34,8 +36,9 @@ CANONICAL_DIGITS = 10
 LABEL_DIGITS = 6
 #: Every run id matches this (used as the Snakemake wildcard constraint).
 RUN_ID_PATTERN = r"(eq|shear)-tau[0-9.e+-]+-Ck[0-9.e+-]+-lam[0-9.e+-]+-eps[0-9.e+-]+-[0-9a-f]{8}"
-#: Integer-valued solver parameters; any other number is a float (``2`` and ``2.0`` are one value).
-INTEGER_PARAMETERS = ("grid_points",)
+#: Integer-valued solver parameters (from the solver's contract); any other number is a float
+#: (``2`` and ``2.0`` are one value).
+INTEGER_PARAMETERS = integer_parameter_names(SimulationParameters)
 
 
 class RunTableError(ValueError):
