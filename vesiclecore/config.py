@@ -112,10 +112,10 @@ class SimulationParameters:
         minimum=2, maximum=4)
     tension_normal_relaxation_time: float | None = parameter(
         None, "τ_κ", "membrane", "τ_n of the normal relaxation ∇·(f D_n n̂ n̂·∇σ), D_n = ε²/τ_n, "
-        "which makes σ uniform along the normals across the shell in ≈ τ_n: the level sets off "
-        "the membrane carry the membrane's tension instead of their own, and nothing is left "
-        "for the grid damping to erode; null: off, the paper (docs/physics.md, \"Tension "
-        "regularisation at high C_κ\")", exclusive_minimum=0)
+        "which makes σ uniform along the normals across the shell in ≈ τ_n; measured to stretch "
+        "the membrane more, not less, since each level set's source then rebuilds its own "
+        "tension; null: off, the paper (docs/physics.md, \"What sets the membrane's stretch\")",
+        exclusive_minimum=0)
     tension_source: str = parameter(
         "flow", "", "membrane", "what stretches the membrane in the σ equation: the flow "
         "(∇_s·v, Eq. 12) or the interface's motion (the flow plus the phase-field relaxation; "

@@ -27,7 +27,7 @@ Options of the σ equation (docs/physics.md; all off by default, the paper's mod
   regularisation at high C_κ");
 - ``tension_normal_relaxation_time`` τ_n: + ∇·(f D_n n̂ n̂·∇σ), D_n = ε²/τ_n, which makes σ
   uniform along the normals across the shell (:meth:`VesicleModel._add_normal_relaxation`,
-  "Tension regularisation at high C_κ");
+  "What sets the membrane's stretch");
 - ``tension_source = "interface"``: + T f ε̇_φ, the membrane average of the stretching −w ĉ of
   the level sets by their own motion w = −R_φ/|∇φ| under the phase-field relaxation
   R_φ = ε_φ[φ(1 − φ²) + ε²(∇²φ + ĉ|∇φ|)] (:meth:`VesicleModel._add_relaxation_stretch`,
@@ -438,6 +438,9 @@ class VesicleModel:
         the membrane's tension off the membrane of sharp-interface methods — in a time ≈ τ_n,
         and leaves its variation along the membrane alone: n̂·∇σ = 0 for σ constant along the
         normals, so the sharp-interface limit is kept. Two stencil passes and a point-wise one.
+        Measured, it stretches the membrane more: the source still penalises each level set's
+        own stretch, which the flow makes differ across the shell, and rebuilds the difference
+        that this term removes (docs/physics.md, "What sets the membrane's stretch").
         """
         h = self.grid.spacing
         if self._normal_flux is None:

@@ -317,9 +317,9 @@ $defs:
         maximum: 4
       tension_normal_relaxation_time:
         description: 'τ_n of the normal relaxation ∇·(f D_n n̂ n̂·∇σ), D_n = ε²/τ_n, which makes σ uniform
-          along the normals across the shell in ≈ τ_n: the level sets off the membrane carry the membrane''s
-          tension instead of their own, and nothing is left for the grid damping to erode; null: off, the
-          paper (docs/physics.md, "Tension regularisation at high C_κ") [τ_κ]'
+          along the normals across the shell in ≈ τ_n; measured to stretch the membrane more, not less,
+          since each level set''s source then rebuilds its own tension; null: off, the paper (docs/physics.md,
+          "What sets the membrane''s stretch") [τ_κ]'
         type:
         - number
         - 'null'
