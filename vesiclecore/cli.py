@@ -307,6 +307,9 @@ def _tension_budget(args) -> int:
     try:
         dataset, phi, sigma, _u = load_state(args.run_file)
         parameters = parameters_from_attributes(dataset.attrs).replace(fftw_planning="estimate")
+        if not phi.min() < 0.0 < phi.max():
+            raise ValueError(f"its final state has no φ = 0 surface (φ in [{phi.min():.3g}, "
+                             f"{phi.max():.3g}]): the vesicle is lost, there is no membrane")
     except (OSError, RunFileError, ValueError) as error:
         print(f"vesicle: error: {args.run_file}: {error}", file=sys.stderr)
         return EXIT_BAD_INPUT

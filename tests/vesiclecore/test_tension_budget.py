@@ -66,3 +66,18 @@ def test_the_budget_command_refuses_a_file_that_is_not_a_run_file(tmp_path, caps
     bad.write_text("text")
     assert cli.main(["tension-budget", str(bad)]) == cli.EXIT_BAD_INPUT
     assert "not_a_run.nc" in capsys.readouterr().err
+
+
+def test_the_budget_command_refuses_a_state_without_a_membrane(shear_run, tmp_path, capsys):
+    """A run whose final φ has no φ = 0 surface (the vesicle is lost) gets one line naming it,
+    before the model is built, not a traceback from the mesh."""
+    import xarray as xr
+
+    lost = tmp_path / "lost.nc"
+    with xr.open_dataset(shear_run) as dataset:
+        dataset = dataset.load()
+    dataset["phi_final"][...] = 1.0
+    dataset.to_netcdf(lost)
+    assert cli.main(["tension-budget", str(lost)]) == cli.EXIT_BAD_INPUT
+    err = capsys.readouterr().err
+    assert "lost.nc" in err and "no φ = 0 surface" in err
