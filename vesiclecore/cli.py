@@ -115,10 +115,14 @@ def build_parser(add_commands: Callable[..., None] | None = None) -> argparse.Ar
     bench.add_argument("--repeats", type=int, default=5)
     bench.add_argument("--threads", type=int, default=None)
     bench.add_argument("--time-to-solution", action="store_true",
-                       help="instead: wall time to a converged tank-treading angle, RK4 against "
-                            "RKC2 with stop_when_settled (48³, τ = 0.9, C_κ = 0.5; ~1 h)")
+                       help="instead: wall time to a converged tank-treading angle and to two "
+                            "tumbling periods, RK4 against RKC2 (docs/performance.md; ~1.5 h)")
+    bench.add_argument("--case", choices=("tank_treading", "tumbling", "both"), default="both",
+                       help="--time-to-solution: which case (default both): tank-treading "
+                            "(λ = 1, ε = 0.1, settled θ) or tumbling (λ = 20, ε = 0.15, period)")
     bench.add_argument("--points", type=int, default=48,
-                       help="grid size of --time-to-solution (box 4.8 R, ε = 0.1 at 48)")
+                       help="grid size of --time-to-solution (ε/h as at 48: tank-treading box "
+                            "4.8 R, ε = 0.1 at 48; tumbling box 6 R, ε = 0.15 at 48)")
     bench.add_argument("--settle-tolerance", type=float, default=5e-4,
                        help="--time-to-solution: RKC2's settle tolerance on θ (rad)")
     bench.add_argument("--accuracy", type=float, default=0.2,
@@ -245,13 +249,29 @@ def _warmup(threads: int | None = None) -> int:
 
 def _bench(args) -> int:
     if args.time_to_solution:
-        from vesiclecore.time_to_solution import measure_time_to_solution
+        from vesiclecore.limits import MAX_GRID_POINTS
+        from vesiclecore.time_to_solution import measure_time_to_solution, measure_tumbling_time_to_solution
 
-        try:
-            report = measure_time_to_solution(
+        if not (8 <= args.points <= MAX_GRID_POINTS and args.points % 2 == 0):
+            # ε is scaled with --points, so check it here, where it can be named
+            print(f"vesicle: error: --points = {args.points}: grid_points must be an even number "
+                  f"in [8, {MAX_GRID_POINTS}]", file=sys.stderr)
+            return EXIT_BAD_INPUT
+        cases = ("tank_treading", "tumbling") if args.case == "both" else (args.case,)
+        measure = {
+            "tank_treading": lambda: measure_time_to_solution(
                 points=args.points, interface_width=0.1 * 48 / args.points,
                 box_length=4.8, threads=args.threads or 1, progress=not args.json,
-                settle_tolerance=args.settle_tolerance, accuracy_degrees=args.accuracy)
+                settle_tolerance=args.settle_tolerance, accuracy_degrees=args.accuracy),
+            "tumbling": lambda: measure_tumbling_time_to_solution(
+                points=args.points, interface_width=0.15 * 48 / args.points,
+                threads=args.threads or 1, progress=not args.json),
+        }
+        report = {"time_to_solution": {}}
+        try:
+            for case in cases:
+                report[case] = measure[case]()
+                report["time_to_solution"].update(report[case].pop("time_to_solution"))
         except ValueError as error:
             print(f"vesicle: error: {error}", file=sys.stderr)
             return EXIT_BAD_INPUT

@@ -22,7 +22,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 __all__ = ["UnhealthyState", "OnSample", "EverySteps", "EveryWallSeconds", "AnyOf", "Observer",
-           "FiniteFields", "HealthCheck", "SettleTest", "Checkpointer", "ProgressReporter"]
+           "FiniteFields", "HealthCheck", "SettleTest", "PassageStop", "Checkpointer",
+           "ProgressReporter", "passage_times"]
 
 
 class UnhealthyState(Exception):
@@ -185,6 +186,47 @@ class SettleTest(Observer):
                 last = energies[times >= t_now - p.settle_window]
                 distance = float((last.max() - last.min()) / abs(energies[-1]))
         return "settled" if distance < p.settle_tolerance else None
+
+
+def passage_times(times, unwrapped) -> np.ndarray:
+    """Times (τ_κ) at which a tumbling angle passes −π/2 − kπ, k = 0, 1, 2, … (ascending).
+
+    ``unwrapped`` is the unwrapped inclination θ(t) (rad) of a vesicle in the shear flow of this
+    solver, which tumbles with θ decreasing; each level is the long axis crossing the gradient
+    direction, once per half-turn. The first time the series reaches a level is interpolated
+    linearly between the two samples around it; levels the series never reaches are absent.
+    """
+    t = np.asarray(times, dtype=float)
+    u = np.asarray(unwrapped, dtype=float)
+    if u.size < 2:
+        return np.empty(0)
+    passed = -math.pi / 2 - u  # grows by π per half-turn; ≥ kπ once level k is reached
+    crossings = []
+    k = 0
+    while np.max(passed) >= k * math.pi:
+        j = int(np.argmax(passed >= k * math.pi))
+        if j == 0:  # already beyond the level at the first sample: no crossing to time
+            k += 1
+            continue
+        p0, p1 = passed[j - 1], passed[j]
+        crossings.append(t[j - 1] + (k * math.pi - p0) / (p1 - p0) * (t[j] - t[j - 1]))
+        k += 1
+    return np.array(crossings)
+
+
+class PassageStop(Observer):
+    """Stop a tumbling run once its angle has passed ``passages`` levels −π/2 − kπ
+    (:func:`passage_times`), i.e. after ``passages − 1`` full periods from the first passage."""
+
+    def __init__(self, passages: int):
+        if not (isinstance(passages, int) and passages >= 1):
+            raise ValueError(f"passages = {passages!r}: must be an integer >= 1")
+        self.passages = passages
+
+    def __call__(self, simulation):
+        theta = simulation.unwrapped[-1]
+        passed = math.floor((-math.pi / 2 - theta) / math.pi) + 1
+        return f"passed -90 deg {self.passages} times" if passed >= self.passages else None
 
 
 class Checkpointer(Observer):

@@ -141,6 +141,8 @@ class Simulation:
         self.snapshot_times: list[float] = []
         self.snapshots: list[np.ndarray] = []
         self.settled_at: float | None = None
+        #: why the run stopped before ``end_time`` (an observer's reason), or None
+        self.stop_reason: str | None = None
         #: wall seconds of the earlier segments of a resumed run
         self._earlier_wall_seconds = 0.0
         self._wall_start = _time.perf_counter()
@@ -341,9 +343,11 @@ class Simulation:
                     self._record_sample(step)
                     stop = [why for observer in sample_observers if (why := observer(self))]
                     good = self._copy_state()
-                    if "settled" in stop:
-                        self.settled_at = self.time
-                        log.info("settled at t = %.6g: stopping", self.time)
+                    if stop:  # the settle test, or an extra observer's own stop rule
+                        if "settled" in stop:
+                            self.settled_at = self.time
+                        self.stop_reason = stop[0]
+                        log.info("%s at t = %.6g: stopping", stop[0], self.time)
                         break
                 if step >= self.total_steps:
                     break

@@ -18,6 +18,11 @@ tank-treading study wants, the steady inclination angle θ:
 Both runs use the same grid, physics, initial state and thread count, in one process, one after
 the other. The ratios (``speedup_*``) are the figures to quote; absolute seconds depend on the
 machine's load.
+
+:func:`measure_tumbling_time_to_solution` does the same for the quantity a tumbling study wants,
+the period: both schemes run until the angle has passed −90° ``periods + 1`` times
+(:class:`vesiclecore.observers.PassageStop`), and the period is the mean time between those
+passages (:func:`vesiclecore.observers.passage_times`). RK4's period is the reference.
 """
 
 from __future__ import annotations
@@ -28,9 +33,21 @@ import time
 import numpy as np
 
 from vesiclecore.config import SimulationParameters
+from vesiclecore.observers import PassageStop, passage_times
 from vesiclecore.simulation import Simulation
 
-__all__ = ["measure_time_to_solution", "time_to_accuracy"]
+__all__ = ["measure_time_to_solution", "measure_tumbling_time_to_solution", "time_to_accuracy",
+           "TUMBLING_MEMBRANE"]
+
+#: the membrane of the regime map's runs (config/phase_diagram.yaml, docs/physics.md): the
+#: tension source weighted like the force, the area constraint, the grid damping of σ and the
+#: volume multiplier; the tumbling case measures the cost of exactly those runs
+TUMBLING_MEMBRANE = {
+    "tension_source_weight": "profile",
+    "area_relaxation_time": 0.02,
+    "tension_grid_damping": 200.0,
+    "conserve_volume": True,
+}
 
 
 def time_to_accuracy(times, angles, reference: float, accuracy: float) -> float:
@@ -47,8 +64,9 @@ def time_to_accuracy(times, angles, reference: float, accuracy: float) -> float:
     return float(times[np.flatnonzero(outside)[-1] + 1])
 
 
-def _run(parameters: SimulationParameters, progress: bool) -> dict:
+def _run(parameters: SimulationParameters, progress: bool, observers=()) -> dict:
     simulation = Simulation(parameters)
+    simulation.extra_observers.extend(observers)
     start = time.perf_counter()
     result = simulation.run()
     wall = time.perf_counter() - start
@@ -67,6 +85,7 @@ def _run(parameters: SimulationParameters, progress: bool) -> dict:
         "wall_seconds": wall,
         "wall_seconds_per_unit_time": wall / result.time,
         "settled_time": simulation.settled_at,
+        "stop_reason": simulation.stop_reason,
         "times": times,
         "angles": angles,
         "rate_evaluations": simulation.model.evaluations,
@@ -172,4 +191,90 @@ def measure_time_to_solution(
               f" with error {report['rkc2_settled']['final_angle_error_degrees']:+.3f}° "
               f"({settled['wall_seconds']:.0f} s); speed-up {report['speedup_vs_rk4_to_accuracy']:.1f}× "
               f"(to accuracy), {report['speedup_vs_fixed_rk4']:.1f}× (fixed RK4 run)", flush=True)
+    return report
+
+
+def _period_of(run: dict) -> tuple[list, float]:
+    """The run's passage times through −90° and the mean time between them (τ_κ; nan below 2)."""
+    passages = passage_times(run["times"], run["angles"])
+    period = (float((passages[-1] - passages[0]) / (len(passages) - 1))
+              if len(passages) >= 2 else math.nan)
+    return [float(t) for t in passages], period
+
+
+def measure_tumbling_time_to_solution(
+    points: int = 48,
+    interface_width: float = 0.15,
+    box_length: float = 6.0,
+    reduced_volume: float = 0.9,
+    capillary_number: float = 0.5,
+    viscosity_ratio: float = 20.0,
+    initial_inclination: float = 0.4,
+    periods: int = 2,
+    max_time: float = 150.0,
+    output_interval: float = 0.1,
+    threads: int = 1,
+    progress: bool = True,
+) -> dict:
+    """Time to ``periods`` tumbling periods: RK4 at its stable step (the reference) against RKC2.
+
+    Defaults are the tumbling case of docs/performance.md: τ = 0.9, C_κ = 0.5, λ = 20 (twice the
+    λ_c of ε = 0.15), ε = 0.15 on 48³ in a 6 R box, the membrane of the regime map
+    (:data:`TUMBLING_MEMBRANE`), from the prolate spheroid at ``initial_inclination`` (rad). Each
+    run stops once θ has passed −90° ``periods + 1`` times, or at ``max_time`` (τ_κ). The period
+    is the time per half-turn, as in the regime classifier; its error is relative to RK4's.
+    """
+    if not (isinstance(periods, int) and not isinstance(periods, bool) and periods >= 1):
+        raise ValueError(f"periods = {periods!r}: must be an integer >= 1")
+    for name, value in (("max_time", max_time), ("capillary_number", capillary_number),
+                        ("output_interval", output_interval)):
+        if not (isinstance(value, int | float) and math.isfinite(value) and value > 0):
+            raise ValueError(f"{name} = {value!r}: must be a finite number > 0")
+    common = dict(
+        reduced_volume=reduced_volume, capillary_number=capillary_number,
+        viscosity_ratio=viscosity_ratio, interface_width=interface_width, grid_points=points,
+        box_length=box_length, initial_inclination=initial_inclination, threads=threads,
+        output_interval=output_interval, snapshot_interval=1.0e9, end_time=max_time,
+        **TUMBLING_MEMBRANE,
+    )
+    # both parameter sets are checked before the reference run starts
+    rk4_parameters = SimulationParameters(time_integrator="rk4", **common)
+    rkc2_parameters = SimulationParameters(time_integrator="rkc2", **common)
+    if progress:
+        print(f"tumbling time to solution at {points}³ (λ = {viscosity_ratio:g}, C_κ = "
+              f"{capillary_number:g}, ε = {interface_width:g}, L = {box_length:.4g}), "
+              f"{periods} period(s):", flush=True)
+    runs = {}
+    for name, parameters in (("rk4", rk4_parameters), ("rkc2", rkc2_parameters)):
+        run = _run(parameters, progress, observers=[PassageStop(periods + 1)])
+        passages, period = _period_of(run)
+        runs[name] = {**{k: v for k, v in run.items() if k not in ("times", "angles")},
+                      "passage_times": passages, "period": period,
+                      "gamma_period": capillary_number * period,
+                      "tumbled": len(passages) >= periods + 1}
+    reference, candidate = runs["rk4"], runs["rkc2"]
+    error = (candidate["period"] - reference["period"]) / reference["period"]
+    report = {
+        "case": {**common, "periods": periods, "time_integrators": ["rk4", "rkc2"]},
+        "rk4": reference,
+        "rkc2": candidate,
+        "period_relative_error": error,
+        "speedup": reference["wall_seconds"] / candidate["wall_seconds"],
+    }
+    report["time_to_solution"] = {"tumbling": {
+        "wall_seconds": candidate["wall_seconds"],
+        "reference_wall_seconds": reference["wall_seconds"],
+        "speedup": report["speedup"],
+        "period": candidate["period"],
+        "reference_period": reference["period"],
+        "period_relative_error": error,
+        "rate_evaluations": candidate["rate_evaluations"],
+        "reference_rate_evaluations": reference["rate_evaluations"],
+        "reference": (f"rk4 at dt = {reference['time_step']:.3g} to the same "
+                      f"{periods + 1} passages through -90 deg"),
+    }}
+    if progress:
+        print(f"  period (time per half-turn): RK4 {reference['period']:.4g}, RKC2 "
+              f"{candidate['period']:.4g} τ_κ ({100 * error:+.2f} %); wall {candidate['wall_seconds']:.0f}"
+              f" s against {reference['wall_seconds']:.0f} s ({report['speedup']:.1f}×)", flush=True)
     return report

@@ -76,3 +76,77 @@ def test_time_to_solution_refuses_bad_input_before_any_run(monkeypatch, bad, nam
     monkeypatch.setattr(time_to_solution, "_run", no_run)
     with pytest.raises(ValueError, match=name):
         time_to_solution.measure_time_to_solution(progress=False, **bad)
+
+
+def _keller_skalak_tumbling(times, theta0, a, b):
+    """θ(t) of dθ/dt = −a + b cos 2θ (a > b > 0: tumbling), integrated on a fine grid."""
+    from scipy.integrate import solve_ivp
+
+    solution = solve_ivp(lambda _t, y: -a + b * np.cos(2 * y), (times[0], times[-1]), [theta0],
+                         t_eval=times, rtol=1e-11, atol=1e-12)
+    return solution.y[0]
+
+
+def test_passage_times_are_one_period_apart_for_keller_skalak_tumbling():
+    """For dθ/dt = −a + b cos 2θ the time per half-turn is π/√(a² − b²); the passages through
+    −90° − kπ are that far apart even though the rotation is non-uniform."""
+    from vesiclecore.observers import passage_times
+
+    a, b = 1.0, 0.8
+    period = np.pi / np.sqrt(a**2 - b**2)
+    times = np.linspace(0.0, 3.4 * period, 1201)
+    angles = _keller_skalak_tumbling(times, 0.4, a, b)
+    passages = passage_times(times, angles)
+    assert len(passages) == 3
+    assert np.diff(passages) == pytest.approx([period, period], rel=2e-4)
+    # the first passage: from θ = 0.4 to −π/2, ∫ dθ/(a − b cos 2θ) over (−π/2, 0.4)
+    from scipy.integrate import quad
+
+    first = quad(lambda th: 1.0 / (a - b * np.cos(2 * th)), -np.pi / 2, 0.4)[0]
+    assert passages[0] == pytest.approx(first, rel=1e-3)
+    # a tank-treading angle never passes −90°; a series that starts beyond a level skips it
+    assert passage_times(times, np.full_like(times, 0.3)).size == 0
+    assert passage_times(times[600:], angles[600:])[0] == pytest.approx(passages[1], rel=1e-6)
+
+
+def test_passage_stop_stops_after_its_number_of_passages():
+    from types import SimpleNamespace
+
+    from vesiclecore.observers import PassageStop
+
+    stop = PassageStop(2)
+    for theta, expected in ((0.4, None), (-1.6, None), (-4.0, None), (-4.72, "passed")):
+        reason = stop(SimpleNamespace(unwrapped=[0.4, theta]))
+        assert (reason is None) if expected is None else expected in reason
+    with pytest.raises(ValueError, match="passages"):
+        PassageStop(0)
+
+
+@pytest.mark.parametrize("bad, name", [
+    ({"periods": 0}, "periods"),
+    ({"periods": 1.5}, "periods"),
+    ({"max_time": -1.0}, "max_time"),
+    ({"capillary_number": 0.0}, "capillary_number"),
+    ({"viscosity_ratio": -2.0}, "viscosity_ratio"),
+])
+def test_tumbling_time_to_solution_refuses_bad_input_before_any_run(monkeypatch, bad, name):
+    from vesiclecore import time_to_solution
+
+    def no_run(*_args, **_kwargs):
+        raise AssertionError("a run started before the input was checked")
+
+    monkeypatch.setattr(time_to_solution, "_run", no_run)
+    with pytest.raises(ValueError, match=name):
+        time_to_solution.measure_tumbling_time_to_solution(progress=False, **bad)
+
+
+@pytest.mark.parametrize("case", ["tumbling", "both"])
+def test_time_to_solution_command_refuses_a_bad_grid_with_one_line(case):
+    """A bad --points is refused by the parameter checks with the parameter's name and exit
+    code 2, before the first (hour-long) run starts."""
+    out = subprocess.run([sys.executable, "-m", "vesiclecore.cli", "bench", "--time-to-solution",
+                          "--case", case, "--points", "-4", "--json"],
+                         capture_output=True, text=True, timeout=120)
+    assert out.returncode == 2
+    assert "grid_points" in out.stderr and "Traceback" not in out.stderr
+    assert out.stdout == ""

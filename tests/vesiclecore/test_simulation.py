@@ -232,3 +232,22 @@ def test_area_constraint_returns_the_diffuse_area_to_that_of_the_initial_shape(t
     assert drifts[None] < -0.01, drifts  # the loss the constraint removes is there
     assert abs(drifts[0.02]) < 3e-3, drifts
     assert abs(sharp[0.02]) < 0.5 * abs(sharp[None]), sharp
+
+
+def test_an_extra_observer_stops_the_run_with_its_reason(tmp_path):
+    """An observer of the samples that returns a reason stops the run there (not only the settle
+    test), and the reason is kept; the run is complete up to that sample."""
+    from vesiclecore.observers import Observer
+
+    class StopAtThirdSample(Observer):
+        def __call__(self, simulation):
+            return "three samples" if len(simulation.samples) == 3 else None
+
+    params = SimulationParameters(**{**TINY, "reduced_volume": 0.95, "end_time": 0.1})
+    simulation = Simulation(params, tmp_path / "run.nc")
+    simulation.extra_observers.append(StopAtThirdSample())
+    result = simulation.run()
+    assert result.status == "completed"
+    assert result.time == pytest.approx(2 * params.output_interval)
+    assert simulation.stop_reason == "three samples"
+    assert simulation.settled_at is None  # only the settle test settles a run
