@@ -133,6 +133,10 @@ def build_parser(add_commands: Callable[..., None] | None = None) -> argparse.Ar
              "which one the membrane's residual stretch balances (docs/physics.md)")
     budget.add_argument("run_file", type=Path, metavar="RUN.nc", help="run file to read")
     budget.add_argument("--json", action="store_true", help="print one JSON object")
+    budget.add_argument("--inextensible", action="store_true",
+                        help="also solve for the tension that makes the membrane exactly "
+                             "inextensible at that state and compare the flows "
+                             "(vesiclecore.inextensible_tension; minutes at 48³)")
     if add_commands is not None:
         add_commands(commands)
     return parser
@@ -317,7 +321,10 @@ def dispatch(args: argparse.Namespace) -> int:
 def _tension_budget(args) -> int:
     """Print the largest and the root-mean-square value on the membrane of every term of ∂σ/∂t at
     the run's final state, in units of T γ (the source of a stretch equal to the shear rate),
-    or of T where C_κ = 0."""
+    or of T where C_κ = 0; with ``--inextensible`` also the comparison with the inextensible
+    tension."""
+    import math
+
     import numpy as np
 
     from vesiclecore.diagnostics import tension_budget
@@ -344,6 +351,8 @@ def _tension_budget(args) -> int:
         scaled = np.abs(values) / (rate if name == "stretch" else scale)
         report["terms"][name] = {"max": float(scaled.max()),
                                  "rms": float(np.sqrt(np.mean(scaled**2)))}
+    if args.inextensible:
+        report["inextensible"] = _inextensible_comparison(dataset, phi, sigma, model)
     if args.json:
         print(json.dumps(report, indent=2))
         return 0
@@ -352,7 +361,40 @@ def _tension_budget(args) -> int:
           f"units of {'the shear rate' if parameters.shear_rate > 0.0 else '1/τ_κ'}")
     for name, values in report["terms"].items():
         print(f"  {name:<20} max {values['max']:.4f}  rms {values['rms']:.4f}")
+    if args.inextensible:
+        comparison = report["inextensible"]
+        print(f"inextensible tension (relative residual {comparison['relative_residual']:.2g}, "
+              f"{comparison['stokes_solves']} Stokes solves):")
+        for name in ("dynamic", "inextensible"):
+            entry = comparison[name]
+            print(f"  {name:<13} stretch on φ = 0 max {entry['stretch_max']:.4f} rms "
+                  f"{entry['stretch_rms']:.4f}; σ mean {entry['sigma_mean']:.3f} std "
+                  f"{entry['sigma_std']:.3f}; dθ/dt {entry['rotation_rate']:+.5f} rad/τ_κ")
+        if comparison["angle_shift_estimate_degrees"] is not None:
+            print(f"  θ approached at k = {comparison['approach_rate']:.3g}/τ_κ: an inextensible "
+                  f"membrane would shift θ by ≈ {comparison['angle_shift_estimate_degrees']:+.2f}°")
+        else:
+            print("  no approach of θ to fit (no shear, or too short a run): no angle shift")
     return 0
+
+
+def _inextensible_comparison(dataset, phi, sigma, model) -> dict:
+    """vesiclecore.inextensible_tension's comparison at the final state, with the linear-response
+    estimate of the angle shift, (dθ/dt with σ* − with σ)/k, k from the run's approach."""
+    import math
+
+    from vesiclecore.inextensible_tension import approach_rate, compare_with_inextensible
+
+    comparison = compare_with_inextensible(phi, sigma, model)
+    rate = (approach_rate(dataset["time"].values, dataset["inclination_angle_unwrapped"].values)
+            if model.parameters.shear_rate > 0.0 else math.nan)  # no angle to shift at rest
+    difference = (comparison["inextensible"]["rotation_rate"]
+                  - comparison["dynamic"]["rotation_rate"])
+    fitted = math.isfinite(rate)
+    comparison["approach_rate"] = rate if fitted else None  # null in the JSON when not fitted
+    comparison["angle_shift_estimate_degrees"] = (math.degrees(difference / rate)
+                                                  if fitted else None)
+    return comparison
 
 
 def main(argv=None) -> int:

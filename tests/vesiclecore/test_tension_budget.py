@@ -81,3 +81,16 @@ def test_the_budget_command_refuses_a_state_without_a_membrane(shear_run, tmp_pa
     assert cli.main(["tension-budget", str(lost)]) == cli.EXIT_BAD_INPUT
     err = capsys.readouterr().err
     assert "lost.nc" in err and "no φ = 0 surface" in err
+
+
+def test_the_budget_command_compares_with_the_inextensible_tension(shear_run, capsys):
+    """--inextensible adds the comparison: σ* stretches φ = 0 less than the run's own σ, and the
+    angle-shift estimate is a number or, for a run too short to fit an approach, null (said so)."""
+    assert cli.main(["tension-budget", str(shear_run), "--json", "--inextensible"]) == 0
+    comparison = json.loads(capsys.readouterr().out)["inextensible"]
+    assert (comparison["inextensible"]["stretch_rms"]
+            < 0.5 * comparison["dynamic"]["stretch_rms"])
+    assert comparison["stokes_solves"] > 1
+    assert comparison["angle_shift_estimate_degrees"] is None  # 0.04 τ_κ: no approach to fit
+    assert cli.main(["tension-budget", str(shear_run), "--inextensible"]) == 0
+    assert "inextensible" in capsys.readouterr().out
