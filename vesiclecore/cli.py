@@ -4,8 +4,11 @@
                 [--no-resume] [--overwrite]
     vesicle warmup [--threads N]    compile (and cache) every kernel on a tiny grid
     vesicle bench [--json]          performance figures (see docs/performance.md)
-    vesicle tension-budget RUN.nc [--json]
-                                    the terms of ∂σ/∂t on the membrane at the run's final state
+    vesicle bench --time-to-solution [--case tank_treading|tumbling|both] [--json]
+                                    wall time to a settled angle / two tumbling periods
+    vesicle tension-budget RUN.nc [--json] [--inextensible]
+                                    the terms of ∂σ/∂t on the membrane at the run's final state;
+                                    with --inextensible, the flow of an inextensible membrane
 
 Every parameter of :class:`vesiclecore.config.SimulationParameters` is an option
 (``--reduced-volume 0.9``); options override the YAML file. Exit status: 0 completed, 1 the run
@@ -323,17 +326,20 @@ def _tension_budget(args) -> int:
     the run's final state, in units of T γ (the source of a stretch equal to the shear rate),
     or of T where C_κ = 0; with ``--inextensible`` also the comparison with the inextensible
     tension."""
-    import math
 
     import numpy as np
 
     from vesiclecore.diagnostics import tension_budget
+    from vesiclecore.inextensible_tension import INNER_TOLERANCE
     from vesiclecore.io import RunFileError, load_state, parameters_from_attributes
     from vesiclecore.model import VesicleModel
 
     try:
         dataset, phi, sigma, _u = load_state(args.run_file)
         parameters = parameters_from_attributes(dataset.attrs).replace(fftw_planning="estimate")
+        if args.inextensible:  # its linear solve needs exact flows (vesiclecore.inextensible_tension)
+            parameters = parameters.replace(stokes_tolerance=min(parameters.stokes_tolerance,
+                                                                 INNER_TOLERANCE))
         if not phi.min() < 0.0 < phi.max():
             raise ValueError(f"its final state has no φ = 0 surface (φ in [{phi.min():.3g}, "
                              f"{phi.max():.3g}]): the vesicle is lost, there is no membrane")

@@ -46,7 +46,10 @@ from vesiclecore.shape_measures import (
 )
 
 __all__ = ["InextensibleTension", "InextensibleSolution", "compare_with_inextensible",
-           "rotation_rate", "approach_rate"]
+           "rotation_rate", "approach_rate", "INNER_TOLERANCE"]
+
+#: the loosest λ ≠ 1 Stokes tolerance the solve accepts (its own is ≳ 10⁻³)
+INNER_TOLERANCE = 1.0e-8
 
 
 @dataclass(frozen=True)
@@ -63,6 +66,10 @@ class InextensibleTension:
 
     ``tolerance`` is GMRES's relative residual; ``restart`` its Krylov dimension and
     ``max_restarts`` the number of restarts, so at most ``restart · max_restarts`` Stokes solves.
+    At λ ≠ 1 each of them is itself iterative, and this solve needs them exact to well below its
+    own tolerance (a loose inner solve makes the operator noisy and the outer GMRES stall, at a
+    residual of 8–14 % with the runs' 10⁻⁵): the model's ``stokes_tolerance`` must be at most
+    :data:`INNER_TOLERANCE`.
     """
 
     def __init__(self, model: VesicleModel, band_phi: float = 0.9, smoothing_cells: float = 2.0,
@@ -77,6 +84,11 @@ class InextensibleTension:
         for name, value, ok, allowed in checks:
             if not ok:
                 raise ValueError(f"{name} = {value!r}: must be {allowed}")
+        inner = model.parameters.stokes_tolerance
+        if not model.parameters.uses_direct_stokes and inner > INNER_TOLERANCE:
+            raise ValueError(
+                f"stokes_tolerance = {inner:g}: the inextensible tension needs the model's Stokes "
+                f"solve to at most {INNER_TOLERANCE:g} (parameters.replace(stokes_tolerance=...))")
         self.model = model
         self.band_phi = band_phi
         self.tolerance = tolerance

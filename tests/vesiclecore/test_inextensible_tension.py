@@ -80,3 +80,13 @@ def test_bad_solver_settings_are_refused_by_name(bad, name):
                                           parameters.resolved_box_length))
     with pytest.raises(ValueError, match=name):
         InextensibleTension(model, **bad)
+
+
+def test_a_loose_stokes_tolerance_at_a_viscosity_contrast_is_refused():
+    """At λ ≠ 1 the inner Stokes solve must be exact to well below the outer tolerance."""
+    parameters = SimulationParameters(**{**SMALL, "viscosity_ratio": 3.0})
+    model = VesicleModel(parameters, parameters.grid())
+    with pytest.raises(ValueError, match="stokes_tolerance"):
+        InextensibleTension(model)
+    tight = parameters.replace(stokes_tolerance=1e-9)
+    InextensibleTension(VesicleModel(tight, tight.grid()))
