@@ -21,7 +21,8 @@
 #
 # Cost on one core of the project's 2-core machine (48³ grid): a λ = 1 run ≈ 0.7 s per strain
 # unit at C_κ = 2, a λ ≥ 5 run 20–30 s per τ_κ at C_κ = 0.5 and ≈ 2.3 min per τ_κ at C_κ = 5.
-# The whole map is ≈ 15 core-hours.
+# The whole map took 8.6 core-hours (the sum of the wall times in docs/phase_diagram.md, two or
+# three runs side by side on the 2-core machine, 2026-12-16/17).
 
 sweeps:
   equilibrium:
