@@ -95,9 +95,8 @@ class InextensibleTension:
         self.restart = restart
         self.max_restarts = max_restarts
         grid = model.grid
-        wavenumbers = 2.0 * math.pi * np.fft.fftfreq(grid.points, d=grid.spacing)
-        squared = (wavenumbers[:, None, None] ** 2 + wavenumbers[None, :, None] ** 2
-                   + wavenumbers[None, None, :] ** 2)
+        k_z, k_y, k_x = grid.wavenumbers  # of the r2c transform
+        squared = k_z[:, None, None] ** 2 + k_y[None, :, None] ** 2 + k_x[None, None, :] ** 2
         self._filter = np.exp(-squared * (smoothing_cells * grid.spacing) ** 2)
         self._divergence = np.zeros(grid.shape)
 
@@ -113,7 +112,7 @@ class InextensibleTension:
         return self._divergence
 
     def _smooth(self, field: np.ndarray) -> np.ndarray:
-        return np.real(np.fft.ifftn(np.fft.fftn(field) * self._filter))
+        return np.fft.irfftn(np.fft.rfftn(field) * self._filter, s=field.shape, axes=(0, 1, 2))
 
     def solve(self, phi: np.ndarray, guess: np.ndarray | None = None) -> InextensibleSolution:
         """σ* at φ, GMRES started from x = ``guess`` on the band (default 0)."""
