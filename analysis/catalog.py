@@ -35,7 +35,7 @@ from analysis.reference import (
     reference_reduced_energy,
 )
 from analysis.regimes import classify
-from analysis.runfile import RunFileError, open_run, run_parameter
+from analysis.runfile import RunFileError, open_run, reduced_volume_deviation, run_parameter
 from analysis.shape_classes import describe_shape, principal_frame_mesh
 from analysis.variables import attributes
 
@@ -50,6 +50,7 @@ _FLOAT_COLUMNS = (
     "interface_width",
     "viscosity_ratio",
     "final_reduced_volume",
+    "reduced_volume_deviation",
     "reduced_bending_energy",
     "reference_reduced_bending_energy",
     "semi_axis_1",
@@ -144,6 +145,7 @@ def run_catalog_row(ds: xr.Dataset, path) -> tuple[dict | None, tuple | None]:
     measured = measured[np.isfinite(measured)]
     row.update(
         final_reduced_volume=float(measured[-1]) if measured.size else shape.reduced_volume,
+        reduced_volume_deviation=reduced_volume_deviation(ds),
         semi_axis_1=shape.semi_axes[0],
         semi_axis_2=shape.semi_axes[1],
         semi_axis_3=shape.semi_axes[2],
@@ -166,6 +168,7 @@ _DESCRIPTIONS = {
     "interface_width": attributes("interface_width"),
     "viscosity_ratio": attributes("viscosity_ratio"),
     "final_reduced_volume": attributes("final_reduced_volume"),
+    "reduced_volume_deviation": attributes("reduced_volume_deviation"),
     "reduced_bending_energy": attributes("reduced_bending_energy"),
     "reference_reduced_bending_energy": {
         "long_name": "reference E_b/(8 pi kappa) of the branch at the measured reduced volume "

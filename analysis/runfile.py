@@ -19,6 +19,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import numpy as np
 import xarray as xr
 
 from vesiclecore.io import (
@@ -28,7 +29,8 @@ from vesiclecore.io import (
     index_snapshot_time,
 )
 
-__all__ = ["RunFileError", "open_run", "run_parameter", "REQUIRED_VARIABLES", "RUN_STATUSES"]
+__all__ = ["RunFileError", "open_run", "run_parameter", "reduced_volume_deviation",
+           "REQUIRED_VARIABLES", "RUN_STATUSES"]
 
 #: Time series a completed (or running) run file must hold.
 REQUIRED_VARIABLES = (
@@ -50,6 +52,18 @@ def run_parameter(ds: xr.Dataset, name: str):
     if name in ds.coords and ds[name].ndim == 0:
         return ds[name].values.item()
     return ds.attrs.get(name)
+
+
+def reduced_volume_deviation(ds: xr.Dataset) -> float:
+    """Return the largest |τ_meas(t) − τ| over the run's samples: how far the measured reduced
+    volume of the φ = 0 surface strayed from the nominal τ the run was asked for, at any time
+    (NaN when no sample is finite)."""
+    measured = np.asarray(ds["reduced_volume_measured"].values, dtype=float)
+    measured = measured[np.isfinite(measured)]
+    if not measured.size:
+        return float("nan")
+    nominal = float(run_parameter(ds, "reduced_volume"))
+    return float(np.max(np.abs(measured - nominal)))
 
 
 def open_run(path) -> xr.Dataset:

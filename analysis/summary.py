@@ -18,7 +18,7 @@ import xarray as xr
 
 from analysis import files
 from analysis.regimes import ClassifierSettings, RegimeResult, classify
-from analysis.runfile import RunFileError, open_run, run_parameter
+from analysis.runfile import RunFileError, open_run, reduced_volume_deviation, run_parameter
 from analysis.shape_classes import describe_shape
 from analysis.variables import (
     REGIMES,
@@ -215,6 +215,7 @@ def _summarize_open(ds, path, parameters, settings) -> xr.Dataset:
         "wall_time": float(ds.attrs.get("wall_time_seconds", math.nan)),
         "final_bending_energy": _last_finite(ds, "bending_energy"),
         "final_reduced_volume": _last_finite(ds, "reduced_volume_measured"),
+        "reduced_volume_deviation": reduced_volume_deviation(ds),
         "asphericity": shape.asphericity if shape else math.nan,
     }
     if not np.isfinite(values["final_reduced_volume"]) and shape is not None:

@@ -75,6 +75,8 @@ METADATA = {
     "wall_time": ("wall-clock time of the simulation, all segments of a resumed run", "s", ""),
     "final_bending_energy": ("final bending energy", "kappa", r"E_b"),
     "final_reduced_volume": ("final reduced volume of the phi = 0 surface", "1", r"\tau_m"),
+    "reduced_volume_deviation": ("largest deviation of the measured reduced volume from the "
+                                 "nominal one over the run", "1", r"\max|\tau_m - \tau|"),
     "reduced_bending_energy": ("bending energy over that of a sphere", "1", r"E_b/8\pi\kappa"),
     "asphericity": ("asphericity of the gyration tensor", "1", r"A"),
     "convexity": ("volume over convex-hull volume of the phi = 0 surface", "1", r"V/V_\mathrm{hull}"),
@@ -123,6 +125,7 @@ SUMMARY_VARIABLES = (
     "wall_time",
     "final_bending_energy",
     "final_reduced_volume",
+    "reduced_volume_deviation",
     "asphericity",
 )
 

@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 import xarray as xr
-from synthetic_runs import keller_skalak_tumbling, tank_treading_series, write_run
+from synthetic_runs import keller_skalak_tumbling, make_run_dataset, tank_treading_series, write_run
 
 from analysis.runfile import RunFileError, open_run
 from analysis.summary import summarize_run, write_summary
@@ -40,6 +40,22 @@ def test_summary_of_a_tank_treading_run(tmp_path):
     assert float(point["final_bending_energy"]) == pytest.approx(1.19 * 8 * np.pi)
     assert summary["inclination_angle"].attrs["units"] == "rad"
     assert summary.attrs["status"] == "completed"
+
+
+def test_the_reduced_volume_deviation_is_the_largest_excursion_over_the_run(tmp_path):
+    """A start-up dip of τ_meas that the run recovers from shows in the deviation, not in the
+    final value."""
+    ds = make_run_dataset(time=T, theta=tank_treading_series(T))
+    measured = 0.9 + 0.0005 * np.ones_like(T)
+    measured[10:40] = 0.9 - 0.006 * np.sin(np.linspace(0.0, np.pi, 30))
+    measured[5] = np.nan  # a sample whose surface could not be measured is skipped
+    ds["reduced_volume_measured"].values[:] = measured
+    path = tmp_path / "dip.nc"
+    ds.to_netcdf(path, engine="netcdf4")
+    point = summarize_run(path, params("dip")).squeeze()
+    assert float(point["final_reduced_volume"]) == pytest.approx(0.9005)
+    assert float(point["reduced_volume_deviation"]) == pytest.approx(0.006, rel=0.01)
+    assert "long_name" in point["reduced_volume_deviation"].attrs
 
 
 def test_failed_status_gives_failed_point_with_reason(tmp_path):
