@@ -146,8 +146,8 @@ def _limit_table(limits: list[dict]) -> str:
 
 def _runs_table(rows: list[dict]) -> str:
     lines = ["| τ | C_κ | ε | λ | regime | θ (deg) | settled from (τ_κ) | end (τ_κ) | τ measured | "
-             "wall time (min) | run |",
-             "|---|---|---|---|---|---|---|---|---|---|---|"]
+             "largest \\|τ_meas − τ\\| | wall time (min) | run |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for row in rows:
         for _, run in row["runs"].iterrows():
             lines.append(
@@ -157,6 +157,7 @@ def _runs_table(rows: list[dict]) -> str:
                 f"{_number(math.degrees(run['inclination_angle']))} | "
                 f"{_number(run['settled_start_time'], 1)} | {_number(run['end_time'], 1)} | "
                 f"{_number(run['final_reduced_volume'], 4)} | "
+                f"{_number(run['reduced_volume_deviation'], 4)} | "
                 f"{_number(run['wall_time'] / 60.0, 1)} | `{run['run_id']}` |")
     return "\n".join(lines) + "\n"
 
