@@ -5,6 +5,7 @@
     vesicle warmup [--threads N]    compile (and cache) every kernel on a tiny grid
     vesicle bench [--json]          performance figures (see docs/performance.md)
     vesicle bench --time-to-solution [--case tank_treading|tumbling|both] [--json]
+                  [--stokes-tolerance TOL] [--reference REPORT.json]
                                     wall time to a settled angle / two tumbling periods
     vesicle tension-budget RUN.nc [--json] [--inextensible]
                                     the terms of ∂σ/∂t on the membrane at the run's final state;
@@ -130,6 +131,12 @@ def build_parser(add_commands: Callable[..., None] | None = None) -> argparse.Ar
                        help="--time-to-solution: RKC2's settle tolerance on θ (rad)")
     bench.add_argument("--accuracy", type=float, default=0.2,
                        help="--time-to-solution: the accuracy band around θ_ref (degrees)")
+    bench.add_argument("--stokes-tolerance", type=float, default=None, metavar="TOL",
+                       help="--time-to-solution, tumbling case: RKC2's relative GMRES tolerance "
+                            "(default: the solver's; the RK4 reference keeps the default)")
+    bench.add_argument("--reference", type=Path, default=None, metavar="REPORT.json",
+                       help="--time-to-solution, tumbling case: take the RK4 reference from this "
+                            "earlier report of the same case instead of running it (~1 h)")
     budget = commands.add_parser(
         "tension-budget", allow_abbrev=False,
         help="the terms of the tension equation on the φ = 0 surface at a run's final state: "
@@ -265,6 +272,18 @@ def _bench(args) -> int:
                   f"in [8, {MAX_GRID_POINTS}]", file=sys.stderr)
             return EXIT_BAD_INPUT
         cases = ("tank_treading", "tumbling") if args.case == "both" else (args.case,)
+        stored_reference = None
+        if args.reference is not None:
+            if "tumbling" not in cases:
+                print("vesicle: error: --reference: a stored reference is of the tumbling case; "
+                      "use it with --case tumbling or both", file=sys.stderr)
+                return EXIT_BAD_INPUT
+            try:
+                stored_reference = json.loads(args.reference.read_text())
+            except (OSError, ValueError) as error:
+                print(f"vesicle: error: --reference = {args.reference}: not a readable JSON "
+                      f"report ({error})", file=sys.stderr)
+                return EXIT_BAD_INPUT
         measure = {
             "tank_treading": lambda: measure_time_to_solution(
                 points=args.points, interface_width=0.1 * 48 / args.points,
@@ -272,7 +291,8 @@ def _bench(args) -> int:
                 settle_tolerance=args.settle_tolerance, accuracy_degrees=args.accuracy),
             "tumbling": lambda: measure_tumbling_time_to_solution(
                 points=args.points, interface_width=0.15 * 48 / args.points,
-                threads=args.threads or 1, progress=not args.json),
+                threads=args.threads or 1, progress=not args.json,
+                stokes_tolerance=args.stokes_tolerance, stored_reference=stored_reference),
         }
         report = {"time_to_solution": {}}
         try:

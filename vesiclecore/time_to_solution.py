@@ -22,7 +22,11 @@ machine's load.
 :func:`measure_tumbling_time_to_solution` does the same for the quantity a tumbling study wants,
 the period: both schemes run until the angle has passed −90° ``periods + 1`` times
 (:class:`vesiclecore.observers.PassageStop`), and the period is the mean time between those
-passages (:func:`vesiclecore.observers.passage_times`). RK4's period is the reference.
+passages (:func:`vesiclecore.observers.passage_times`). RK4's period is the reference. That
+reference run is an hour of a core and depends only on the case, so a stored report of an
+earlier measurement of the same case can stand in for it (``reference``); RKC2 may then be run
+with a Stokes tolerance of its own (``stokes_tolerance``), the RK4 reference keeping the one it
+was computed with (``stored_reference``).
 """
 
 from __future__ import annotations
@@ -89,6 +93,9 @@ def _run(parameters: SimulationParameters, progress: bool, observers=()) -> dict
         "times": times,
         "angles": angles,
         "rate_evaluations": simulation.model.evaluations,
+        "stokes_tolerance": parameters.stokes_tolerance,
+        # GMRES iterations of all the run's λ ≠ 1 solves (0 for the direct solve of λ = 1)
+        "stokes_iterations": simulation.model.stokes.total_iterations,
         "stages_per_step": simulation.stepper.stages_for(simulation.time_step)
         if parameters.time_integrator == "rkc2" else 4,
         "area_drift": float(simulation.samples[-1].area / simulation.samples[0].area - 1.0),
@@ -202,6 +209,36 @@ def _period_of(run: dict) -> tuple[list, float]:
     return [float(t) for t in passages], period
 
 
+#: what a stored reference (``measure_tumbling_time_to_solution(reference=...)``) must hold
+_REFERENCE_RUN_KEYS = ("passage_times", "period", "wall_seconds", "rate_evaluations", "time_step")
+
+
+def _check_stored_reference(reference, case: dict) -> dict:
+    """Return the RK4 run of a stored tumbling report after checking that it is of ``case``.
+
+    ``reference`` is the stored report (the ``tumbling`` section of ``vesicle bench --time-to-solution
+    --json``, or the whole JSON object holding it). Raises ValueError naming what differs.
+    """
+    if isinstance(reference, dict) and "tumbling" in reference:
+        reference = reference["tumbling"]
+    if not (isinstance(reference, dict) and isinstance(reference.get("case"), dict)
+            and isinstance(reference.get("rk4"), dict)):
+        raise ValueError("reference: not a report of the tumbling case (no 'case' and 'rk4')")
+    stored = reference["case"]
+    for name, value in case.items():
+        if name not in stored or stored[name] != value:
+            raise ValueError(f"reference: its case has {name} = {stored.get(name)!r}, this case "
+                             f"{value!r}; a stored reference must be of the same case")
+    run = reference["rk4"]
+    missing = [key for key in _REFERENCE_RUN_KEYS if key not in run]
+    if missing:
+        raise ValueError(f"reference: its rk4 run lacks {', '.join(missing)}")
+    if len(run["passage_times"]) < case["periods"] + 1:
+        raise ValueError(f"reference: its rk4 run passed -90 deg {len(run['passage_times'])} "
+                         f"times, this case needs {case['periods'] + 1}")
+    return run
+
+
 def measure_tumbling_time_to_solution(
     points: int = 48,
     interface_width: float = 0.15,
@@ -215,6 +252,8 @@ def measure_tumbling_time_to_solution(
     output_interval: float = 0.1,
     threads: int = 1,
     progress: bool = True,
+    stokes_tolerance: float | None = None,
+    stored_reference: dict | None = None,
 ) -> dict:
     """Time to ``periods`` tumbling periods: RK4 at its stable step (the reference) against RKC2.
 
@@ -223,6 +262,11 @@ def measure_tumbling_time_to_solution(
     (:data:`TUMBLING_MEMBRANE`), from the prolate spheroid at ``initial_inclination`` (rad). Each
     run stops once θ has passed −90° ``periods + 1`` times, or at ``max_time`` (τ_κ). The period
     is the time per half-turn, as in the regime classifier; its error is relative to RK4's.
+
+    ``stokes_tolerance``: RKC2's relative GMRES tolerance (None: the solver's default, which the
+    RK4 reference always uses). ``stored_reference``: a stored report of this case (the JSON of an
+    earlier measurement) whose RK4 run is taken instead of running it again; its case must match
+    this one in every parameter, which is checked before RKC2 starts.
     """
     if not (isinstance(periods, int) and not isinstance(periods, bool) and periods >= 1):
         raise ValueError(f"periods = {periods!r}: must be an integer >= 1")
@@ -237,15 +281,22 @@ def measure_tumbling_time_to_solution(
         output_interval=output_interval, snapshot_interval=1.0e9, end_time=max_time,
         **TUMBLING_MEMBRANE,
     )
-    # both parameter sets are checked before the reference run starts
+    # both parameter sets and a stored reference are checked before the first run starts
     rk4_parameters = SimulationParameters(time_integrator="rk4", **common)
-    rkc2_parameters = SimulationParameters(time_integrator="rkc2", **common)
+    own_tolerance = {} if stokes_tolerance is None else {"stokes_tolerance": stokes_tolerance}
+    rkc2_parameters = SimulationParameters(time_integrator="rkc2", **common, **own_tolerance)
+    stored = (None if stored_reference is None
+              else _check_stored_reference(stored_reference, {**common, "periods": periods}))
     if progress:
         print(f"tumbling time to solution at {points}³ (λ = {viscosity_ratio:g}, C_κ = "
               f"{capillary_number:g}, ε = {interface_width:g}, L = {box_length:.4g}), "
               f"{periods} period(s):", flush=True)
     runs = {}
+    if stored is not None:
+        runs["rk4"] = {**stored, "stored": True}
     for name, parameters in (("rk4", rk4_parameters), ("rkc2", rkc2_parameters)):
+        if name in runs:
+            continue
         run = _run(parameters, progress, observers=[PassageStop(periods + 1)])
         passages, period = _period_of(run)
         runs[name] = {**{k: v for k, v in run.items() if k not in ("times", "angles")},
@@ -271,7 +322,8 @@ def measure_tumbling_time_to_solution(
         "rate_evaluations": candidate["rate_evaluations"],
         "reference_rate_evaluations": reference["rate_evaluations"],
         "reference": (f"rk4 at dt = {reference['time_step']:.3g} to the same "
-                      f"{periods + 1} passages through -90 deg"),
+                      f"{periods + 1} passages through -90 deg"
+                      + (", from a stored report" if stored is not None else "")),
     }}
     if progress:
         print(f"  period (time per half-turn): RK4 {reference['period']:.4g}, RKC2 "

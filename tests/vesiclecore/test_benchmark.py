@@ -150,3 +150,74 @@ def test_time_to_solution_command_refuses_a_bad_grid_with_one_line(case):
     assert out.returncode == 2
     assert "grid_points" in out.stderr and "Traceback" not in out.stderr
     assert out.stdout == ""
+
+
+def _stored_tumbling_report(**case_changes):
+    """A report of the tumbling case as `vesicle bench --time-to-solution --json` writes it, with
+    an RK4 run of period 20 (passages at 16, 36, 56 τ_κ)."""
+    from vesiclecore.time_to_solution import TUMBLING_MEMBRANE
+
+    case = dict(reduced_volume=0.9, capillary_number=0.5, viscosity_ratio=20.0,
+                interface_width=0.15, grid_points=48, box_length=6.0, initial_inclination=0.4,
+                threads=1, output_interval=0.1, snapshot_interval=1.0e9, end_time=150.0,
+                **TUMBLING_MEMBRANE, periods=2, time_integrators=["rk4", "rkc2"])
+    case.update(case_changes)
+    rk4 = {"passage_times": [16.0, 36.0, 56.0], "period": 20.0, "wall_seconds": 3000.0,
+           "rate_evaluations": 65000, "time_step": 3.45e-3}
+    return json.loads(json.dumps({"time_to_solution": {}, "tumbling": {"case": case, "rk4": rk4}}))
+
+
+@pytest.mark.parametrize("changes, name", [
+    ({"viscosity_ratio": 15.0}, "viscosity_ratio"),
+    ({"grid_points": 32}, "grid_points"),
+    ({"periods": 1}, "periods"),
+])
+def test_a_stored_reference_of_another_case_is_refused_before_any_run(monkeypatch, changes, name):
+    from vesiclecore import time_to_solution
+
+    def no_run(*_args, **_kwargs):
+        raise AssertionError("a run started before the stored reference was checked")
+
+    monkeypatch.setattr(time_to_solution, "_run", no_run)
+    with pytest.raises(ValueError, match=f"reference: its case has {name}"):
+        time_to_solution.measure_tumbling_time_to_solution(
+            progress=False, stored_reference=_stored_tumbling_report(**changes))
+
+
+def test_a_stored_reference_replaces_the_rk4_run_and_rkc2_gets_its_own_tolerance(monkeypatch):
+    """With a stored reference only RKC2 runs, at the tolerance asked for; the period error is
+    against the stored RK4 period."""
+    from vesiclecore import time_to_solution
+
+    started = []
+
+    def fake_run(parameters, _progress, observers=()):
+        started.append((parameters.time_integrator, parameters.stokes_tolerance))
+        times = np.linspace(0.0, 57.0, 571)
+        angles = 0.4 - (np.pi / 20.2) * (times - 16.0) - (0.4 + np.pi / 2)  # −90° at t = 16
+        return {"time_step": 0.02, "steps": 2850, "simulated_time": 57.0, "wall_seconds": 600.0,
+                "times": times, "angles": angles, "rate_evaluations": 17000}
+
+    monkeypatch.setattr(time_to_solution, "_run", fake_run)
+    report = time_to_solution.measure_tumbling_time_to_solution(
+        progress=False, stokes_tolerance=1e-4, stored_reference=_stored_tumbling_report())
+    assert started == [("rkc2", 1e-4)]
+    summary = report["time_to_solution"]["tumbling"]
+    assert summary["reference_period"] == 20.0 and summary["reference_wall_seconds"] == 3000.0
+    assert summary["period"] == pytest.approx(20.2, rel=1e-3)
+    assert summary["period_relative_error"] == pytest.approx(0.01, rel=0.05)
+    assert summary["speedup"] == pytest.approx(5.0)
+    assert "stored report" in summary["reference"]
+
+
+def test_time_to_solution_command_refuses_an_unreadable_reference_with_one_line(tmp_path):
+    broken = tmp_path / "report.json"
+    broken.write_text("{not json")
+    for extra in (["--reference", str(broken)], ["--reference", str(tmp_path / "absent.json")],
+                  ["--reference", str(broken), "--case", "tank_treading"]):
+        out = subprocess.run([sys.executable, "-m", "vesiclecore.cli", "bench",
+                              "--time-to-solution", "--json", *extra],
+                             capture_output=True, text=True, timeout=120)
+        assert out.returncode == 2, out.stderr
+        assert "--reference" in out.stderr and "Traceback" not in out.stderr
+        assert out.stdout == ""
