@@ -99,37 +99,7 @@ sweeps:
     seed_from: equilibrium
     seed_match: [reduced_volume, interface_width]
 
-  # What the box adds to the shift: λ = 7 at ε = 0.15 in a box of 7.5 R (60³) instead of 6 R,
-  # from a relaxed shape in the same box. Not in the sweep dataset: the threshold table groups
-  # the runs by (τ, C_κ, ε) and must not mix two boxes.
-  equilibrium_box:
-    description: The relaxed tau = 0.9 shape at eps = 0.15 in a box of 7.5 R.
-    grid:
-      reduced_volume: 0.9
-      interface_width: 0.15
-    parameters:
-      capillary_number: 0.0
-      viscosity_ratio: 1.0
-      initial_shape: prolate
-      box_length: 7.5
-      end_time: 6.0
-      stop_when_settled: true
-      settle_window: 1.0
-      output_interval: 0.02
-      snapshot_interval: 1.0
-    in_sweep_dataset: false
-
-  threshold_c05_box:
-    description: C_kappa = 0.5, lambda = 7 at eps = 0.15 in a box of 7.5 R.
-    grid:
-      viscosity_ratio: 7.0
-      interface_width: 0.15
-    parameters:
-      <<: *shear
-      box_length: 7.5
-    seed_from: equilibrium_box
-    seed_match: [reduced_volume, interface_width]
-    in_sweep_dataset: false
+  # What the box adds to the shift: config/threshold_box.yaml, the same study in a box of 7.5 R.
 
 parameters:
   interface_width: 0.15

@@ -218,11 +218,31 @@ def test_the_threshold_study_reuses_the_regime_maps_runs_at_its_width():
     assert set(at_width.index) <= shared and len(at_width) == 4  # λ = 3, 5, 7 and the bound 10
     shear = threshold[threshold["capillary_number"] > 0]
     assert sorted(set(shear["interface_width"])) == [0.1, 0.15, 0.2]
-    (box,) = shear.index[~shear["in_sweep_dataset"]]  # λ = 7 in the larger box, its own seed
-    assert threshold.loc[threshold.loc[box, "seed_run_id"], "sweeps"] == ("equilibrium_box",)
+    assert shear["in_sweep_dataset"].all()
     for _, row in shear.iterrows():
         seed = threshold.loc[row["seed_run_id"]]
         assert seed["capillary_number"] == 0 and seed["interface_width"] == row["interface_width"]
+
+
+def test_the_box_threshold_study_seeds_every_run_in_its_own_box():
+    """config/threshold_box.yaml is config/threshold.yaml in a box of 7.5 R: new runs, each seeded
+    from a shape relaxed in that box at its own width, and a report of its own."""
+    config = validated(load_config_file(REPO / "config" / "threshold_box.yaml"))
+    box = runtable.build_run_table(config, check=False)
+    base = runtable.build_run_table(
+        validated(load_config_file(REPO / "config" / "threshold.yaml")), check=False)
+    def boxes(table):
+        return {parameters["box_length"] for parameters in table["parameters"]}
+
+    assert boxes(box) == {7.5} and boxes(base) == {6.0}
+    assert not set(box.index) & set(base.index)
+    shear = box[box["capillary_number"] > 0]
+    assert sorted(set(shear["interface_width"])) == [0.15, 0.2] and len(shear) == 7
+    for _, row in shear.iterrows():
+        seed = box.loc[row["seed_run_id"]]
+        assert seed["capillary_number"] == 0 and seed["parameters"]["box_length"] == 7.5
+        assert seed["interface_width"] == row["interface_width"]
+    assert config["reports"]["threshold"] == "docs/threshold_box"
 
 
 def test_the_order4_threshold_study_reuses_the_seeds_and_has_its_own_report():
