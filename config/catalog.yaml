@@ -75,6 +75,7 @@ parameters:
   width_to_spacing: 1.2
   tension_source_weight: profile
   area_relaxation_time: 0.02
+  tension_warm_start: 0.05    # σ built on the initial shape before t = 0: τ_meas stays at τ (docs/physics.md)
   stop_when_settled: true
   settle_window: 1.0
   output_interval: 0.02
