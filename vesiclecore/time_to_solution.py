@@ -23,10 +23,10 @@ machine's load.
 the period: both schemes run until the angle has passed −90° ``periods + 1`` times
 (:class:`vesiclecore.observers.PassageStop`), and the period is the mean time between those
 passages (:func:`vesiclecore.observers.passage_times`). RK4's period is the reference. That
-reference run is an hour of a core and depends only on the case, so a stored report of an
-earlier measurement of the same case can stand in for it (``reference``); RKC2 may then be run
-with a Stokes tolerance of its own (``stokes_tolerance``), the RK4 reference keeping the one it
-was computed with (``stored_reference``).
+reference run is an hour of a core and depends only on the case (and the solver's code), so a
+stored report of an earlier measurement of the same case can stand in for it
+(``stored_reference``; the case is checked, the code version is not); RKC2 may be run with a
+Stokes tolerance of its own (``stokes_tolerance``), the RK4 reference keeping the solver's.
 """
 
 from __future__ import annotations
@@ -209,7 +209,7 @@ def _period_of(run: dict) -> tuple[list, float]:
     return [float(t) for t in passages], period
 
 
-#: what a stored reference (``measure_tumbling_time_to_solution(reference=...)``) must hold
+#: what the RK4 run of a stored reference (``stored_reference``) must hold
 _REFERENCE_RUN_KEYS = ("passage_times", "period", "wall_seconds", "rate_evaluations", "time_step")
 
 
