@@ -42,6 +42,8 @@ STOKES_SOLVERS = ("auto", "direct", "relaxation")
 BENDING_FORCES = ("helfrich", "variational")
 TENSION_SOURCES = ("flow", "interface")
 TENSION_SOURCE_WEIGHTS = ("gate", "profile")
+#: Which surface's area and volume the global constraints hold (:meth:`VesicleModel.follow_level_set`).
+CONSTRAINT_SURFACES = ("diffuse", "level_set")
 #: How a relaxation run (C_κ = 0) decides that E_b has settled (:class:`vesiclecore.observers.SettleTest`).
 SETTLE_CRITERIA = ("approach", "window")
 FFTW_PLANNING = ("measure", "estimate", "patient")
@@ -140,6 +142,13 @@ class SimulationParameters:
         exclusive_minimum=0)
     conserve_volume: bool = parameter(
         False, "", "membrane", "add the volume Lagrange multiplier to the φ equation")
+    constraint_surface: str = parameter(
+        "diffuse", "", "membrane", "what the area constraint (and with conserve_volume the "
+        "volume multiplier) holds: the diffuse integrals ½∫|∇φ| and ∫(1 − φ)/2 at their "
+        "initial values, or the area and volume of the φ = 0 surface that the run measures, "
+        "through diffuse targets that follow the measured offset between the two at every "
+        "step; level_set needs area_relaxation_time (docs/physics.md, \"Area constraint\")",
+        choices=CONSTRAINT_SURFACES)
     bending_force: str = parameter(
         "helfrich", "", "membrane", "Helfrich form (Eq. 8) or variational form (Eq. A13)",
         choices=BENDING_FORCES)
@@ -260,6 +269,12 @@ class SimulationParameters:
             raise ValueError(
                 f"reduced_volume = {self.reduced_volume!r}: initial_shape = 'discocyte' needs a "
                 "reduced volume below 1"
+            )
+        if self.constraint_surface == "level_set" and self.area_relaxation_time is None:
+            raise ValueError(
+                "constraint_surface = 'level_set' with area_relaxation_time = None: holding the "
+                "φ = 0 surface's area needs the area constraint; set area_relaxation_time "
+                "(e.g. 0.02) or use constraint_surface = 'diffuse'"
             )
         if self.time_step is not None:
             if self.time_step > self.end_time:

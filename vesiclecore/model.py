@@ -28,6 +28,9 @@ Options of the σ equation (docs/physics.md; all off by default, the paper's mod
 - ``tension_normal_relaxation_time`` τ_n: + ∇·(f D_n n̂ n̂·∇σ), D_n = ε²/τ_n, which makes σ
   uniform along the normals across the shell (:meth:`VesicleModel._add_normal_relaxation`,
   "What sets the membrane's stretch");
+- ``constraint_surface = "level_set"``: the area constraint (and ``conserve_volume``) hold the
+  area and volume of the φ = 0 surface instead of the diffuse integrals, through targets reset
+  at every step (:meth:`VesicleModel.follow_level_set`, "Area constraint");
 - ``tension_source = "interface"``: + T f ε̇_φ, the membrane average of the stretching −w ĉ of
   the level sets by their own motion w = −R_φ/|∇φ| under the phase-field relaxation
   R_φ = ε_φ[φ(1 − φ²) + ε²(∇²φ + ĉ|∇φ|)] (:meth:`VesicleModel._add_relaxation_stretch`,
@@ -59,7 +62,9 @@ from vesiclecore.geometry import (
 from vesiclecore.grid import Grid
 from vesiclecore.initial_state import initial_phase_field_of
 from vesiclecore.limits import STOKES_HISTORY
+from vesiclecore.observers import UnhealthyState
 from vesiclecore.operators import divergence, grad_at, gradient, lap_at, laplacian, neighbour_tables
+from vesiclecore.shape_measures import membrane_mesh, mesh_area_volume
 from vesiclecore.stokes import StokesSolver
 
 __all__ = ["VesicleModel"]
@@ -230,6 +235,16 @@ class VesicleModel:
         #: A_d⁰ (R²): the diffuse area of the initial shape at the target τ on this grid
         self.target_diffuse_area = (
             self._initial_diffuse_area() if parameters.area_relaxation_time is not None else None)
+        #: V_d⁰ (R³): the diffuse volume ∫(1 − φ)/2 dV that ``conserve_volume`` relaxes to when
+        #: the constraints hold the φ = 0 surface (None: the diffuse volume is held as it is)
+        self.target_diffuse_volume = None
+        #: (A⁰, V⁰) (R², R³) of the initial shape's φ = 0 surface on this grid, held by
+        #: ``constraint_surface = "level_set"`` (None otherwise)
+        self.level_set_targets = (
+            mesh_area_volume(*membrane_mesh(initial_phase_field_of(parameters, grid.coordinates),
+                                            grid.spacing))
+            if parameters.constraint_surface == "level_set" else None)
+        self._step_started = False
 
     def _initial_diffuse_area(self) -> float:
         """½∫|∇φ| dV (R²) of the initial shape of the parameters (not of a seed run's state) on
@@ -335,13 +350,48 @@ class VesicleModel:
     def begin_step(self) -> None:
         """Mark the start of a time step: the λ ≠ 1 Stokes solve forgets the solutions of earlier
         steps that its initial guess is combined from, so that a step depends on its start state
-        only and a resumed run repeats an uninterrupted one bit for bit."""
+        only and a resumed run repeats an uninterrupted one bit for bit. The step's first
+        evaluation then resets the targets of the level-set constraints (:meth:`follow_level_set`)."""
         self.stokes.forget_history()
+        self._step_started = True
+
+    def diffuse_volume(self, phi: np.ndarray) -> float:
+        """V_d = ∫(1 − φ)/2 dV (R³): the enclosed volume to O(ε²)."""
+        return 0.5 * (phi.size - float(phi.sum())) * self.grid.cell_volume
+
+    def follow_level_set(self, phi: np.ndarray) -> None:
+        """Set the diffuse targets A_d⁰, V_d⁰ so that the constraints hold the φ = 0 surface at the
+        area A⁰ and volume V⁰ of the initial shape (``constraint_surface = "level_set"``;
+        docs/physics.md, "Area constraint").
+
+        The diffuse integrals differ from the φ = 0 surface's area and volume by O(ε²) offsets
+        that depend on the shape (its curvature on the scale ε, the profile's distortion where
+        the phase-field relaxation does not cancel the curvature flow), so holding A_d fixed lets
+        the measured area move while the shape changes. With the offsets measured on the step's
+        starting state (marching cubes, :func:`vesiclecore.shape_measures.membrane_mesh`),
+        A_d⁰ = A⁰ + (A_d − A) and V_d⁰ = V⁰ + (V_d − V): the constraints' errors A_d − A_d⁰ and
+        V_d − V_d⁰ are those of the φ = 0 surface, with the offset frozen over the step. The
+        targets are functions of the state, so a resumed run needs nothing more from its
+        checkpoint. In the sharp limit the offsets vanish and so does the difference from the
+        diffuse constraints. Uses ``absgrad`` of the last geometry, which must be that of φ.
+        """
+        try:
+            area, volume = mesh_area_volume(*membrane_mesh(phi, self.grid.spacing))
+        except ValueError as error:  # no φ = 0 surface left: the run fails with this reason
+            raise UnhealthyState(f"{error} (the level-set constraints)") from None
+        area_0, volume_0 = self.level_set_targets
+        self.target_diffuse_area = area_0 + (self.diffuse_area() - area)
+        if self.parameters.conserve_volume:
+            self.target_diffuse_volume = volume_0 + (self.diffuse_volume(phi) - volume)
 
     def rates(self, phi, sigma, dphi, dsigma) -> None:
         """Fill dphi = ∂φ/∂t and dsigma = ∂σ/∂t at the state (φ, σ)."""
         p = self.parameters
         self.geometry(phi)
+        if self._step_started:
+            self._step_started = False
+            if self.level_set_targets is not None:
+                self.follow_level_set(phi)
         self.forces(sigma)
         u = self.solve_flow(phi)
         projected_divergence(u, self.normal, self.grid.spacing, self.surface_divergence)
@@ -378,7 +428,7 @@ class VesicleModel:
         if p.area_relaxation_time is not None:
             self._add_area_constraint(dsigma)
         if p.conserve_volume:
-            self._enforce_volume(dphi)
+            self._enforce_volume(phi, dphi)
         if self.phase_field_frozen:
             dphi[...] = 0.0
         self.evaluations += 1
@@ -470,8 +520,10 @@ class VesicleModel:
         p = self.parameters
         dsigma += (p.resolved_tension_stiffness * strain / p.area_relaxation_time) * self.gate
 
-    def _enforce_volume(self, dphi: np.ndarray) -> None:
-        """Add c f|∇φ| to ∂φ/∂t with c such that the diffuse volume ∫(1 − φ)/2 is constant.
+    def _enforce_volume(self, phi: np.ndarray, dphi: np.ndarray) -> None:
+        """Add c f|∇φ| to ∂φ/∂t with c such that the diffuse volume V_d = ∫(1 − φ)/2 is constant,
+        or, when the constraints hold the φ = 0 surface, relaxes to its target V_d⁰ in
+        τ_A (``area_relaxation_time``): dV_d/dt = (V_d⁰ − V_d)/τ_A (:meth:`follow_level_set`).
 
         The continuous model conserves volume (∇·v = 0, and the relaxation term moves no level set
         to leading order); the discretisation loses a little (O(h²) per τ_κ). This correction is a
@@ -481,4 +533,9 @@ class VesicleModel:
         weight = self.gate * self.absgrad
         total_weight = float(weight.sum())
         if total_weight > 0.0:
-            dphi -= (float(dphi.sum()) / total_weight) * weight
+            wanted_sum = 0.0  # Σ ∂φ/∂t: dV_d/dt = −½ Σ ∂φ/∂t dV
+            if self.target_diffuse_volume is not None:
+                volume_rate = ((self.target_diffuse_volume - self.diffuse_volume(phi))
+                               / self.parameters.area_relaxation_time)
+                wanted_sum = -2.0 * volume_rate / self.grid.cell_volume
+            dphi -= ((float(dphi.sum()) - wanted_sum) / total_weight) * weight

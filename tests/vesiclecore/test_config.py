@@ -38,6 +38,11 @@ BAD_INPUTS = [
     ({"threads": 0}, r"threads = 0: must be an integer >= 1"),
     ({"check_time_step": "yes"}, r"check_time_step = 'yes': must be true or false"),
     ({"fftw_planning": "fast"}, r"fftw_planning = 'fast': must be one of"),
+    ({"constraint_surface": "sharp"},
+     r"constraint_surface = 'sharp': must be one of diffuse, level_set"),
+    ({"constraint_surface": "level_set"},
+     r"constraint_surface = 'level_set' with area_relaxation_time = None: .*set "
+     r"area_relaxation_time"),
 ]
 
 

@@ -89,15 +89,22 @@ def _interrupt_after(simulation, steps):
     simulation.stepper.step = step
 
 
-@pytest.mark.parametrize(("integrator", "ratio", "stop_after"),
-                         [("rk4", 1.0, 7), ("rk4", 1.0, 16), ("rkc2", 1.0, 3), ("rkc2", 2.0, 4)])
+#: the constraints on the φ = 0 surface, whose targets are reset from the state at every step
+LEVEL_SET_CONSTRAINTS = dict(constraint_surface="level_set", area_relaxation_time=0.02,
+                             conserve_volume=True)
+
+
+@pytest.mark.parametrize(("integrator", "ratio", "stop_after", "options"),
+                         [("rk4", 1.0, 7, {}), ("rk4", 1.0, 16, {}), ("rkc2", 1.0, 3, {}),
+                          ("rkc2", 2.0, 4, {}), ("rkc2", 1.0, 3, LEVEL_SET_CONSTRAINTS)])
 def test_sigterm_checkpoint_and_restart_equal_an_uninterrupted_run(tmp_path, integrator, ratio,
-                                                                  stop_after):
+                                                                  stop_after, options):
     """SIGTERM mid-run writes a checkpoint; rerunning resumes from it; the result is
     bit-identical to the uninterrupted run (same thread count; for λ ≠ 1 the checkpoint holds
-    the GMRES warm start, so the iterative Stokes solve repeats exactly too)."""
+    the GMRES warm start, so the iterative Stokes solve repeats exactly too; the level-set
+    constraints' targets follow from the state, so they need nothing from the checkpoint)."""
     changes = dict(reduced_volume=0.95, capillary_number=0.5, end_time=0.04,
-                   time_integrator=integrator, viscosity_ratio=ratio)
+                   time_integrator=integrator, viscosity_ratio=ratio, **options)
     _result, reference = _run(tmp_path, "reference.nc", **changes)
     params = SimulationParameters(**{**TINY, **changes})
     target = tmp_path / "interrupted.nc"
@@ -232,6 +239,28 @@ def test_area_constraint_returns_the_diffuse_area_to_that_of_the_initial_shape(t
     assert drifts[None] < -0.01, drifts  # the loss the constraint removes is there
     assert abs(drifts[0.02]) < 3e-3, drifts
     assert abs(sharp[0.02]) < 0.5 * abs(sharp[None]), sharp
+
+
+def test_level_set_constraints_hold_the_measured_area_and_volume(tmp_path):
+    """With the area constraint and conserve_volume on the diffuse integrals, a coarse prolate
+    relaxation (τ = 0.8, ε = 0.25) holds ½∫|∇φ| and ∫(1 − φ)/2 while the φ = 0 surface it
+    measures gains 2 % of volume (its profile distorts as the shape changes); holding the φ = 0
+    surface instead (``constraint_surface = "level_set"``) ends within 0.3 % of the initial area
+    and volume and keeps τ_meas nearer its start over the whole run."""
+    ends, deviations = {}, {}
+    for surface in ("diffuse", "level_set"):
+        _result, ds = _run(tmp_path, f"{surface}.nc", reduced_volume=0.8, end_time=0.4,
+                           interface_width=0.25, grid_points=28, output_interval=0.04,
+                           snapshot_interval=0.4, rkc_max_time_step=0.02,
+                           tension_source_weight="profile", area_relaxation_time=0.02,
+                           conserve_volume=True, constraint_surface=surface)
+        assert ds.attrs["status"] == "completed", surface
+        ends[surface] = {name: float(ds[name][-1] / ds[name][0] - 1) for name in ("area", "volume")}
+        measured = ds["reduced_volume_measured"].values
+        deviations[surface] = float(np.abs(measured - measured[0]).max())
+    assert ends["diffuse"]["volume"] > 0.01, ends  # what the level-set targets remove is there
+    assert abs(ends["level_set"]["area"]) < 3e-3 and abs(ends["level_set"]["volume"]) < 3e-3, ends
+    assert deviations["level_set"] < 0.5 * deviations["diffuse"], deviations
 
 
 def test_an_extra_observer_stops_the_run_with_its_reason(tmp_path):
