@@ -18,8 +18,10 @@
 # the four sweep axes) cannot tell apart, so the catalog (results/catalog/, every run without
 # flow, labelled by branch) is this config's product and results/sweep.nc is not made.
 # Each run relaxes until its bending energy is within 1e-3 of the limit of its approach
-# (settle_criterion: approach; docs/physics.md, "Settled relaxations") and at most end_time. The area constraint holds the area the initial shape has on its grid, so the measured
-# τ stays at the nominal one (docs/physics.md, "Area constraint").
+# (settle_criterion: approach; docs/physics.md, "Settled relaxations") and at most end_time. The
+# area constraint and the volume multiplier hold the area and volume that the initial shape's
+# φ = 0 surface has on its grid, so the measured τ stays at the nominal one over the whole run
+# (docs/physics.md, "Area constraint").
 #
 # Cost on one core at ε = 0.1: 1-5 min for the runs that settle early (τ ≥ 0.8, the discocytes),
 # ≈ 3 min per τ_κ for the prolate shapes below τ = 0.75, which now run to t = 10 (≈ 30 min each);
@@ -66,7 +68,6 @@ sweeps:
     parameters:
       initial_shape: stomatocyte
       end_time: 8.0    # still relaxing at t = 4 (docs/physics.md, "Settled relaxations")
-      conserve_volume: true   # without it the cup loses 5 % of its volume per τ_κ (docs/physics.md)
     in_sweep_dataset: false
 
 parameters:
@@ -76,6 +77,8 @@ parameters:
   tension_source_weight: profile
   area_relaxation_time: 0.02
   tension_warm_start: 0.05    # σ built on the initial shape before t = 0: τ_meas stays at τ (docs/physics.md)
+  conserve_volume: true       # without it the cup loses 5 % of its volume per τ_κ, the prolate shapes gain (docs/physics.md)
+  constraint_surface: level_set   # the area and volume of the φ = 0 surface held, not the diffuse ones (docs/physics.md, "Area constraint")
   stop_when_settled: true
   settle_window: 1.0
   output_interval: 0.02

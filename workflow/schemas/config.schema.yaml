@@ -361,6 +361,14 @@ $defs:
       conserve_volume:
         description: add the volume Lagrange multiplier to the φ equation
         type: boolean
+      constraint_surface:
+        description: 'what the area constraint (and with conserve_volume the volume multiplier) holds: the
+          diffuse integrals ½∫|∇φ| and ∫(1 − φ)/2 at their initial values, or the area and volume of the
+          φ = 0 surface that the run measures, through diffuse targets that follow the measured offset between
+          the two at every step; level_set needs area_relaxation_time (docs/physics.md, "Area constraint")'
+        enum:
+        - diffuse
+        - level_set
       bending_force:
         description: Helfrich form (Eq. 8) or variational form (Eq. A13)
         enum:
