@@ -6,7 +6,8 @@ shape, with the ``discocyte`` start on the oblate branch, :func:`analysis.refere
 its measured reduced volume τ of the φ = 0 surface and its E_b/(8πκ). For each pair of adjacent
 branches in :data:`BRANCH_PAIRS` and each interface width ε (and ε → 0 where every point of both
 branches was relaxed at two or more widths, :func:`analysis.extrapolation.fit_sharp_interface_limit`
-on the energy and on τ_meas at each nominal τ), the energy difference
+on the energy and on τ_meas at each nominal τ, :func:`analysis.catalog_limits.sharp_interface_limits`),
+the energy difference
 
     ΔE(τ) = E_first(τ) − E_second(τ)
 
@@ -27,7 +28,7 @@ import numpy as np
 import pandas as pd
 from scipy.interpolate import PchipInterpolator
 
-from analysis.extrapolation import fit_sharp_interface_limit
+from analysis.catalog_limits import sharp_interface_limits
 from analysis.reference import reference_branch
 
 __all__ = ["BRANCH_PAIRS", "PUBLISHED_CROSSINGS", "SHARP_LIMIT", "branch_energies",
@@ -56,6 +57,8 @@ def branch_energies(frame: pd.DataFrame) -> dict:
     ok = frame[np.isfinite(frame["reduced_bending_energy"].to_numpy(dtype=float))
                & np.isfinite(frame["final_reduced_volume"].to_numpy(dtype=float))].copy()
     ok["reference_branch"] = [_branch_of(b) for b in ok["branch"]]
+    limits = sharp_interface_limits(ok)
+    limits["reference_branch"] = [_branch_of(b) for b in limits["branch"]]
     out = {}
     for branch, group in ok.groupby("reference_branch"):
         for eps, same in group.groupby("interface_width"):
@@ -64,17 +67,15 @@ def branch_energies(frame: pd.DataFrame) -> dict:
                 same["final_reduced_volume"].to_numpy(dtype=float)[order],
                 same["reduced_bending_energy"].to_numpy(dtype=float)[order],
                 np.zeros(order.size))
-        limit = []
-        for _, same in group.groupby("reduced_volume"):
-            if same["interface_width"].nunique() < 2:
-                limit = None
-                break
-            energy = fit_sharp_interface_limit(same["interface_width"],
-                                               same["reduced_bending_energy"])
-            volume = fit_sharp_interface_limit(same["interface_width"],
-                                               same["final_reduced_volume"])
-            limit.append((volume.value, energy.value,
-                          energy.error if math.isfinite(energy.error) else 0.0))
+        # one point per nominal τ: where two starts of a branch share a τ, the lower energy
+        fits = (limits[limits["reference_branch"] == branch].sort_values("sharp_energy")
+                .drop_duplicates("reduced_volume"))
+        if len(fits) < group["reduced_volume"].nunique():
+            continue  # a nominal τ of this branch with a single width: no ε → 0 branch
+        limit = [(volume, energy, error if math.isfinite(error) else 0.0)
+                 for volume, energy, error in zip(fits["sharp_reduced_volume"],
+                                                  fits["sharp_energy"],
+                                                  fits["sharp_energy_error"], strict=True)]
         if limit and all(math.isfinite(v) and math.isfinite(e) for v, e, _ in limit):
             tau, energy, error = (np.asarray(c, dtype=float) for c in zip(*sorted(limit),
                                                                           strict=True))

@@ -7,7 +7,9 @@ the φ = 0 surface, the regime check (equilibrium = settled energy) and the refe
 same branch at the measured reduced volume (analysis.reference).
 
 Outputs in ``out_dir``: ``catalog.nc`` and ``catalog.csv`` (one row per run), ``crossings.csv``
-(where two branches exchange the ground state, :mod:`analysis.branch_crossings`), ``shapes.png``/
+(where two branches exchange the ground state, :mod:`analysis.branch_crossings`),
+``sharp_limit.csv`` (the ε → 0 energies of every branch and τ relaxed at two or more widths against
+the reference, :mod:`analysis.catalog_limits`), ``shapes.png``/
 ``.svg`` (φ = 0 isosurfaces in their principal frame, one column per reduced volume, one row per
 branch, as Figs 1–2 of Biben, Kassner & Misbah 2005; the surfaces are rasterised inside the SVG to
 keep it small) and ``energy_vs_reduced_volume.png``/``.svg`` (with the reference curves and, where
@@ -26,7 +28,7 @@ import xarray as xr
 
 from analysis import files, plotting
 from analysis.branch_crossings import catalog_crossings
-from analysis.extrapolation import fit_sharp_interface_limit
+from analysis.catalog_limits import sharp_interface_limits
 from analysis.inclination import grid_spacing
 from analysis.reference import (
     BRANCHES,
@@ -223,7 +225,8 @@ def build_catalog(run_paths, out_dir) -> xr.Dataset:
     Returns
     -------
     The catalog dataset (dim ``run``), also written to ``out_dir/catalog.nc`` with
-    ``catalog.csv``, ``shapes.png``/``.svg`` and ``energy_vs_reduced_volume.png``/``.svg``.
+    ``catalog.csv``, ``crossings.csv``, ``sharp_limit.csv``, ``shapes.png``/``.svg`` and
+    ``energy_vs_reduced_volume.png``/``.svg``.
     """
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
@@ -247,8 +250,10 @@ def build_catalog(run_paths, out_dir) -> xr.Dataset:
     files.write_csv(frame, out / "catalog.csv")
     crossings = catalog_crossings(frame)
     files.write_csv(crossings, out / "crossings.csv")
+    limits = sharp_interface_limits(frame)
+    files.write_csv(limits, out / "sharp_limit.csv")
     plot_shapes(frame, meshes, out / "shapes")
-    plot_energy(frame, out / "energy_vs_reduced_volume", crossings)
+    plot_energy(frame, out / "energy_vs_reduced_volume", crossings, limits)
     return ds
 
 
@@ -312,10 +317,14 @@ def plot_shapes(frame: pd.DataFrame, meshes, path_stem) -> list:
     return plotting.save_figure(fig, path_stem)
 
 
-def plot_energy(frame: pd.DataFrame, path_stem, crossings: pd.DataFrame | None = None) -> list:
-    """Plot E_b/(8πκ) against the measured reduced volume with the reference branches, and the
-    branch crossings (:mod:`analysis.branch_crossings`) at the finest width or ε → 0 beside the
-    published ones."""
+def plot_energy(frame: pd.DataFrame, path_stem, crossings: pd.DataFrame | None = None,
+                limits: pd.DataFrame | None = None) -> list:
+    """Plot E_b/(8πκ) against the measured reduced volume with the reference branches, the ε → 0
+    limits (:func:`analysis.catalog_limits.sharp_interface_limits` of ``frame`` unless given)
+    and the branch crossings (:mod:`analysis.branch_crossings`) at the finest width or ε → 0
+    beside the published ones."""
+    if limits is None:
+        limits = sharp_interface_limits(frame)
     fig, (ax,) = plotting.new_figure(width_per_panel=5.6, height_per_panel=4.2)
     table = equilibrium_reference()
     styles = {"prolate": ("#1f77b4", "o"), "oblate": ("#d62728", "s"),
@@ -338,19 +347,14 @@ def plot_energy(frame: pd.DataFrame, path_stem, crossings: pd.DataFrame | None =
                     color=color, alpha=1.0 - 0.5 * k / max(1, len(eps_values) - 1) ** 1,
                     mfc=color if k == 0 else "none",
                     label=f"{branch}, $\\epsilon$ = {eps:g}")
-        for volume, same in group.groupby("reduced_volume"):
-            if same["interface_width"].nunique() < 2:
-                continue
-            e_fit = fit_sharp_interface_limit(same["interface_width"],
-                                              same["reduced_bending_energy"])
-            v_fit = fit_sharp_interface_limit(same["interface_width"],
-                                              same["final_reduced_volume"])
-            if np.isfinite(e_fit.value) and np.isfinite(v_fit.value):
-                ax.errorbar([v_fit.value], [e_fit.value],
-                            yerr=[e_fit.error if np.isfinite(e_fit.error) else 0.0],
-                            fmt="*", ms=10, color=color, capsize=3,
-                            label=f"{branch}, $\\epsilon\\to 0$" if volume == group[
-                                "reduced_volume"].max() else None)
+        limit = limits[(limits["branch"] == branch)
+                       & np.isfinite(limits["sharp_energy"].to_numpy(dtype=float))
+                       & np.isfinite(limits["sharp_reduced_volume"].to_numpy(dtype=float))]
+        if not limit.empty:
+            errors = limit["sharp_energy_error"].to_numpy(dtype=float)
+            ax.errorbar(limit["sharp_reduced_volume"], limit["sharp_energy"],
+                        yerr=np.where(np.isfinite(errors), errors, 0.0), fmt="*", ms=10,
+                        color=color, capsize=3, label=f"{branch}, $\\epsilon\\to 0$")
     if crossings is not None and not crossings.empty:
         for (first, second), found in crossings.groupby(["first", "second"]):
             finest = found.sort_values("interface_width").iloc[0]

@@ -1,0 +1,83 @@
+"""The sharp-interface limit of the equilibrium catalog: E_b/(8πκ) and τ_meas extrapolated to
+ε → 0 for every branch start and nominal reduced volume that was relaxed at two or more widths.
+
+For each (branch, τ) of a catalog frame (:mod:`analysis.catalog`; ``branch`` is the run's initial
+shape, a ``discocyte`` start on the oblate branch) the energies and the measured reduced volumes
+of the φ = 0 surface at the widths ε are fitted by :func:`analysis.extrapolation.fit_sharp_interface_limit`
+(degree chosen there). The limit is compared with the exact axisymmetric energy of its reference
+branch (:func:`analysis.reference.reference_reduced_energy`) twice: at the nominal τ and at the
+extrapolated τ_meas, since a run whose φ = 0 surface drifted is a point at another τ of the same
+curve. Energies are E_b/(8πκ), τ dimensionless; ``deviation_*`` are relative,
+(ours − reference)/reference.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pandas as pd
+
+from analysis.extrapolation import fit_sharp_interface_limit
+from analysis.reference import reference_branch, reference_reduced_energy
+
+__all__ = ["LIMIT_COLUMNS", "sharp_interface_limits"]
+
+#: Columns of :func:`sharp_interface_limits`, one row per (branch, reduced_volume).
+LIMIT_COLUMNS = [
+    "branch", "reference_branch", "reduced_volume", "widths", "energies", "measured_reduced_volumes",
+    "sharp_energy", "sharp_energy_error", "fit_degree", "sharp_reduced_volume",
+    "reference_at_nominal", "deviation_at_nominal", "reference_at_measured",
+    "deviation_at_measured", "fit_reason",
+]
+
+
+def _joined(values) -> str:
+    return ", ".join(f"{float(v):.6g}" for v in values)
+
+
+def _reference(tau: float, branch: str | None) -> float:
+    if branch is None or not math.isfinite(tau):
+        return math.nan
+    value = float(reference_reduced_energy(tau, branch))
+    return value if math.isfinite(value) else math.nan
+
+
+def sharp_interface_limits(frame: pd.DataFrame) -> pd.DataFrame:
+    """Return the ε → 0 limits of a catalog frame, one row per (branch, nominal τ) with at least
+    two distinct widths whose run has a finite energy and τ_meas (columns :data:`LIMIT_COLUMNS`;
+    ``widths``, ``energies`` and ``measured_reduced_volumes`` list the fitted points, finest
+    width first; ``sharp_energy_error`` is the fit's 1-σ error, NaN without a degree of freedom;
+    references outside the tabulated range of a branch are NaN).
+
+    A (branch, τ) relaxed at several widths but failed at all but one gives no row: one width has
+    no limit."""
+    needed = ("branch", "reduced_volume", "interface_width", "final_reduced_volume",
+              "reduced_bending_energy")
+    ok = frame[np.isfinite(frame["reduced_bending_energy"].to_numpy(dtype=float))
+               & np.isfinite(frame["final_reduced_volume"].to_numpy(dtype=float))]
+    rows = []
+    for (branch, tau), same in ok[list(needed)].groupby(["branch", "reduced_volume"]):
+        if same["interface_width"].nunique() < 2:
+            continue
+        same = same.sort_values("interface_width")
+        energy = fit_sharp_interface_limit(same["interface_width"], same["reduced_bending_energy"])
+        measured = fit_sharp_interface_limit(same["interface_width"], same["final_reduced_volume"])
+        reference = reference_branch(str(branch))
+        at_nominal = _reference(float(tau), reference)
+        at_measured = _reference(measured.value, reference)
+        rows.append({
+            "branch": str(branch), "reference_branch": reference or "",
+            "reduced_volume": float(tau),
+            "widths": _joined(same["interface_width"]),
+            "energies": _joined(same["reduced_bending_energy"]),
+            "measured_reduced_volumes": _joined(same["final_reduced_volume"]),
+            "sharp_energy": energy.value, "sharp_energy_error": energy.error,
+            "fit_degree": energy.degree, "sharp_reduced_volume": measured.value,
+            "reference_at_nominal": at_nominal,
+            "deviation_at_nominal": energy.value / at_nominal - 1.0,
+            "reference_at_measured": at_measured,
+            "deviation_at_measured": energy.value / at_measured - 1.0,
+            "fit_reason": energy.reason,
+        })
+    return pd.DataFrame(rows, columns=LIMIT_COLUMNS)

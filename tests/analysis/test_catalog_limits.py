@@ -1,0 +1,55 @@
+"""The catalog's ε → 0 limits against the reference energies (analysis.catalog_limits)."""
+
+from __future__ import annotations
+
+import math
+
+import pandas as pd
+import pytest
+
+from analysis.catalog_limits import LIMIT_COLUMNS, sharp_interface_limits
+from analysis.reference import reference_reduced_energy
+
+WIDTHS = (0.15, 0.1, 0.075)
+
+
+def _frame(rows):
+    return pd.DataFrame(rows, columns=["branch", "reduced_volume", "interface_width",
+                                       "final_reduced_volume", "reduced_bending_energy"])
+
+
+def _relaxed(branch, reference, tau, slope, tau_shift=0.0, widths=WIDTHS):
+    """Runs whose energy lies ``slope`` ε above the reference at the measured τ = τ + shift."""
+    measured = tau + tau_shift
+    exact = float(reference_reduced_energy(measured, reference))
+    return [(branch, tau, eps, measured, exact * (1.0 + slope * eps)) for eps in widths]
+
+
+def test_the_limit_recovers_the_reference_and_tells_the_nominal_from_the_measured_tau():
+    """Energies linear in ε above the exact ones extrapolate back to them. A discocyte start whose
+    φ = 0 surface sits 0.01 above its nominal τ matches the reference at the measured τ, and is
+    off at the nominal one by the slope of the branch (E falls with τ)."""
+    rows = (_relaxed("prolate", "prolate", 0.8, 0.3)
+            + _relaxed("discocyte", "oblate", 0.7, 0.5, tau_shift=0.01)
+            + _relaxed("prolate", "prolate", 0.9, 0.2, widths=(0.1,)))  # one width: no limit
+    limits = sharp_interface_limits(_frame(rows))
+    assert list(limits.columns) == LIMIT_COLUMNS
+    assert sorted(zip(limits["branch"], limits["reduced_volume"])) == [("discocyte", 0.7),
+                                                                       ("prolate", 0.8)]
+    prolate = limits[limits["branch"] == "prolate"].iloc[0]
+    assert prolate["deviation_at_nominal"] == pytest.approx(0.0, abs=1e-9)
+    assert prolate["widths"] == "0.075, 0.1, 0.15"  # finest first
+    disc = limits[limits["branch"] == "discocyte"].iloc[0]
+    assert disc["reference_branch"] == "oblate"
+    assert disc["sharp_reduced_volume"] == pytest.approx(0.71, abs=1e-9)
+    assert disc["deviation_at_measured"] == pytest.approx(0.0, abs=1e-9)
+    assert disc["deviation_at_nominal"] < -0.01  # the reference at 0.7 lies above that at 0.71
+
+
+def test_failed_runs_are_left_out_and_a_single_surviving_width_gives_no_limit():
+    rows = _relaxed("prolate", "prolate", 0.85, 0.3)
+    rows[0] = (*rows[0][:3], math.nan, math.nan)  # the widest run failed
+    limits = sharp_interface_limits(_frame(rows))
+    assert len(limits) == 1 and limits.iloc[0]["widths"] == "0.075, 0.1"
+    rows[1] = (*rows[1][:3], math.nan, math.nan)
+    assert sharp_interface_limits(_frame(rows)).empty
