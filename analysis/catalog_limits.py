@@ -2,9 +2,13 @@
 ε → 0 for every branch start and nominal reduced volume that was relaxed at two or more widths.
 
 For each (branch, τ) of a catalog frame (:mod:`analysis.catalog`; ``branch`` is the run's initial
-shape, a ``discocyte`` start on the oblate branch) the energies and the measured reduced volumes
-of the φ = 0 surface at the widths ε are fitted by :func:`analysis.extrapolation.fit_sharp_interface_limit`
-(degree chosen there). The limit is compared with the exact axisymmetric energy of its reference
+shape, a ``discocyte`` start on the oblate branch) the energies at the widths ε are fitted by
+:func:`analysis.extrapolation.fit_sharp_interface_limit` under two laws, E₀ + a ε (its degree
+chosen there) and E₀ + b ε² (the same fit in the variable ε²: the profile's symmetry cancels the
+O(ε) term of the energy at c0 = 0, and the prolate relaxations of docs/catalog.md follow it), and
+the one with the smaller residual is the limit; ``law_spread`` is the difference between the two
+E₀, what the choice of law is worth. τ_meas of the φ = 0 surface is extrapolated linearly in ε.
+The limit is compared with the exact axisymmetric energy of its reference
 branch (:func:`analysis.reference.reference_reduced_energy`) twice: at the nominal τ and at the
 extrapolated τ_meas, since a run whose φ = 0 surface drifted is a point at another τ of the same
 curve. Energies are E_b/(8πκ), τ dimensionless; ``deviation_*`` are relative,
@@ -26,7 +30,8 @@ __all__ = ["LIMIT_COLUMNS", "sharp_interface_limits"]
 #: Columns of :func:`sharp_interface_limits`, one row per (branch, reduced_volume).
 LIMIT_COLUMNS = [
     "branch", "reference_branch", "reduced_volume", "widths", "energies", "measured_reduced_volumes",
-    "sharp_energy", "sharp_energy_error", "fit_degree", "sharp_reduced_volume",
+    "sharp_energy", "sharp_energy_error", "fit_law", "law_spread", "sharp_energy_linear",
+    "sharp_energy_quadratic", "sharp_reduced_volume",
     "reference_at_nominal", "deviation_at_nominal", "reference_at_measured",
     "deviation_at_measured", "fit_reason",
 ]
@@ -47,7 +52,8 @@ def sharp_interface_limits(frame: pd.DataFrame) -> pd.DataFrame:
     """Return the ε → 0 limits of a catalog frame, one row per (branch, nominal τ) with at least
     two distinct widths whose run has a finite energy and τ_meas (columns :data:`LIMIT_COLUMNS`;
     ``widths``, ``energies`` and ``measured_reduced_volumes`` list the fitted points, finest
-    width first; ``sharp_energy_error`` is the fit's 1-σ error, NaN without a degree of freedom;
+    width first; ``sharp_energy_error`` is the chosen law's 1-σ error, NaN without a degree of
+    freedom (two widths, which both laws fit exactly: the ε² law is taken);
     references outside the tabulated range of a branch are NaN).
 
     A (branch, τ) relaxed at several widths but failed at all but one gives no row: one width has
@@ -61,7 +67,12 @@ def sharp_interface_limits(frame: pd.DataFrame) -> pd.DataFrame:
         if same["interface_width"].nunique() < 2:
             continue
         same = same.sort_values("interface_width")
-        energy = fit_sharp_interface_limit(same["interface_width"], same["reduced_bending_energy"])
+        widths = same["interface_width"].to_numpy(dtype=float)
+        energies = same["reduced_bending_energy"].to_numpy(dtype=float)
+        fits = {"linear": fit_sharp_interface_limit(widths, energies),
+                "quadratic": fit_sharp_interface_limit(widths**2, energies, degree=1)}
+        law = min(fits, key=lambda name: (fits[name].residual, name != "quadratic"))
+        energy = fits[law]
         measured = fit_sharp_interface_limit(same["interface_width"], same["final_reduced_volume"])
         reference = reference_branch(str(branch))
         at_nominal = _reference(float(tau), reference)
@@ -73,7 +84,12 @@ def sharp_interface_limits(frame: pd.DataFrame) -> pd.DataFrame:
             "energies": _joined(same["reduced_bending_energy"]),
             "measured_reduced_volumes": _joined(same["final_reduced_volume"]),
             "sharp_energy": energy.value, "sharp_energy_error": energy.error,
-            "fit_degree": energy.degree, "sharp_reduced_volume": measured.value,
+            "fit_law": ("E0 + b eps^2" if law == "quadratic" else "E0 + a eps"
+                        if energy.degree == 1 else f"degree {energy.degree} in eps"),
+            "law_spread": abs(fits["linear"].value - fits["quadratic"].value),
+            "sharp_energy_linear": fits["linear"].value,
+            "sharp_energy_quadratic": fits["quadratic"].value,
+            "sharp_reduced_volume": measured.value,
             "reference_at_nominal": at_nominal,
             "deviation_at_nominal": energy.value / at_nominal - 1.0,
             "reference_at_measured": at_measured,

@@ -18,11 +18,11 @@ def _frame(rows):
                                        "final_reduced_volume", "reduced_bending_energy"])
 
 
-def _relaxed(branch, reference, tau, slope, tau_shift=0.0, widths=WIDTHS):
-    """Runs whose energy lies ``slope`` ε above the reference at the measured τ = τ + shift."""
+def _relaxed(branch, reference, tau, slope, tau_shift=0.0, widths=WIDTHS, power=1):
+    """Runs whose energy lies ``slope`` ε^power above the reference at the measured τ = τ + shift."""
     measured = tau + tau_shift
     exact = float(reference_reduced_energy(measured, reference))
-    return [(branch, tau, eps, measured, exact * (1.0 + slope * eps)) for eps in widths]
+    return [(branch, tau, eps, measured, exact * (1.0 + slope * eps**power)) for eps in widths]
 
 
 def test_the_limit_recovers_the_reference_and_tells_the_nominal_from_the_measured_tau():
@@ -34,8 +34,8 @@ def test_the_limit_recovers_the_reference_and_tells_the_nominal_from_the_measure
             + _relaxed("prolate", "prolate", 0.9, 0.2, widths=(0.1,)))  # one width: no limit
     limits = sharp_interface_limits(_frame(rows))
     assert list(limits.columns) == LIMIT_COLUMNS
-    assert sorted(zip(limits["branch"], limits["reduced_volume"])) == [("discocyte", 0.7),
-                                                                       ("prolate", 0.8)]
+    pairs = sorted(zip(limits["branch"], limits["reduced_volume"], strict=True))
+    assert pairs == [("discocyte", 0.7), ("prolate", 0.8)]
     prolate = limits[limits["branch"] == "prolate"].iloc[0]
     assert prolate["deviation_at_nominal"] == pytest.approx(0.0, abs=1e-9)
     assert prolate["widths"] == "0.075, 0.1, 0.15"  # finest first
@@ -53,3 +53,18 @@ def test_failed_runs_are_left_out_and_a_single_surviving_width_gives_no_limit():
     assert len(limits) == 1 and limits.iloc[0]["widths"] == "0.075, 0.1"
     rows[1] = (*rows[1][:3], math.nan, math.nan)
     assert sharp_interface_limits(_frame(rows)).empty
+
+
+def test_the_law_that_fits_the_widths_is_the_limit():
+    """Energies quadratic in ε (the symmetric profile's law) are extrapolated by the ε² law,
+    those linear in ε by the straight line; each recovers the reference, and the other law's
+    limit, wrong by what the curvature of the data implies, is the spread."""
+    quadratic = _relaxed("prolate", "prolate", 0.85, 2.0, power=2)
+    linear = _relaxed("oblate", "oblate", 0.9, 0.3)
+    limits = sharp_interface_limits(_frame(quadratic + linear)).set_index("branch")
+    assert limits.loc["prolate", "fit_law"] == "E0 + b eps^2"
+    assert limits.loc["oblate", "fit_law"] == "E0 + a eps"
+    for branch in ("prolate", "oblate"):
+        assert limits.loc[branch, "deviation_at_nominal"] == pytest.approx(0.0, abs=1e-9)
+    # a line through 2ε² at 0.075–0.15 has its intercept ≈ 2·0.075·0.15 below: −2.2 %
+    assert limits.loc["prolate", "law_spread"] > 0.01 * limits.loc["prolate", "sharp_energy"]
