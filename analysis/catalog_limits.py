@@ -4,12 +4,13 @@
 For each (branch, τ) of a catalog frame (:mod:`analysis.catalog`; ``branch`` is the run's initial
 shape, a ``discocyte`` start on the oblate branch) the energies at the widths ε are fitted by
 :func:`analysis.extrapolation.fit_sharp_interface_limit` under two laws, E₀ + a ε (its degree
-chosen there) and E₀ + b ε² (the same fit in the variable ε²: the profile's symmetry cancels the
-O(ε) term of the energy at c0 = 0, and the prolate relaxations of docs/catalog.md follow it), and
-the one with the smaller residual is the limit; ``law_spread`` is the difference between the two
-E₀, what the choice of law is worth. τ_meas of the φ = 0 surface is extrapolated linearly in ε.
-The limit is compared with the exact axisymmetric energy of its reference
-branch (:func:`analysis.reference.reference_reduced_energy`) twice: at the nominal τ and at the
+chosen there) and E₀ + b ε² (the same fit in the variable ε²: a symmetric profile's energy has
+no O(ε) term at c0 = 0, and some of the catalog's prolate runs follow it more closely than the
+line), and the one with the smaller residual is the limit (a tie, as with two widths, goes to
+the line); ``law_spread`` is the difference between the two E₀, what the choice of law is
+worth. τ_meas of the φ = 0 surface is extrapolated linearly in ε.
+The limit is compared with the exact axisymmetric energy of its reference branch
+(:func:`analysis.reference.reference_reduced_energy`) twice: at the nominal τ and at the
 extrapolated τ_meas, since a run whose φ = 0 surface drifted is a point at another τ of the same
 curve. Energies are E_b/(8πκ), τ dimensionless; ``deviation_*`` are relative,
 (ours − reference)/reference.
@@ -53,7 +54,7 @@ def sharp_interface_limits(frame: pd.DataFrame) -> pd.DataFrame:
     two distinct widths whose run has a finite energy and τ_meas (columns :data:`LIMIT_COLUMNS`;
     ``widths``, ``energies`` and ``measured_reduced_volumes`` list the fitted points, finest
     width first; ``sharp_energy_error`` is the chosen law's 1-σ error, NaN without a degree of
-    freedom (two widths, which both laws fit exactly: the ε² law is taken);
+    freedom (two widths, which both laws fit exactly: the straight line is taken);
     references outside the tabulated range of a branch are NaN).
 
     A (branch, τ) relaxed at several widths but failed at all but one gives no row: one width has
@@ -71,7 +72,7 @@ def sharp_interface_limits(frame: pd.DataFrame) -> pd.DataFrame:
         energies = same["reduced_bending_energy"].to_numpy(dtype=float)
         fits = {"linear": fit_sharp_interface_limit(widths, energies),
                 "quadratic": fit_sharp_interface_limit(widths**2, energies, degree=1)}
-        law = min(fits, key=lambda name: (fits[name].residual, name != "quadratic"))
+        law = min(fits, key=lambda name: (fits[name].residual, name != "linear"))
         energy = fits[law]
         measured = fit_sharp_interface_limit(same["interface_width"], same["final_reduced_volume"])
         reference = reference_branch(str(branch))

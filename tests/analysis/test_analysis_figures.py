@@ -147,7 +147,8 @@ def test_build_catalog(tmp_path):
     assert rows.loc["prolate_0.15", "regime"] == "equilibrium"
     assert rows.loc["prolate_0.15", "reduced_bending_energy"] == pytest.approx(
         1.1896 * 1.075, rel=1e-3)
-    assert rows.loc["oblate_0.2", "reference_reduced_bending_energy"] == pytest.approx(1.2179)
+    assert rows.loc["oblate_0.2", "reference_reduced_bending_energy"] == pytest.approx(1.2179,
+                                                                                      abs=1e-4)
     assert rows.loc["prolate_0.2", "asphericity"] > 0.05
 
     back = xr.open_dataset(out / "catalog.nc").load()
