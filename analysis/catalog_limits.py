@@ -72,7 +72,9 @@ def sharp_interface_limits(frame: pd.DataFrame) -> pd.DataFrame:
         energies = same["reduced_bending_energy"].to_numpy(dtype=float)
         fits = {"linear": fit_sharp_interface_limit(widths, energies),
                 "quadratic": fit_sharp_interface_limit(widths**2, energies, degree=1)}
-        law = min(fits, key=lambda name: (fits[name].residual, name != "linear"))
+        tie = 1e-9 * float(np.max(np.abs(energies)))  # both exact, as with two widths
+        law = ("quadratic" if fits["quadratic"].residual < fits["linear"].residual - tie
+               else "linear")
         energy = fits[law]
         measured = fit_sharp_interface_limit(same["interface_width"], same["final_reduced_volume"])
         reference = reference_branch(str(branch))
