@@ -76,7 +76,7 @@ def measure(time: float, phi: np.ndarray, sigma: np.ndarray, model: VesicleModel
         volume=volume,
         area=area,
         reduced_volume_measured=reduced_volume(volume, area),
-        diffuse_volume=float(np.sum(0.5 * (1.0 - phi))) * dv,
+        diffuse_volume=model.diffuse_volume(phi),
         diffuse_area=model.diffuse_area(),
         bending_energy=bending_energy,
         inclination_angle=inclination_angle(gyration),
