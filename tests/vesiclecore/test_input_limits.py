@@ -32,10 +32,14 @@ def _vesicle(*args, env=None):
 
 
 def _refusal(tmp_path, options, expected_code, fragment, timeout=120):
-    """Run the command line; check its status, its one error line and that nothing was written."""
+    """Run the command line; check its status, its one error line and that nothing was written.
+
+    The command gets an empty kernel cache of its own, so that a refusal that compiled kernels
+    would show in its time whatever the session compiled before (tests/conftest.py)."""
     output = tmp_path / "run.nc"
+    env = dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path / "kernel-cache"))
     start = time.perf_counter()
-    process = _vesicle("run", *options, "--output", str(output))
+    process = _vesicle("run", *options, "--output", str(output), env=env)
     _out, err = process.communicate(timeout=timeout)
     errors = [line for line in err.splitlines() if line.startswith("vesicle: error:")]
     assert process.returncode == expected_code, err

@@ -55,6 +55,11 @@ def _contents(directory):
     return {p.name: p.read_bytes() for p in directory.rglob("*") if p.is_file()}
 
 
+# The tests of finished_run form one xdist group: one worker runs them, so that the command-line
+# run of the fixture is made once per session (pyproject.toml: --dist loadgroup).
+ON_THE_FINISHED_RUN = pytest.mark.xdist_group("finished_run")
+
+
 @pytest.fixture(scope="module")
 def finished_run(tmp_path_factory):
     """A completed run file of RUN_OPTIONS, written by the command line."""
@@ -110,6 +115,7 @@ def _file_as_directory(directory):
      "0.97 here)"),
 ], ids=["empty", "root", "directory", "file-as-directory", "text-file", "foreign-netcdf",
         "other-parameters"])
+@ON_THE_FINISHED_RUN
 def test_command_line_refuses_an_output_before_the_first_step(tmp_path, finished_run,
                                                               make_output, message):
     output, options = make_output(tmp_path, finished_run)
@@ -157,6 +163,7 @@ def test_command_line_refuses_an_unwritable_output(tmp_path, monkeypatch, in_pro
     assert _contents(tmp_path) == before
 
 
+@ON_THE_FINISHED_RUN
 def test_the_run_file_estimate_is_an_upper_bound(finished_run):
     """The written file is smaller than the estimate, which counts its fields as incompressible;
     a need beyond the free space is refused."""
@@ -174,6 +181,7 @@ def test_the_run_file_estimate_is_an_upper_bound(finished_run):
     ("text-file", ["--overwrite"]),
     ("other-parameters", ["--overwrite", "--reduced-volume", "0.97"]),
 ])
+@ON_THE_FINISHED_RUN
 def test_command_line_replaces_a_run_of_the_same_parameters_or_on_request(
         tmp_path, finished_run, existing, options):
     output = tmp_path / "run.nc"

@@ -8,6 +8,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pytest
 from conftest import (
     HERE,
     REPO,
@@ -22,6 +23,24 @@ from conftest import (
 from vesicle_workflow import runids, runtable
 
 GRID = HERE / "config_grid.yaml"
+DEFAULT_CONFIG = REPO / "config" / "config.yaml"
+
+
+# The tests of one finished state or of one dry run share it (a module fixture); each group runs
+# on one worker, so that the state is built once per session (pyproject.toml: --dist loadgroup).
+@pytest.fixture(scope="module")
+def default_dry_run(tmp_path_factory):
+    """The dry run of the default config in an empty working directory."""
+    return snakemake(tmp_path_factory.mktemp("default_dry_run"), "-n", configfile=DEFAULT_CONFIG)
+
+
+@pytest.fixture(scope="module")
+def finished_grid(tmp_path_factory):
+    """A working directory in which the whole DAG of config_grid.yaml is done (--touch), with that
+    config as grid.yaml. The tests only plan in it (-n), which changes nothing there."""
+    workdir = tmp_path_factory.mktemp("finished_grid")
+    mark_all_done(workdir, write_config(workdir / "grid.yaml", load_config("config_grid.yaml")))
+    return workdir
 
 
 def test_lint_is_clean(workdir):
@@ -64,8 +83,6 @@ def test_dry_run_with_a_snakemake_that_lacks_the_project(workdir):
     """A Snakemake from an environment without this project plans the sweep from the checkout:
     Snakemake puts the Snakefile's directory on sys.path (the solver and the analysis library),
     and common.smk adds workflow/ for the planning library (vesicle_workflow)."""
-    import pytest
-
     code = (
         "import importlib.util, sys\n"
         "sys.meta_path[:] = [f for f in sys.meta_path if '__editable__' not in f.__module__]\n"
@@ -85,8 +102,9 @@ def test_dry_run_with_a_snakemake_that_lacks_the_project(workdir):
     assert planned_jobs(done.stdout)["simulate"] == 16
 
 
-def test_default_config_plans_the_documented_sweep(workdir):
-    done = snakemake(workdir, "-n", configfile=REPO / "config" / "config.yaml")
+@pytest.mark.xdist_group("default_dry_run")
+def test_default_config_plans_the_documented_sweep(default_dry_run):
+    done = default_dry_run
     assert done.returncode == 0, done.stderr
     jobs = planned_jobs(done.stdout)
     seeded = planned_run_ids(done.stdout)
@@ -95,13 +113,14 @@ def test_default_config_plans_the_documented_sweep(workdir):
     assert jobs["run_view"] == len(seeded)  # one figure of each run, for the report
 
 
-def test_dry_run_shows_the_solvers_grid_and_memory_estimate(workdir):
+@pytest.mark.xdist_group("default_dry_run")
+def test_dry_run_shows_the_solvers_grid_and_memory_estimate(default_dry_run):
     """Each simulate job shows N and requests the solver's memory estimate (with the margin); a
     seeded run is on its seed's grid."""
     from vesiclecore.config import SimulationParameters
 
-    config = _validated(load_config_file(REPO / "config" / "config.yaml"))
-    done = snakemake(workdir, "-n", configfile=REPO / "config" / "config.yaml")
+    config = _validated(load_config_file(DEFAULT_CONFIG))
+    done = default_dry_run
     assert done.returncode == 0, done.stderr
     shown = planned_resources(done.stdout)
     table = runtable.build_run_table(config, check=False)
@@ -158,16 +177,16 @@ def test_inconsistent_seeding_stops_before_any_job(workdir):
     assert "no run of seed sweep 'equilibrium' has reduced_volume = 0.85" in done.stdout + done.stderr
 
 
-def test_editing_one_value_replans_only_its_runs(workdir):
+@pytest.mark.xdist_group("finished_grid")
+def test_editing_one_value_replans_only_its_runs(finished_grid, tmp_path):
+    workdir = finished_grid
     config = load_config("config_grid.yaml")
-    original = write_config(workdir / "grid.yaml", config)
-    mark_all_done(workdir, original)
-    assert planned_jobs(snakemake(workdir, "-n", configfile=original).stdout) == {}
+    assert planned_jobs(snakemake(workdir, "-n", configfile=workdir / "grid.yaml").stdout) == {}
     before = set(runtable.build_run_table(_validated(config)).index)
 
     # One value of one axis: the 8 runs at that value, and the sweep-level products.
     config["sweeps"]["grid"]["grid"]["reduced_volume"] = [0.8, 0.95]
-    edited = write_config(workdir / "edited.yaml", config)
+    edited = write_config(tmp_path / "edited.yaml", config)
     done = snakemake(workdir, "-n", configfile=edited)
     jobs = planned_jobs(done.stdout)
     assert jobs == {
@@ -184,16 +203,16 @@ def test_editing_one_value_replans_only_its_runs(workdir):
     assert new.isdisjoint(before)
 
 
-def test_equivalent_spellings_and_job_settings_replan_nothing(workdir):
+@pytest.mark.xdist_group("finished_grid")
+def test_equivalent_spellings_and_job_settings_replan_nothing(finished_grid, tmp_path):
     config = load_config("config_grid.yaml")
-    mark_all_done(workdir, write_config(workdir / "grid.yaml", config))
     # The same values written differently, and settings of how jobs run (threads, timeout),
     # are not changes of any run.
     config["sweeps"]["grid"]["grid"]["viscosity_ratio"] = [1.0, 5]
     config["sweeps"]["grid"]["grid"]["interface_width"] = [0.10, 0.2000000000001]
     config["sweeps"]["grid"]["parameters"]["end_time"] = 0.50000000000001
     config["simulate"] = {"threads": 2, "timeout_minutes": 30}
-    done = snakemake(workdir, "-n", configfile=write_config(workdir / "same.yaml", config))
+    done = snakemake(finished_grid, "-n", configfile=write_config(tmp_path / "same.yaml", config))
     assert done.returncode == 0, done.stderr
     assert planned_jobs(done.stdout) == {}, done.stdout
 

@@ -25,6 +25,10 @@ xr = pytest.importorskip("xarray")
 for _module in ("analysis.summary", "analysis.sweep", "analysis.catalog", "analysis.phase_diagram"):
     pytest.importorskip(_module)
 
+# The tests share one sweep (the module's fixture): one worker runs them all, so that the sweep
+# runs once per session; it starts first (tests/conftest.py, pyproject.toml: --dist loadgroup).
+pytestmark = pytest.mark.xdist_group("tiny_sweep")
+
 TINY = HERE / "config_tiny.yaml"
 #: Variables of results/sweep.nc documented in docs/analysis.md.
 SWEEP_VARIABLES = (
