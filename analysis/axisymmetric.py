@@ -43,7 +43,8 @@ import pandas as pd
 from scipy.optimize import brentq, minimize
 
 __all__ = ["AXISYMMETRIC_BRANCHES", "BRANCH_MODES", "AxisymmetricShape", "minimise_shape",
-           "initial_coefficients", "branch_shapes", "reference_table", "write_reference_table"]
+           "initial_coefficients", "branch_shapes", "neck_radius", "reference_table",
+           "write_reference_table"]
 
 log = logging.getLogger(__name__)
 
@@ -118,6 +119,23 @@ def _heights(x: np.ndarray, points: int):
     psi, _curvature, r, ds, _ = _curve(x, points)
     z = -np.cumsum(np.sin(psi) * ds)
     return float((z.max() - z.min()) / (2.0 * r.max())), float(z[-1])
+
+
+def neck_radius(shape: AxisymmetricShape, points: int = DEFAULT_POINTS) -> float:
+    """The distance from the symmetry axis of the shape's narrowest neck, in R (the radius of the
+    sphere of equal volume, R = τ^(1/3) R_A): the smallest local minimum of r(s) between the
+    poles (the stomatocyte's neck, through which the invagination opens, or a dumbbell's
+    waist); NaN for a shape without one (convex) or not converged. A phase field of width ε
+    keeps the stomatocyte's channel open only while it is several ε wide (docs/physics.md,
+    "Initial shapes")."""
+    if not shape.converged:
+        return math.nan
+    r = _curve(np.asarray(shape.coefficients, dtype=float), points)[2]
+    inner = r[1:-1]
+    minima = (inner < r[:-2]) & (inner < r[2:])
+    if not minima.any():
+        return math.nan
+    return float(inner[minima].min() * shape.reduced_volume ** (-1.0 / 3.0))
 
 
 def _on_branch(branch: str, x: np.ndarray, ratio: float, points: int) -> bool:

@@ -28,7 +28,7 @@ import numpy as np
 import pandas as pd
 from scipy.interpolate import PchipInterpolator
 
-from analysis.catalog_limits import sharp_interface_limits
+from analysis.catalog_limits import relaxed_on_branch, sharp_interface_limits
 from analysis.reference import reference_branch
 
 __all__ = ["BRANCH_PAIRS", "PUBLISHED_CROSSINGS", "SHARP_LIMIT", "branch_energies",
@@ -53,9 +53,9 @@ def branch_energies(frame: pd.DataFrame) -> dict:
     """Return {(branch, ε): (τ, E, δE)} from a catalog frame (sorted by τ), for every width, and
     for ε = :data:`SHARP_LIMIT` the ε → 0 values where each nominal τ of the branch has ≥ 2 widths.
 
-    Rows without a finite energy or τ_meas (failed runs) are left out."""
-    ok = frame[np.isfinite(frame["reduced_bending_energy"].to_numpy(dtype=float))
-               & np.isfinite(frame["final_reduced_volume"].to_numpy(dtype=float))].copy()
+    Rows that hold no point of their branch (failed or pinched runs,
+    :func:`analysis.catalog_limits.relaxed_on_branch`) are left out."""
+    ok = relaxed_on_branch(frame).copy()
     ok["reference_branch"] = [_branch_of(b) for b in ok["branch"]]
     limits = sharp_interface_limits(ok)
     limits["reference_branch"] = [_branch_of(b) for b in limits["branch"]]

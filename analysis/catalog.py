@@ -28,7 +28,7 @@ import xarray as xr
 
 from analysis import files, plotting
 from analysis.branch_crossings import catalog_crossings
-from analysis.catalog_limits import sharp_interface_limits
+from analysis.catalog_limits import relaxed_on_branch, sharp_interface_limits
 from analysis.inclination import grid_spacing
 from analysis.reference import (
     BRANCHES,
@@ -336,7 +336,12 @@ def plot_energy(frame: pd.DataFrame, path_stem, crossings: pd.DataFrame | None =
                 alpha=0.6)
         ax.plot(table["reduced_volume"], table[f"{branch}_reduced_energy"], marker, color=color,
                 ms=3, alpha=0.6, label=f"{branch}, reference (axisymmetric minimisation)")
-    ok = frame[np.isfinite(frame["reduced_bending_energy"].to_numpy(dtype=float))]
+    ok = relaxed_on_branch(frame)
+    pinched = frame[(frame["shape_class"].astype(str) == "pinched")
+                    & np.isfinite(frame["reduced_bending_energy"].to_numpy(dtype=float))]
+    if not pinched.empty:  # on no branch: shown, but not fitted or interpolated
+        ax.plot(pinched["final_reduced_volume"], pinched["reduced_bending_energy"], "x",
+                color="0.4", label="pinched (neck closed or split), on no branch")
     for branch, group in ok.groupby("branch"):
         # a branch is drawn like its reference branch (the discocyte start like the oblate one)
         color, marker = styles.get(reference_branch(branch) or branch, ("#2ca02c", "^"))
@@ -367,7 +372,7 @@ def plot_energy(frame: pd.DataFrame, path_stem, crossings: pd.DataFrame | None =
             ax.axvline(finest["published"], color="0.3", ls=":", lw=1,
                        label=f"{first}/{second}, Seifert, Berndl & Lipowsky (1991): "
                              f"{finest['published']:g}")
-    if ok.empty:
+    if ok.empty and pinched.empty:
         ax.text(0.5, 0.5, "no equilibrium run with an energy", ha="center", va="center",
                 transform=ax.transAxes)
     ax.set_xlabel("reduced volume of the $\\phi$ = 0 surface, $\\tau$")

@@ -26,7 +26,7 @@ import pandas as pd
 from analysis.extrapolation import fit_sharp_interface_limit
 from analysis.reference import reference_branch, reference_reduced_energy
 
-__all__ = ["LIMIT_COLUMNS", "sharp_interface_limits"]
+__all__ = ["LIMIT_COLUMNS", "relaxed_on_branch", "sharp_interface_limits"]
 
 #: Columns of :func:`sharp_interface_limits`, one row per (branch, reduced_volume).
 LIMIT_COLUMNS = [
@@ -36,6 +36,17 @@ LIMIT_COLUMNS = [
     "reference_at_nominal", "deviation_at_nominal", "reference_at_measured",
     "deviation_at_measured", "fit_reason",
 ]
+
+
+def relaxed_on_branch(frame: pd.DataFrame) -> pd.DataFrame:
+    """The rows of a catalog frame that hold a point of their branch: a finite energy and τ_meas
+    (not failed) and a closed vesicle (not ``pinched``, :mod:`analysis.shape_classes`: a
+    stomatocyte whose neck closed holds the energy of two nested spheres, not of its branch)."""
+    keep = (np.isfinite(frame["reduced_bending_energy"].to_numpy(dtype=float))
+            & np.isfinite(frame["final_reduced_volume"].to_numpy(dtype=float)))
+    if "shape_class" in frame:
+        keep &= (frame["shape_class"].astype(str) != "pinched").to_numpy()
+    return frame[keep]
 
 
 def _joined(values) -> str:
@@ -51,18 +62,17 @@ def _reference(tau: float, branch: str | None) -> float:
 
 def sharp_interface_limits(frame: pd.DataFrame) -> pd.DataFrame:
     """Return the ε → 0 limits of a catalog frame, one row per (branch, nominal τ) with at least
-    two distinct widths whose run has a finite energy and τ_meas (columns :data:`LIMIT_COLUMNS`;
-    ``widths``, ``energies`` and ``measured_reduced_volumes`` list the fitted points, finest
-    width first; ``sharp_energy_error`` is the chosen law's 1-σ error, NaN without a degree of
-    freedom (two widths, which both laws fit exactly: the straight line is taken);
-    references outside the tabulated range of a branch are NaN).
+    two distinct widths whose run holds a point of its branch (:func:`relaxed_on_branch`;
+    columns :data:`LIMIT_COLUMNS`; ``widths``, ``energies`` and ``measured_reduced_volumes``
+    list the fitted points, finest width first; ``sharp_energy_error`` is the chosen law's 1-σ
+    error, NaN without a degree of freedom (two widths, which both laws fit exactly: the
+    straight line is taken); references outside the tabulated range of a branch are NaN).
 
     A (branch, τ) relaxed at several widths but failed at all but one gives no row: one width has
     no limit."""
     needed = ("branch", "reduced_volume", "interface_width", "final_reduced_volume",
               "reduced_bending_energy")
-    ok = frame[np.isfinite(frame["reduced_bending_energy"].to_numpy(dtype=float))
-               & np.isfinite(frame["final_reduced_volume"].to_numpy(dtype=float))]
+    ok = relaxed_on_branch(frame)
     rows = []
     for (branch, tau), same in ok[list(needed)].groupby(["branch", "reduced_volume"]):
         if same["interface_width"].nunique() < 2:

@@ -19,10 +19,18 @@ Measures (all from :mod:`vesiclecore.shape_measures` plus a convex hull):
   vesicle (ellipsoids, discocytes, dumbbells), > 0 when it lies in outside fluid, as in the
   invagination of a stomatocyte, whose wall surrounds it;
 * area, volume and reduced volume τ = 6√π V/A^{3/2} of the φ = 0 mesh (docs/physics.md,
-  "Measured quantities": what users are told, not the diffuse integrals).
+  "Measured quantities": what users are told, not the diffuse integrals);
+* topology: the pieces of the interior (φ < 0) and the pockets of outside fluid (φ > 0) that
+  touch no face of the box, each counted when it has at least ``MIN_COMPONENT_CELLS`` grid
+  points (face-connected). A closed vesicle is one piece with no pocket; a stomatocyte whose
+  neck closed (the phase field's channel to the invagination pinched shut, which happens once the
+  neck is narrower than a few ε) encloses a pocket, a vesicle that budded off is several pieces.
 
 Classes (``shape_class``, docs/analysis.md) and the finer ``variant``:
 
+* ``pinched``: the topology of a closed vesicle is lost, variant ``split`` (several pieces) or
+  ``enclosed pocket`` (outside fluid sealed inside); such a state is on no branch of the
+  catalog, whatever its other measures;
 * ``sphere``: convex and (a1 − a3)/a1 below ``sphere_tolerance``;
 * concave (convexity < ``convex_threshold``) and asymmetric (> ``asymmetry_threshold``) or
   hollow (centre phase field > 0): ``stomatocyte`` (variant ``cup``);
@@ -37,6 +45,7 @@ import math
 from dataclasses import asdict, dataclass
 
 import numpy as np
+from scipy import ndimage
 from scipy.spatial import ConvexHull, QhullError
 
 from vesiclecore import shape_measures
@@ -49,7 +58,13 @@ __all__ = [
     "classify_shape",
     "describe_shape",
     "principal_frame_mesh",
+    "topology",
+    "MIN_COMPONENT_CELLS",
 ]
+
+#: Grid points below which a connected region of φ < 0 or φ > 0 is grid noise, not a piece or a
+#: pocket (a 3 × 3 × 3 block).
+MIN_COMPONENT_CELLS = 27
 
 
 @dataclass(frozen=True)
@@ -80,6 +95,8 @@ class ShapeDescription:
     reduced_volume: float
     dimple: float = math.nan
     centre_phase_field: float = math.nan
+    pieces: int = 1
+    enclosed_pockets: int = 0
 
     def as_dict(self) -> dict:
         """Return the fields as a plain dict."""
@@ -112,15 +129,21 @@ def classify_shape(
     thresholds: ShapeThresholds | None = None,
     dimple: float = math.nan,
     centre_phase_field: float = math.nan,
+    pieces: int = 1,
+    enclosed_pockets: int = 0,
 ) -> tuple[str, str]:
-    """Return (shape_class, variant) from semi-axes (R), convexity, asymmetry, dimple and the
-    phase field at the interior's centroid.
+    """Return (shape_class, variant) from semi-axes (R), convexity, asymmetry, dimple, the
+    phase field at the interior's centroid and the topology (:func:`topology`).
 
     NaN convexity, asymmetry, dimple or centre phase field (not measured) are treated as convex,
     symmetric, without dimple and with the centroid inside; the variant then says ``unknown
     convexity``.
     """
     th = thresholds or ShapeThresholds()
+    if pieces > 1:
+        return "pinched", "split"
+    if enclosed_pockets > 0:
+        return "pinched", "enclosed pocket"
     a = np.sort(np.asarray(semi_axes, dtype=float))[::-1]
     if a.shape != (3,) or not np.all(np.isfinite(a)) or a[2] <= 0.0:
         return "other", "invalid semi-axes"
@@ -192,6 +215,29 @@ def _centre_phase_field(phi) -> float:
     return float(map_coordinates(phi, np.reshape(centroid, (3, 1)), order=1, mode="nearest")[0])
 
 
+def topology(phi) -> tuple[int, int]:
+    """Return (pieces, enclosed pockets) of a phase field φ(z, y, x): the face-connected regions
+    of φ < 0 and those of φ > 0 touching no face of the box (outside fluid sealed in), each of at
+    least :data:`MIN_COMPONENT_CELLS` points. The outside fluid that reaches the box faces is
+    one region through the periodic images, so it is not counted."""
+    phi = np.asarray(phi)
+
+    def sizes(mask):
+        labels, count = ndimage.label(mask)
+        return labels, np.bincount(labels.ravel(), minlength=count + 1)
+
+    inside_labels, inside_sizes = sizes(phi < 0.0)
+    pieces = int(np.count_nonzero(inside_sizes[1:] >= MIN_COMPONENT_CELLS))
+    outside_labels, outside_sizes = sizes(phi > 0.0)
+    faces = np.concatenate([outside_labels[index].ravel() for index in (
+        np.s_[0], np.s_[-1], np.s_[:, 0], np.s_[:, -1], np.s_[:, :, 0], np.s_[:, :, -1])])
+    sealed = np.ones(outside_sizes.size, dtype=bool)
+    sealed[0] = False
+    sealed[np.unique(faces)] = False
+    pockets = int(np.count_nonzero(sealed & (outside_sizes >= MIN_COMPONENT_CELLS)))
+    return pieces, pockets
+
+
 def describe_shape(phi, spacing: float, thresholds: ShapeThresholds | None = None
                    ) -> ShapeDescription:
     """Measure and classify the vesicle of a phase field φ(z, y, x) with grid spacing h (R)."""
@@ -208,8 +254,9 @@ def describe_shape(phi, spacing: float, thresholds: ShapeThresholds | None = Non
     asymmetry = _interior_skewness(phi, spacing, axes)
     dimple = _dimple_depth(vertices, axes, spacing)
     centre = _centre_phase_field(phi)
+    pieces, pockets = topology(phi)
     shape_class, variant = classify_shape(semi_axes, convexity, asymmetry, thresholds, dimple,
-                                          centre)
+                                          centre, pieces, pockets)
     return ShapeDescription(
         shape_class=shape_class,
         variant=variant,
@@ -223,6 +270,8 @@ def describe_shape(phi, spacing: float, thresholds: ShapeThresholds | None = Non
         reduced_volume=float(6.0 * math.sqrt(math.pi) * volume / area**1.5),
         dimple=dimple,
         centre_phase_field=centre,
+        pieces=pieces,
+        enclosed_pockets=pockets,
     )
 
 

@@ -49,7 +49,7 @@ REGIMES = (
 REGIME_CODES = {name: code for code, name in enumerate(REGIMES)}
 
 #: Equilibrium shape classes (``shape_class``); the empty string marks "not determined".
-SHAPE_CLASSES = ("sphere", "prolate", "oblate", "stomatocyte", "other")
+SHAPE_CLASSES = ("sphere", "prolate", "oblate", "stomatocyte", "pinched", "other")
 
 #: name -> (long_name, unit, symbol as matplotlib mathtext). Unit "1": a pure number, "rad", or a
 #: product of the scales R, kappa, eta_out, tau_kappa (:func:`vesiclecore.provenance.unit_attributes`);

@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from analysis.axisymmetric import initial_coefficients, minimise_shape
+from analysis.axisymmetric import _stomatocyte_start, initial_coefficients, minimise_shape, neck_radius
 from analysis.branch_crossings import find_crossings
 from analysis.reference import equilibrium_reference
 
@@ -32,6 +32,18 @@ def test_a_start_that_slides_onto_another_branch_is_not_converged():
     start = initial_coefficients("oblate", 0.8, modes=12, points=400)
     shape = minimise_shape("prolate", 0.8, start, points=400)
     assert not shape.converged and shape.height_over_diameter < 1.0
+
+
+def test_the_stomatocyte_opens_through_a_neck_a_few_widths_wide():
+    """16 modes, 400 arcs (a second): the stomatocyte at τ = 0.6 opens through a neck about 0.2 R
+    from the axis (narrower with more modes: 0.15 at the table's 40), and a convex prolate
+    shape has none."""
+    cup = _stomatocyte_start(0.6, 16, 400)
+    assert cup.converged, cup.message
+    assert 0.12 < neck_radius(cup, 400) < 0.3
+    convex = minimise_shape("prolate", 0.95,
+                            initial_coefficients("prolate", 0.95, modes=12, points=400), points=400)
+    assert convex.converged and np.isnan(neck_radius(convex, 400))
 
 
 def test_an_unknown_branch_is_refused_by_name():

@@ -7,7 +7,7 @@ import math
 import pandas as pd
 import pytest
 
-from analysis.catalog_limits import LIMIT_COLUMNS, sharp_interface_limits
+from analysis.catalog_limits import LIMIT_COLUMNS, relaxed_on_branch, sharp_interface_limits
 from analysis.reference import reference_reduced_energy
 
 WIDTHS = (0.15, 0.1, 0.075)
@@ -53,6 +53,17 @@ def test_failed_runs_are_left_out_and_a_single_surviving_width_gives_no_limit():
     assert len(limits) == 1 and limits.iloc[0]["widths"] == "0.075, 0.1"
     rows[1] = (*rows[1][:3], math.nan, math.nan)
     assert sharp_interface_limits(_frame(rows)).empty
+
+
+def test_a_pinched_run_holds_no_point_of_its_branch():
+    """A stomatocyte whose neck closed at the finest width is left out of the limit, which then
+    rests on the two wider runs."""
+    rows = _relaxed("stomatocyte", "stomatocyte", 0.6, 0.3)
+    frame = _frame(rows).assign(shape_class=["stomatocyte", "stomatocyte", "pinched"])
+    assert list(relaxed_on_branch(frame)["interface_width"]) == [0.15, 0.1]
+    limits = sharp_interface_limits(frame)
+    assert len(limits) == 1 and limits.iloc[0]["widths"] == "0.1, 0.15"
+    assert sharp_interface_limits(frame.assign(shape_class="pinched")).empty
 
 
 def test_the_law_that_fits_the_widths_is_the_limit():

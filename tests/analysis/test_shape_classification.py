@@ -4,9 +4,22 @@ import math
 
 import numpy as np
 import pytest
-from synthetic_runs import cup_phi, discocyte_phi, ellipsoid_phi, oblate_axes, prolate_axes
+from synthetic_runs import (
+    cup_phi,
+    discocyte_phi,
+    ellipsoid_phi,
+    oblate_axes,
+    prolate_axes,
+    sphere_distance,
+)
 
-from analysis.shape_classes import asphericity, classify_shape, describe_shape, triaxiality
+from analysis.shape_classes import (
+    asphericity,
+    classify_shape,
+    describe_shape,
+    topology,
+    triaxiality,
+)
 
 N, L, EPS = 32, 4.0, 0.15
 H = L / N
@@ -47,6 +60,27 @@ def test_cup_is_a_stomatocyte():
     assert shape.shape_class == "stomatocyte", shape
     assert shape.variant == "cup"
     assert shape.convexity < 0.85
+
+
+def test_a_cup_whose_neck_closed_and_a_split_vesicle_are_pinched():
+    """The open cup is one closed vesicle; the same balls with the inner one sealed inside (the
+    neck closed) enclose a pocket of outside fluid, and two balls are two pieces: neither is on
+    a branch, whatever their other measures."""
+    assert topology(cup_phi(N, L, 0.12)) == (1, 0)
+    sealed = describe_shape(cup_phi(N, L, 0.12, outer=1.3, inner=0.6, offset=0.3), H)
+    assert (sealed.pieces, sealed.enclosed_pockets) == (1, 1)
+    assert (sealed.shape_class, sealed.variant) == ("pinched", "enclosed pocket")
+    c = (np.arange(N) + 0.5) * H - L / 2
+    z, y, x = np.meshgrid(c, c, c, indexing="ij")
+    distance = np.minimum(sphere_distance(x, y, z, (-0.9, 0, 0), 0.6),
+                          sphere_distance(x, y, z, (0.9, 0, 0), 0.6))
+    split = describe_shape(np.tanh(distance / (math.sqrt(2) * 0.12)), H)
+    assert (split.pieces, split.enclosed_pockets) == (2, 0)
+    assert (split.shape_class, split.variant) == ("pinched", "split")
+    # a speck of a few grid points is noise, not a pocket
+    speck = ellipsoid_phi(N, L, (1.0, 1.0, 1.0), EPS)
+    speck[N // 2, N // 2, N // 2 : N // 2 + 2] = 1.0
+    assert topology(speck) == (1, 0)
 
 
 def test_biconcave_disc_is_an_oblate_discocyte():
