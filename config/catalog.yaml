@@ -13,7 +13,12 @@
 #                it overlaps the stomatocytes around their crossing at 0.591);
 #   stomatocyte  τ = 0.5-0.65 from the cup, the ground state below τ ≈ 0.59 (Seifert, Berndl &
 #                Lipowsky 1991, who find the prolate/oblate crossing at 0.652 and the
-#                oblate/stomatocyte one at 0.591).
+#                oblate/stomatocyte one at 0.591), at ε = 0.1, 0.075, 0.05: its neck (0.13-0.21 R
+#                from the axis) closes where it is only a few ε wide (at ε = 0.15 the runs fail;
+#                at 0.1 the invagination is sealed off and the run is classified `pinched`).
+# Every branch is relaxed at ε = 0.15, 0.1, 0.075 and 0.05 (the stomatocytes from 0.1): the
+# discocytes' thin centre needs ε ≲ 0.05, and three widths did not decide the ε law of the
+# prolate branch (docs/catalog.md).
 # The branches share their (τ, ε) points, which the sweep dataset (one point per parameter set of
 # the four sweep axes) cannot tell apart, so the catalog (results/catalog/, every run without
 # flow, labelled by branch) is this config's product and results/sweep.nc is not made.
@@ -25,15 +30,17 @@
 #
 # Cost on one core at ε = 0.1: 1-5 min for the runs that settle early (τ ≥ 0.8, the discocytes),
 # ≈ 3 min per τ_κ for the prolate shapes below τ = 0.75, which now run to t = 10 (≈ 30 min each);
-# the grids grow as ε⁻³ (ε = 0.075: 2.4 times the points of ε = 0.1), and the discocytes need
-# τ_φ = 1 and up to 6 τ_κ. The whole catalog is ≈ 15 core-hours.
+# the grids grow as ε⁻³ (ε = 0.075: 2.4 times the points of ε = 0.1, ε = 0.05: 8 times), and
+# the discocytes need τ_φ = 1 and up to 6 τ_κ. At ε = 0.05 a run takes ≈ 30-60 min (the
+# stomatocyte at τ = 0.65: 34 min to t = 7), the slow prolate shapes below τ = 0.75 several
+# hours. The whole catalog is ≈ 40 core-hours.
 
 sweeps:
   prolate:
     description: The prolate branch, tau = 0.6-0.95.
     grid:
       reduced_volume: [0.6, 0.65, 0.7, 0.8, 0.85, 0.9, 0.95]
-      interface_width: [0.15, 0.1, 0.075]
+      interface_width: [0.15, 0.1, 0.075, 0.05]   # four widths decide the ε law (docs/catalog.md)
     parameters:
       initial_shape: prolate
       end_time: 10.0   # below τ = 0.75 the shapes still drift at t = 4 (docs/physics.md, "Settled relaxations")
@@ -53,7 +60,7 @@ sweeps:
     description: The biconcave oblate branch, tau = 0.55-0.85, from the discocyte.
     grid:
       reduced_volume: [0.55, 0.6, 0.65, 0.7, 0.8, 0.85]
-      interface_width: [0.15, 0.1, 0.075]
+      interface_width: [0.15, 0.1, 0.075, 0.05]   # the thin centre needs ε ≲ 0.05 (docs/catalog.md)
     parameters:
       initial_shape: discocyte
       end_time: 6.0
@@ -64,7 +71,7 @@ sweeps:
     description: The stomatocyte branch, tau = 0.5-0.65, from the cup.
     grid:
       reduced_volume: [0.5, 0.55, 0.6, 0.65]
-      interface_width: [0.15, 0.1, 0.075]
+      interface_width: [0.1, 0.075, 0.05]   # the neck needs ε ≲ r_neck/4 (docs/physics.md, "Initial shapes")
     parameters:
       initial_shape: stomatocyte
       end_time: 8.0    # still relaxing at t = 4 (docs/physics.md, "Settled relaxations")

@@ -6,6 +6,7 @@ set by :mod:`vesiclecore._environment`, which the package imports before any of 
 
 from __future__ import annotations
 
+import contextlib
 import functools
 import types
 
@@ -13,7 +14,15 @@ import numba
 
 from vesiclecore import _environment  # noqa: F401  (the policy must precede numba's first use)
 
-__all__ = ["jit", "jit_inline", "jit_point", "jit_parallel", "set_threads", "get_threads"]
+__all__ = ["jit", "jit_inline", "jit_point", "jit_parallel", "set_threads", "get_threads",
+           "KERNEL_VARIANTS", "kernel_variant"]
+
+#: The machine-code variants of a grid kernel (:func:`jit_parallel`): ``serial`` (the plain loop
+#: nest) and ``threaded`` (Numba's parallel loop nest).
+KERNEL_VARIANTS = ("serial", "threaded")
+#: The variant every grid kernel runs, when :func:`kernel_variant` forces one (None: each
+#: kernel's own choice)
+_forced = {"variant": None}
 
 #: Compile policy shared by all kernels: cached on disk so that every job of a sweep reuses the
 #: machine code; fastmath restricted to flags that keep NaN/Inf semantics (blow-up detection relies
@@ -51,15 +60,24 @@ def jit_point(func):
     return inlined, called
 
 
-def jit_parallel(func):
+def jit_parallel(func=None, *, one_thread: str = "serial"):
     """Compile a grid kernel whose outer loop is a ``numba.prange``, serial and threaded.
 
-    Two machine-code variants are built from the one Python function and chosen per call by the
-    current thread count: with one thread the serial variant is 2–2.5× faster than the threaded
-    one (the parallel transform of the loop nest costs vectorisation), so the threaded variant is
-    only used when threads are asked for. The threaded variant is compiled from a renamed copy of
-    the function so that the two do not share one cache entry (numba issue #6845).
+    Two machine-code variants are built from the one Python function. With more than one thread
+    the threaded variant runs; with one thread, the variant ``one_thread``. For most kernels the
+    two are about equally fast on one thread and the serial one compiles 2–3× faster, but the
+    parallel loop nest of a few kernels also vectorises better: ``one_thread="threaded"`` runs
+    them threaded at every thread count (the rates kernel 1.8× faster on one thread at 48³, 2.7×
+    at 96³; the normal field 2.2× and 3.1×; docs/performance.md, "Kernel variants"). A variant
+    is compiled (and cached) on its first call only. :func:`kernel_variant` forces one variant
+    on every kernel, for the comparison of ``vesicle bench``. The threaded variant is compiled
+    from a renamed copy of the function so that the two do not share one cache entry (numba
+    issue #6845).
     """
+    if one_thread not in KERNEL_VARIANTS:
+        raise ValueError(f"one_thread = {one_thread!r}: must be one of {', '.join(KERNEL_VARIANTS)}")
+    if func is None:
+        return functools.partial(jit_parallel, one_thread=one_thread)
     serial = numba.njit(cache=True, fastmath=_FASTMATH, nogil=True)(func)
     renamed = types.FunctionType(func.__code__, func.__globals__, func.__name__ + "_threaded",
                                  func.__defaults__, func.__closure__)
@@ -67,17 +85,36 @@ def jit_parallel(func):
     renamed.__module__ = func.__module__
     renamed.__doc__ = func.__doc__
     threaded = numba.njit(cache=True, fastmath=_FASTMATH, nogil=True, parallel=True)(renamed)
+    single = threaded if one_thread == "threaded" else serial
 
     @functools.wraps(func)
     def kernel(*args):
+        forced = _forced["variant"]
+        if forced is not None:
+            return (serial if forced == "serial" else threaded)(*args)
         if numba.get_num_threads() > 1:
             return threaded(*args)
-        return serial(*args)
+        return single(*args)
 
     kernel.serial = serial
     kernel.threaded = threaded
+    kernel.one_thread = one_thread
     kernel.py_func = func
     return kernel
+
+
+@contextlib.contextmanager
+def kernel_variant(name: str):
+    """Run every grid kernel of :func:`jit_parallel` as variant ``name`` (one of
+    :data:`KERNEL_VARIANTS`) inside the ``with`` block, whatever the thread count."""
+    if name not in KERNEL_VARIANTS:
+        raise ValueError(f"kernel variant = {name!r}: must be one of {', '.join(KERNEL_VARIANTS)}")
+    previous = _forced["variant"]
+    _forced["variant"] = name
+    try:
+        yield
+    finally:
+        _forced["variant"] = previous
 
 
 def set_threads(threads: int) -> None:

@@ -14,7 +14,9 @@ C_κ = 0.5) and measures, as medians over repeats with min–max:
   threads, plus the time to stream the bytes a fully fused step must read and write once, at the
   bandwidth of a triad measured over arrays of that size;
 - the same rate evaluation written with the NumPy reference twins (N ≤ 48);
-- peak memory of the solver's arrays; 1 versus 2 threads at the largest size.
+- peak memory of the solver's arrays; 1 versus 2 threads at the largest size;
+- with one thread, the RKC2 step with every grid kernel in its serial variant, in its threaded
+  one and as dispatched by default (``kernel_variants``, interleaved).
 Compile time is measured in a fresh subprocess with an empty and then with a warm Numba cache.
 """
 
@@ -31,7 +33,7 @@ import tracemalloc
 
 import numpy as np
 
-from vesiclecore._runtime import get_threads, set_threads
+from vesiclecore._runtime import get_threads, kernel_variant, set_threads
 from vesiclecore.config import SimulationParameters
 from vesiclecore.initial_state import initial_phase_field_of
 from vesiclecore.integrator import RK4Stepper, RKC2Stepper
@@ -64,6 +66,40 @@ def _timed(function, repeats):
         function()
         samples.append(time.perf_counter() - start)
     return {"median": statistics.median(samples), "min": min(samples), "max": max(samples)}
+
+
+def _interleaved(functions: dict, repeats):
+    """Median seconds of each function, timed in turn (A, B, A, B, …) after one call each, so
+    that a drifting machine affects all alike."""
+    for function in functions.values():
+        function()
+    samples = {name: [] for name in functions}
+    for _ in range(repeats):
+        for name, function in functions.items():
+            start = time.perf_counter()
+            function()
+            samples[name].append(time.perf_counter() - start)
+    return {name: statistics.median(values) for name, values in samples.items()}
+
+
+def _kernel_variants(stepper, phi, sigma, dt, repeats):
+    """One-thread RKC2 step with every grid kernel serial against the default choice
+    (:func:`vesiclecore._runtime.jit_parallel`), interleaved."""
+    def step_as(variant):
+        def step():
+            with kernel_variant(variant):
+                stepper.step(phi.copy(), sigma.copy(), dt)
+        return step
+
+    def step_default():
+        stepper.step(phi.copy(), sigma.copy(), dt)
+
+    medians = _interleaved({"serial": step_as("serial"), "default": step_default,
+                            "threaded": step_as("threaded")}, repeats)
+    return {"rkc2_step_seconds_all_serial": medians["serial"],
+            "rkc2_step_seconds_all_threaded": medians["threaded"],
+            "rkc2_step_seconds_default": medians["default"],
+            "default_speedup_over_all_serial": medians["serial"] / medians["default"]}
 
 
 def _state(model, params):
@@ -182,6 +218,8 @@ def _measure_size(points, repeats, threads, numpy_reference, contrast=True):
                        "stages": rkc.stages_for(rkc_dt), "rk4_time_step": dt,
                        "seconds_per_unit_time": rkc_step["median"] / rkc_dt,
                        "rk4_seconds_per_unit_time": step["median"] / dt}
+        if threads == 1:
+            out["kernel_variants"] = _kernel_variants(rkc, phi, sigma, rkc_dt, repeats)
         out["breakdown_seconds"] = _phase_breakdown(model, phi, sigma, repeats)
         single_fft = _timed(lambda m=model: m.stokes._forward[0].execute(), repeats)["median"]
         inverse_fft = _timed(lambda m=model: m.stokes._backward[0].execute(), repeats)["median"]

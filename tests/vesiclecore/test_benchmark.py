@@ -21,6 +21,13 @@ def test_benchmark_report_has_the_documented_keys_and_sane_values():
     assert breakdown["rate_evaluation"] >= breakdown["geometry"]
     assert report["numpy_reference_speedup"]["32"] > 1.0
     assert report["threads"] == 1
+    # one thread: the RKC2 step with every kernel serial, threaded, and as dispatched
+    variants = entry["kernel_variants"]
+    for key in ("rkc2_step_seconds_all_serial", "rkc2_step_seconds_all_threaded",
+                "rkc2_step_seconds_default"):
+        assert variants[key] > 0, key
+    assert variants["default_speedup_over_all_serial"] == pytest.approx(
+        variants["rkc2_step_seconds_all_serial"] / variants["rkc2_step_seconds_default"])
     # a step of the GMRES (viscosity contrast) path needs more transforms than the direct one
     assert entry["contrast"]["ffts_per_step"] > entry["uniform"]["ffts_per_step"]
     # λ = 2, 5, 10, the first also under its old key; a larger contrast needs more iterations
