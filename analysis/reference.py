@@ -19,7 +19,7 @@ import pandas as pd
 from scipy.interpolate import PchipInterpolator
 
 __all__ = ["equilibrium_reference", "reference_reduced_energy", "reference_branch",
-           "REFERENCE_FILE", "BRANCHES"]
+           "REFERENCE_FILE", "BRANCHES", "EXTRAPOLATION_MARGIN"]
 
 REFERENCE_FILE = "equilibrium_shapes_c0.csv"
 
@@ -44,20 +44,35 @@ def equilibrium_reference() -> pd.DataFrame:
     return frame.sort_values("reduced_volume").reset_index(drop=True)
 
 
+#: How far beyond a branch's tabulated range (in τ) its curve is continued by the end
+#: polynomials of the interpolant: a run relaxed at the range's end (the stomatocytes at
+#: τ = 0.65) measures its τ a few thousandths outside it. There the continuation gives 1.9654 at
+#: τ = 0.655, and the minimisation at 0.66 1.9634, 3e-4 below the line through 0.65 and 0.66
+#: (:mod:`analysis.axisymmetric`). τ > 1 is no shape: the curves end at 1.
+EXTRAPOLATION_MARGIN = 0.005
+
+
 @lru_cache(maxsize=len(BRANCHES))
-def _interpolant(branch: str) -> PchipInterpolator:
+def _interpolant(branch: str):
     table = equilibrium_reference()
     energy = table[f"{branch}_reduced_energy"].to_numpy(dtype=float)
     known = np.isfinite(energy)
-    return PchipInterpolator(table["reduced_volume"].to_numpy()[known], energy[known],
-                             extrapolate=False)
+    volumes = table["reduced_volume"].to_numpy()[known]
+    curve = PchipInterpolator(volumes, energy[known], extrapolate=True)
+    low, high = volumes.min() - EXTRAPOLATION_MARGIN, min(1.0, volumes.max() + EXTRAPOLATION_MARGIN)
+
+    def interpolant(v):
+        v = np.asarray(v, dtype=float)
+        return np.where((v >= low) & (v <= high), curve(v), math.nan)
+
+    return interpolant
 
 
 def reference_reduced_energy(reduced_volume, branch: str) -> np.ndarray | float:
     """Return E/(8πκ) of the reference branch at reduced volume v (monotone cubic interpolation).
 
-    NaN outside the branch's tabulated range (the rows with a value) or for a branch without a
-    reference curve.
+    NaN farther than :data:`EXTRAPOLATION_MARGIN` outside the branch's tabulated range (the rows
+    with a value) or for a branch without a reference curve.
     """
     v = np.asarray(reduced_volume, dtype=float)
     if branch not in BRANCHES:

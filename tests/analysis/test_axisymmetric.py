@@ -75,3 +75,18 @@ def test_the_table_covers_every_branch_and_its_curves_cross_where_the_literature
     (oblate_stomatocyte, _), = find_crossings(branch("oblate"), branch("stomatocyte"))
     assert prolate_oblate == pytest.approx(0.652, abs=3e-3)
     assert oblate_stomatocyte == pytest.approx(0.591, abs=3e-3)
+
+
+def test_a_branch_is_continued_a_little_beyond_its_table_and_no_further():
+    """The stomatocytes are tabulated up to τ = 0.65: a run relaxed there whose φ = 0 surface
+    measures τ = 0.6502 still has a reference (near the table's last value), one at 0.66 has
+    none, and no branch has one above τ = 1."""
+    from analysis.reference import EXTRAPOLATION_MARGIN, reference_reduced_energy
+
+    last = equilibrium_reference().dropna(subset=["stomatocyte_reduced_energy"]).iloc[-1]
+    assert last["reduced_volume"] == pytest.approx(0.65)
+    near = reference_reduced_energy(0.6502, "stomatocyte")
+    assert near == pytest.approx(last["stomatocyte_reduced_energy"], abs=1e-3)
+    assert np.isnan(reference_reduced_energy(0.65 + 2 * EXTRAPOLATION_MARGIN, "stomatocyte"))
+    assert np.isnan(reference_reduced_energy(1.001, "prolate"))
+    assert reference_reduced_energy(1.0, "prolate") == pytest.approx(1.0)
