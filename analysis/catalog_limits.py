@@ -8,7 +8,9 @@ chosen there) and E₀ + b ε² (the same fit in the variable ε²: a symmetric 
 no O(ε) term at c0 = 0, and some of the catalog's prolate runs follow it more closely than the
 line), and the one with the smaller residual is the limit (a tie, as with two widths, goes to
 the line); ``law_spread`` is the difference between the two E₀, what the choice of law is
-worth. τ_meas of the φ = 0 surface is extrapolated linearly in ε.
+worth. τ_meas of the φ = 0 surface is extrapolated linearly in ε. Only the widths of the
+asymptotic range enter the fits, the finest ones over which E changes monotonically with ε
+(:func:`asymptotic_widths`); the coarser ones are listed in ``excluded_widths``.
 The limit is compared with the exact axisymmetric energy of its reference branch
 (:func:`analysis.reference.reference_reduced_energy`) twice: at the nominal τ and at the
 extrapolated τ_meas, since a run whose φ = 0 surface drifted is a point at another τ of the same
@@ -26,11 +28,12 @@ import pandas as pd
 from analysis.extrapolation import fit_sharp_interface_limit
 from analysis.reference import reference_branch, reference_reduced_energy
 
-__all__ = ["LIMIT_COLUMNS", "relaxed_on_branch", "sharp_interface_limits"]
+__all__ = ["LIMIT_COLUMNS", "asymptotic_widths", "relaxed_on_branch", "sharp_interface_limits"]
 
 #: Columns of :func:`sharp_interface_limits`, one row per (branch, reduced_volume).
 LIMIT_COLUMNS = [
-    "branch", "reference_branch", "reduced_volume", "widths", "energies", "measured_reduced_volumes",
+    "branch", "reference_branch", "reduced_volume", "widths", "excluded_widths", "energies",
+    "measured_reduced_volumes",
     "sharp_energy", "sharp_energy_error", "fit_law", "law_spread", "sharp_energy_linear",
     "sharp_energy_quadratic", "sharp_reduced_volume",
     "reference_at_nominal", "deviation_at_nominal", "reference_at_measured",
@@ -47,6 +50,20 @@ def relaxed_on_branch(frame: pd.DataFrame) -> pd.DataFrame:
     if "shape_class" in frame:
         keep &= (frame["shape_class"].astype(str) != "pinched").to_numpy()
     return frame[keep]
+
+
+def asymptotic_widths(widths, energies) -> int:
+    """How many of the finest widths (``widths`` ascending, with their ``energies``) lie in the
+    asymptotic range of the ε → 0 fit: the longest run from the finest width on over which E
+    changes monotonically with ε (at least two). A coarser width whose energy turns back (the
+    discocytes at ε = 0.15, whose thin centre is only 2–3 ε thick, lie below those at 0.1 and
+    above the limit: docs/catalog.md) is outside it, and a fit through it extrapolates the wrong
+    trend."""
+    steps = np.sign(np.diff(np.asarray(energies, dtype=float)))
+    kept = 2
+    while kept < len(widths) and steps[kept - 1] == steps[0] and steps[0] != 0:
+        kept += 1
+    return min(kept, len(widths))
 
 
 def _joined(values) -> str:
@@ -78,6 +95,10 @@ def sharp_interface_limits(frame: pd.DataFrame) -> pd.DataFrame:
         if same["interface_width"].nunique() < 2:
             continue
         same = same.sort_values("interface_width")
+        kept = asymptotic_widths(same["interface_width"].to_numpy(dtype=float),
+                                 same["reduced_bending_energy"].to_numpy(dtype=float))
+        excluded = same.iloc[kept:]
+        same = same.iloc[:kept]
         widths = same["interface_width"].to_numpy(dtype=float)
         energies = same["reduced_bending_energy"].to_numpy(dtype=float)
         fits = {"linear": fit_sharp_interface_limit(widths, energies),
@@ -94,6 +115,7 @@ def sharp_interface_limits(frame: pd.DataFrame) -> pd.DataFrame:
             "branch": str(branch), "reference_branch": reference or "",
             "reduced_volume": float(tau),
             "widths": _joined(same["interface_width"]),
+            "excluded_widths": _joined(excluded["interface_width"]),
             "energies": _joined(same["reduced_bending_energy"]),
             "measured_reduced_volumes": _joined(same["final_reduced_volume"]),
             "sharp_energy": energy.value, "sharp_energy_error": energy.error,

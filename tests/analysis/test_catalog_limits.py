@@ -7,7 +7,12 @@ import math
 import pandas as pd
 import pytest
 
-from analysis.catalog_limits import LIMIT_COLUMNS, relaxed_on_branch, sharp_interface_limits
+from analysis.catalog_limits import (
+    LIMIT_COLUMNS,
+    asymptotic_widths,
+    relaxed_on_branch,
+    sharp_interface_limits,
+)
 from analysis.reference import reference_reduced_energy
 
 WIDTHS = (0.15, 0.1, 0.075)
@@ -64,6 +69,22 @@ def test_a_pinched_run_holds_no_point_of_its_branch():
     limits = sharp_interface_limits(frame)
     assert len(limits) == 1 and limits.iloc[0]["widths"] == "0.1, 0.15"
     assert sharp_interface_limits(frame.assign(shape_class="pinched")).empty
+
+
+def test_a_coarse_width_whose_energy_turns_back_is_left_out_of_the_fit():
+    """Energies linear in ε at 0.05–0.1 whose ε = 0.15 point lies below the ε = 0.1 one (as the
+    catalog's discocytes): the fit uses the three finest widths and recovers the reference; the
+    monotonic prolate series keeps all four."""
+    widths = (0.15, 0.1, 0.075, 0.05)
+    disc = _relaxed("discocyte", "oblate", 0.8, 0.3, widths=widths)
+    disc[0] = (*disc[0][:4], disc[0][4] * 0.96)  # the widest width turned back
+    rows = disc + _relaxed("prolate", "prolate", 0.8, 0.3, widths=widths)
+    limits = sharp_interface_limits(_frame(rows)).set_index("branch")
+    assert limits.loc["discocyte", "widths"] == "0.05, 0.075, 0.1"
+    assert limits.loc["discocyte", "excluded_widths"] == "0.15"
+    assert limits.loc["discocyte", "deviation_at_nominal"] == pytest.approx(0.0, abs=1e-9)
+    assert limits.loc["prolate", "excluded_widths"] == ""
+    assert asymptotic_widths([0.05, 0.1], [1.0, 1.0]) == 2
 
 
 def test_the_law_that_fits_the_widths_is_the_limit():
