@@ -3,12 +3,15 @@
 
 For each (branch, τ) of a catalog frame (:mod:`analysis.catalog`; ``branch`` is the run's initial
 shape, a ``discocyte`` start on the oblate branch) the energies at the widths ε are fitted by
-:func:`analysis.extrapolation.fit_sharp_interface_limit` under two laws, E₀ + a ε (its degree
-chosen there) and E₀ + b ε² (the same fit in the variable ε²: a symmetric profile's energy has
-no O(ε) term at c0 = 0, and some of the catalog's prolate runs follow it more closely than the
-line), and the one with the smaller residual is the limit (a tie, as with two widths, goes to
-the line); ``law_spread`` is the difference between the two E₀, what the choice of law is
-worth. τ_meas of the φ = 0 surface is extrapolated linearly in ε. Only the widths of the
+:func:`analysis.extrapolation.fit_sharp_interface_limit` under two laws, E₀ + b ε² (the same fit
+in the variable ε²) and E₀ + a ε (its degree chosen there). The limit is the ε² law's: the
+energy of a symmetric (tanh) profile has no O(ε) term at c0 = 0, the grid spacing scales with ε
+(ε/h fixed) and the stencils are of second order or higher (the sphere converges with order ≈ 3
+in h, docs/validation.md), and wherever three widths lie in the asymptotic range the ε² limits
+are within 0.2 % of the exact energies while the line's intercepts fall 1.3–2 % below them
+(docs/catalog.md). ``law_spread``, the difference between the two E₀, is what that choice is
+worth and is reported as the systematic error of the limit. τ_meas of the φ = 0 surface is
+extrapolated linearly in ε. Only the widths of the
 asymptotic range enter the fits, the finest ones over which E changes monotonically with ε
 (:func:`asymptotic_widths`); the coarser ones are listed in ``excluded_widths``.
 The limit is compared with the exact axisymmetric energy of its reference branch
@@ -28,7 +31,10 @@ import pandas as pd
 from analysis.extrapolation import fit_sharp_interface_limit
 from analysis.reference import reference_branch, reference_reduced_energy
 
-__all__ = ["LIMIT_COLUMNS", "asymptotic_widths", "relaxed_on_branch", "sharp_interface_limits"]
+__all__ = ["FIT_LAWS", "LIMIT_COLUMNS", "asymptotic_widths", "relaxed_on_branch", "sharp_interface_limits"]
+
+#: The laws of :func:`sharp_interface_limits`.
+FIT_LAWS = ("quadratic", "linear", "best")
 
 #: Columns of :func:`sharp_interface_limits`, one row per (branch, reduced_volume).
 LIMIT_COLUMNS = [
@@ -77,16 +83,23 @@ def _reference(tau: float, branch: str | None) -> float:
     return value if math.isfinite(value) else math.nan
 
 
-def sharp_interface_limits(frame: pd.DataFrame) -> pd.DataFrame:
+def sharp_interface_limits(frame: pd.DataFrame, law: str = "quadratic") -> pd.DataFrame:
     """Return the ε → 0 limits of a catalog frame, one row per (branch, nominal τ) with at least
     two distinct widths whose run holds a point of its branch (:func:`relaxed_on_branch`;
     columns :data:`LIMIT_COLUMNS`; ``widths``, ``energies`` and ``measured_reduced_volumes``
     list the fitted points, finest width first; ``sharp_energy_error`` is the chosen law's 1-σ
-    error, NaN without a degree of freedom (two widths, which both laws fit exactly: the
-    straight line is taken); references outside the tabulated range of a branch are NaN).
+    error, NaN without a degree of freedom; references outside the tabulated range of a branch
+    are NaN).
+
+    ``law`` (:data:`FIT_LAWS`): ``quadratic`` (the default) takes E₀ + bε², the law of a
+    symmetric profile at c0 = 0 (module docstring), ``linear`` E₀ + aε, ``best`` the one with the
+    smaller residual (a tie, as with two widths, goes to the line). ``law_spread`` is always the
+    difference between the two.
 
     A (branch, τ) relaxed at several widths but failed at all but one gives no row: one width has
     no limit."""
+    if law not in FIT_LAWS:
+        raise ValueError(f"law = {law!r}: must be one of {', '.join(FIT_LAWS)}")
     needed = ("branch", "reduced_volume", "interface_width", "final_reduced_volume",
               "reduced_bending_energy")
     ok = relaxed_on_branch(frame)
@@ -103,10 +116,12 @@ def sharp_interface_limits(frame: pd.DataFrame) -> pd.DataFrame:
         energies = same["reduced_bending_energy"].to_numpy(dtype=float)
         fits = {"linear": fit_sharp_interface_limit(widths, energies),
                 "quadratic": fit_sharp_interface_limit(widths**2, energies, degree=1)}
-        tie = 1e-9 * float(np.max(np.abs(energies)))  # both exact, as with two widths
-        law = ("quadratic" if fits["quadratic"].residual < fits["linear"].residual - tie
-               else "linear")
-        energy = fits[law]
+        chosen = law
+        if law == "best":
+            tie = 1e-9 * float(np.max(np.abs(energies)))  # both exact, as with two widths
+            chosen = ("quadratic" if fits["quadratic"].residual < fits["linear"].residual - tie
+                      else "linear")
+        energy = fits[chosen]
         measured = fit_sharp_interface_limit(same["interface_width"], same["final_reduced_volume"])
         reference = reference_branch(str(branch))
         at_nominal = _reference(float(tau), reference)
@@ -119,7 +134,7 @@ def sharp_interface_limits(frame: pd.DataFrame) -> pd.DataFrame:
             "energies": _joined(same["reduced_bending_energy"]),
             "measured_reduced_volumes": _joined(same["final_reduced_volume"]),
             "sharp_energy": energy.value, "sharp_energy_error": energy.error,
-            "fit_law": ("E0 + b eps^2" if law == "quadratic" else "E0 + a eps"
+            "fit_law": ("E0 + b eps^2" if chosen == "quadratic" else "E0 + a eps"
                         if energy.degree == 1 else f"degree {energy.degree} in eps"),
             "law_spread": abs(fits["linear"].value - fits["quadratic"].value),
             "sharp_energy_linear": fits["linear"].value,

@@ -37,13 +37,13 @@ def test_the_reference_curves_cross_where_the_literature_says():
 
 def test_a_crossing_is_found_at_every_width_and_in_the_sharp_limit():
     """Two straight branches crossing at τ = 0.6 in the sharp limit, their energies shifted
-    linearly in ε (0.2 ε and 0.4 ε): the crossing moves with ε, and the ε → 0 fit of each point
-    (linear in ε, analysis.extrapolation) puts it back at 0.6."""
+    by 2 ε² and 4 ε²: the crossing moves with ε, and the ε → 0 fit of each point (the ε² law,
+    analysis.catalog_limits) puts it back at 0.6."""
     def oblate(t, eps):
-        return 2.0 - 1.0 * (t - 0.6) + 0.2 * eps
+        return 2.0 - 1.0 * (t - 0.6) + 2.0 * eps**2
 
     def stomatocyte(t, eps):
-        return 2.0 - 2.0 * (t - 0.6) + 0.4 * eps
+        return 2.0 - 2.0 * (t - 0.6) + 4.0 * eps**2
 
     taus = [0.5, 0.55, 0.6, 0.65]
     rows = []
@@ -52,9 +52,9 @@ def test_a_crossing_is_found_at_every_width_and_in_the_sharp_limit():
         rows += _branch_rows("stomatocyte", taus, eps, lambda t, e=eps: stomatocyte(t, e))
     found = catalog_crossings(_frame(rows)).set_index("interface_width")
     assert set(found.index) == {0.0, 0.05, 0.1}
-    # ΔE = (t − 0.6) − 0.2 ε vanishes at t = 0.6 + 0.2 ε
+    # ΔE = (t − 0.6) − 2 ε² vanishes at t = 0.6 + 2 ε²
     assert found.loc[0.1, "reduced_volume"] == pytest.approx(0.62, abs=1e-6)
-    assert found.loc[0.05, "reduced_volume"] == pytest.approx(0.61, abs=1e-6)
+    assert found.loc[0.05, "reduced_volume"] == pytest.approx(0.605, abs=1e-6)
     assert found.loc[0.0, "reduced_volume"] == pytest.approx(0.6, abs=1e-3)
     assert (found["published"] == 0.591).all()
 

@@ -31,12 +31,12 @@ def _relaxed(branch, reference, tau, slope, tau_shift=0.0, widths=WIDTHS, power=
 
 
 def test_the_limit_recovers_the_reference_and_tells_the_nominal_from_the_measured_tau():
-    """Energies linear in ε above the exact ones extrapolate back to them. A discocyte start whose
+    """Energies ∝ ε² above the exact ones extrapolate back to them. A discocyte start whose
     φ = 0 surface sits 0.01 above its nominal τ matches the reference at the measured τ, and is
     off at the nominal one by the slope of the branch (E falls with τ)."""
-    rows = (_relaxed("prolate", "prolate", 0.8, 0.3)
-            + _relaxed("discocyte", "oblate", 0.7, 0.5, tau_shift=0.01)
-            + _relaxed("prolate", "prolate", 0.9, 0.2, widths=(0.1,)))  # one width: no limit
+    rows = (_relaxed("prolate", "prolate", 0.8, 3.0, power=2)
+            + _relaxed("discocyte", "oblate", 0.7, 5.0, tau_shift=0.01, power=2)
+            + _relaxed("prolate", "prolate", 0.9, 2.0, widths=(0.1,), power=2))  # one width
     limits = sharp_interface_limits(_frame(rows))
     assert list(limits.columns) == LIMIT_COLUMNS
     pairs = sorted(zip(limits["branch"], limits["reduced_volume"], strict=True))
@@ -72,13 +72,13 @@ def test_a_pinched_run_holds_no_point_of_its_branch():
 
 
 def test_a_coarse_width_whose_energy_turns_back_is_left_out_of_the_fit():
-    """Energies linear in ε at 0.05–0.1 whose ε = 0.15 point lies below the ε = 0.1 one (as the
+    """Energies ∝ ε² at 0.05–0.1 whose ε = 0.15 point lies below the ε = 0.1 one (as the
     catalog's discocytes): the fit uses the three finest widths and recovers the reference; the
     monotonic prolate series keeps all four."""
     widths = (0.15, 0.1, 0.075, 0.05)
-    disc = _relaxed("discocyte", "oblate", 0.8, 0.3, widths=widths)
+    disc = _relaxed("discocyte", "oblate", 0.8, 3.0, widths=widths, power=2)
     disc[0] = (*disc[0][:4], disc[0][4] * 0.96)  # the widest width turned back
-    rows = disc + _relaxed("prolate", "prolate", 0.8, 0.3, widths=widths)
+    rows = disc + _relaxed("prolate", "prolate", 0.8, 3.0, widths=widths, power=2)
     limits = sharp_interface_limits(_frame(rows)).set_index("branch")
     assert limits.loc["discocyte", "widths"] == "0.05, 0.075, 0.1"
     assert limits.loc["discocyte", "excluded_widths"] == "0.15"
@@ -87,13 +87,29 @@ def test_a_coarse_width_whose_energy_turns_back_is_left_out_of_the_fit():
     assert asymptotic_widths([0.05, 0.1], [1.0, 1.0]) == 2
 
 
-def test_the_law_that_fits_the_widths_is_the_limit():
+def test_the_limit_takes_the_eps_squared_law_and_reports_the_lines_as_its_spread():
+    """By default the ε² law is the limit, whichever law the points follow; with ``best`` the
+    law with the smaller residual is taken; an unknown law is refused by name."""
+    quadratic = _relaxed("prolate", "prolate", 0.85, 2.0, power=2)
+    linear = _relaxed("oblate", "oblate", 0.9, 0.3)
+    limits = sharp_interface_limits(_frame(quadratic + linear)).set_index("branch")
+    assert (limits["fit_law"] == "E0 + b eps^2").all()
+    assert limits.loc["prolate", "deviation_at_nominal"] == pytest.approx(0.0, abs=1e-9)
+    oblate = limits.loc["oblate"]
+    assert oblate["deviation_at_nominal"] > 0.005  # a line's points, read by the ε² law
+    assert oblate["sharp_energy"] - oblate["law_spread"] == pytest.approx(
+        oblate["reference_at_nominal"], rel=1e-9)
+    with pytest.raises(ValueError, match=r"law = 'cubic': must be one of quadratic, linear, best"):
+        sharp_interface_limits(_frame(linear), law="cubic")
+
+
+def test_the_law_that_fits_the_widths_is_the_limit_when_asked_for():
     """Energies quadratic in ε (the symmetric profile's law) are extrapolated by the ε² law,
     those linear in ε by the straight line; each recovers the reference, and the other law's
     limit, wrong by what the curvature of the data implies, is the spread."""
     quadratic = _relaxed("prolate", "prolate", 0.85, 2.0, power=2)
     linear = _relaxed("oblate", "oblate", 0.9, 0.3)
-    limits = sharp_interface_limits(_frame(quadratic + linear)).set_index("branch")
+    limits = sharp_interface_limits(_frame(quadratic + linear), law="best").set_index("branch")
     assert limits.loc["prolate", "fit_law"] == "E0 + b eps^2"
     assert limits.loc["oblate", "fit_law"] == "E0 + a eps"
     for branch in ("prolate", "oblate"):
