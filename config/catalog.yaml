@@ -50,7 +50,7 @@ sweeps:
     description: The convex oblate branch, tau = 0.9 and 0.95.
     grid:
       reduced_volume: [0.9, 0.95]
-      interface_width: [0.15, 0.1, 0.075]
+      interface_width: [0.15, 0.1, 0.075, 0.05]
     parameters:
       initial_shape: oblate
       end_time: 4.0

@@ -98,7 +98,6 @@ def jit_parallel(func=None, *, one_thread: str = "serial"):
 
     kernel.serial = serial
     kernel.threaded = threaded
-    kernel.one_thread = one_thread
     kernel.py_func = func
     return kernel
 
