@@ -9,11 +9,12 @@ energy of a symmetric (tanh) profile has no O(ε) term at c0 = 0, the grid spaci
 (ε/h fixed) and the stencils are of second order or higher (the sphere converges with order ≈ 3
 in h, docs/validation.md); of the catalog's nine (branch, τ) with three widths in the asymptotic
 range, the ε² limits of eight lie within 0.4 % of the exact energies, while the line's
-intercepts of seven fall 0.5–2 % below them (docs/catalog.md, "Four widths"). ``law_spread``, the difference between the two E₀, is what that choice is
-worth and is reported as the systematic error of the limit. τ_meas of the φ = 0 surface is
-extrapolated linearly in ε. Only the widths of the
-asymptotic range enter the fits, the finest ones over which E changes monotonically with ε
-(:func:`asymptotic_widths`); the coarser ones are listed in ``excluded_widths``.
+intercepts of seven fall 0.5–2 % below them (docs/catalog.md, "Four widths").
+``law_spread``, the difference between the two E₀, is what that choice is worth and is reported
+as the systematic error of the limit. τ_meas of the φ = 0 surface is extrapolated linearly in ε.
+Only the widths of the asymptotic range enter the fits, the finest ones over which E changes
+monotonically with ε (:func:`asymptotic_widths`); the coarser ones are listed in
+``excluded_widths``.
 The limit is compared with the exact axisymmetric energy of its reference branch
 (:func:`analysis.reference.reference_reduced_energy`) twice: at the nominal τ and at the
 extrapolated τ_meas, since a run whose φ = 0 surface drifted is a point at another τ of the same
