@@ -73,7 +73,9 @@ class ShapeThresholds:
 
     sphere_tolerance: float = 0.05
     convex_threshold: float = 0.98
-    dimple_threshold: float = 0.03
+    #: the exact oblate shapes (analysis.axisymmetric) have a dimple of 0.004 at τ = 0.875,
+    #: 0.021 at 0.85 and 0.088 at 0.8; the catalog's convex oblate runs (τ = 0.9, 0.95) ≤ 4e-4
+    dimple_threshold: float = 0.01
     asymmetry_threshold: float = 0.25
     prolate_triaxiality: float = 2.0 / 3.0
     oblate_triaxiality: float = 1.0 / 3.0

@@ -131,6 +131,15 @@ def test_classify_from_semi_axes_alone():
     assert classify_shape((1.0, 1.0, 0.99), convexity=0.999) == ("sphere", "convex")
 
 
+def test_the_exact_discocyte_at_tau_085_is_a_discocyte():
+    """The exact oblate shape at τ = 0.85 (analysis.axisymmetric) is barely biconcave: its
+    dimple, 0.021, keeps its convexity above 0.99, and it is a discocyte; the convex oblate runs
+    of the catalog (dimple ≤ 4e-4) are not."""
+    oblate_085 = (1.5, 1.5, 0.55)
+    assert classify_shape(oblate_085, convexity=0.998, dimple=0.021) == ("oblate", "discocyte")
+    assert classify_shape(oblate_085, convexity=0.999, dimple=4e-4) == ("oblate", "convex")
+
+
 def test_asphericity_and_triaxiality_limits():
     assert asphericity((1, 1, 1)) == pytest.approx(0.0)
     assert asphericity((1, 1e-6, 1e-6)) == pytest.approx(1.0, abs=1e-9)
