@@ -325,7 +325,7 @@ def plot_energy(frame: pd.DataFrame, path_stem, crossings: pd.DataFrame | None =
     beside the published ones."""
     if limits is None:
         limits = sharp_interface_limits(frame)
-    fig, (ax,) = plotting.new_figure(width_per_panel=5.6, height_per_panel=4.2)
+    fig, (ax,) = plotting.new_figure(width_per_panel=9.0, height_per_panel=4.8)
     table = equilibrium_reference()
     styles = {"prolate": ("#1f77b4", "o"), "oblate": ("#d62728", "s"),
               "stomatocyte": ("#9467bd", "D")}
@@ -378,5 +378,6 @@ def plot_energy(frame: pd.DataFrame, path_stem, crossings: pd.DataFrame | None =
     ax.set_xlabel("reduced volume of the $\\phi$ = 0 surface, $\\tau$")
     ax.set_ylabel("bending energy, $E_b/8\\pi\\kappa$")
     ax.set_title("Equilibrium bending energy ($c_0$ = 0)", fontsize="medium")
-    ax.legend(fontsize="x-small")
+    # beside the axes: a legend of every branch and width would hide the high-τ points
+    ax.legend(fontsize="x-small", loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0.0)
     return plotting.save_figure(fig, path_stem)
