@@ -7,9 +7,9 @@ shape, a ``discocyte`` start on the oblate branch) the energies at the widths ε
 in the variable ε²) and E₀ + a ε (its degree chosen there). The limit is the ε² law's: the
 energy of a symmetric (tanh) profile has no O(ε) term at c0 = 0, the grid spacing scales with ε
 (ε/h fixed) and the stencils are of second order or higher (the sphere converges with order ≈ 3
-in h, docs/validation.md); of the catalog's nine (branch, τ) with three widths in the asymptotic
-range, the ε² limits of eight lie within 0.4 % of the exact energies, while the line's
-intercepts of seven fall 0.5–2 % below them (docs/catalog.md, "Four widths").
+in h, docs/validation.md); of the catalog's twelve (branch, τ) with three or four widths in the
+asymptotic range, the ε² limits all lie within 0.6 % of the exact energies, while the line's
+intercepts of ten fall 0.5–3.1 % below them (docs/catalog.md, "Four widths").
 ``law_spread``, the difference between the two E₀, is what that choice is worth and is reported
 as the systematic error of the limit. τ_meas of the φ = 0 surface is extrapolated linearly in ε.
 Only the widths of the asymptotic range enter the fits, the finest ones over which E changes
