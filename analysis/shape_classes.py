@@ -228,7 +228,7 @@ def topology(phi) -> tuple[int, int]:
         labels, count = ndimage.label(mask)
         return labels, np.bincount(labels.ravel(), minlength=count + 1)
 
-    inside_labels, inside_sizes = sizes(phi < 0.0)
+    _, inside_sizes = sizes(phi < 0.0)
     pieces = int(np.count_nonzero(inside_sizes[1:] >= MIN_COMPONENT_CELLS))
     outside_labels, outside_sizes = sizes(phi > 0.0)
     faces = np.concatenate([outside_labels[index].ravel() for index in (
