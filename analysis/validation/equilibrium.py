@@ -20,6 +20,7 @@ import numpy as np
 from analysis.catalog import run_catalog_row, unreadable_row
 from analysis.plotting import new_figure
 from analysis.reference import reference_branch, reference_reduced_energy
+from analysis.shape_classes import ShapeThresholds
 from analysis.validation import text
 from analysis.validation.numerics import extrapolate, relative, total
 from analysis.validation.prose import render
@@ -231,7 +232,8 @@ def equilibrium_section(equilibrium: dict, figures_dir: Path) -> Section:
     num, pct = text.number, text.percent
     section = Section(
         body=["", render("equilibrium", "intro", reference=REFERENCE_SOURCE_SHAPES,
-                         tolerance=f"{equilibrium['tolerance']:.0%}"), "",
+                         tolerance=f"{equilibrium['tolerance']:.0%}",
+                         dimple_threshold=f"{ShapeThresholds().dimple_threshold:g}"), "",
               _table(equilibrium["summary"])],
         figure=plot_equilibrium(equilibrium, figures_dir),
         caption="equilibrium energies against the reference branches")
