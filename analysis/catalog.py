@@ -337,10 +337,10 @@ def plot_energy(frame: pd.DataFrame, path_stem, crossings: pd.DataFrame | None =
         ax.plot(table["reduced_volume"], table[f"{branch}_reduced_energy"], marker, color=color,
                 ms=3, alpha=0.6, label=f"{branch}, reference (axisymmetric minimisation)")
     ok = relaxed_on_branch(frame)
-    pinched = frame[(frame["shape_class"].astype(str) == "pinched")
-                    & np.isfinite(frame["reduced_bending_energy"].to_numpy(dtype=float))]
-    if not pinched.empty:  # on no branch: shown, but not fitted or interpolated
-        ax.plot(pinched["final_reduced_volume"], pinched["reduced_bending_energy"], "x",
+    off_branch = frame[np.isfinite(frame["reduced_bending_energy"].to_numpy(dtype=float))
+                    & ~frame.index.isin(ok.index)]  # finite energy, yet on no branch
+    if not off_branch.empty:  # on no branch: shown, but not fitted or interpolated
+        ax.plot(off_branch["final_reduced_volume"], off_branch["reduced_bending_energy"], "x",
                 color="0.4", label="pinched (neck closed or split), on no branch")
     for branch, group in ok.groupby("branch"):
         # a branch is drawn like its reference branch (the discocyte start like the oblate one)
@@ -372,7 +372,7 @@ def plot_energy(frame: pd.DataFrame, path_stem, crossings: pd.DataFrame | None =
             ax.axvline(finest["published"], color="0.3", ls=":", lw=1,
                        label=f"{first}/{second}, Seifert, Berndl & Lipowsky (1991): "
                              f"{finest['published']:g}")
-    if ok.empty and pinched.empty:
+    if ok.empty and off_branch.empty:
         ax.text(0.5, 0.5, "no equilibrium run with an energy", ha="center", va="center",
                 transform=ax.transAxes)
     ax.set_xlabel("reduced volume of the $\\phi$ = 0 surface, $\\tau$")
