@@ -40,8 +40,10 @@ from analysis.regimes import classify
 from analysis.runfile import RunFileError, open_run, reduced_volume_deviation, run_parameter
 from analysis.shape_classes import describe_shape, principal_frame_mesh
 from analysis.variables import attributes
+from vesiclecore.provenance import unit_attributes
 
-__all__ = ["build_catalog", "catalog_row", "run_catalog_row", "unreadable_row", "plot_shapes",
+__all__ = ["NOT_RUN_FILE", "NOT_RUN_COLUMNS", "build_catalog", "read_catalog", "read_not_run",
+           "catalog_row", "run_catalog_row", "unreadable_row", "plot_shapes",
            "plot_energy"]
 
 log = logging.getLogger(__name__)
@@ -63,7 +65,15 @@ _FLOAT_COLUMNS = (
     "convexity",
     "dimple",
     "asymmetry",
+    "grid_points",
+    "box_length",
+    "end_time",
+    "wall_time",
 )
+#: The runs of a catalog config not (yet) run, beside a catalog built from the finished ones
+#: (the workflow's rule ``catalog_so_far``), and its columns.
+NOT_RUN_FILE = "not_run.csv"
+NOT_RUN_COLUMNS = ("run_id", "branch", "reduced_volume", "interface_width")
 _STRING_COLUMNS = ("run_id", "branch", "status", "regime", "regime_reason", "shape_class",
                    "shape_variant", "source_file")
 
@@ -122,6 +132,10 @@ def run_catalog_row(ds: xr.Dataset, path) -> tuple[dict | None, tuple | None]:
         reduced_volume=float(run_parameter(ds, "reduced_volume")),
         interface_width=float(run_parameter(ds, "interface_width")),
         viscosity_ratio=float(run_parameter(ds, "viscosity_ratio")),
+        grid_points=float(ds.attrs.get("grid_points", math.nan)),
+        box_length=float(ds.attrs.get("box_length", math.nan)),
+        end_time=float(ds.attrs.get("final_time", math.nan)),
+        wall_time=float(ds.attrs.get("wall_time_seconds", math.nan)),
     )
     result = classify(ds)
     row.update(regime=result.regime, regime_reason=result.reason)
@@ -183,6 +197,10 @@ _DESCRIPTIONS = {
                "units": "1"},
     "asymmetry": {"long_name": "largest |skewness| of the interior along a principal axis",
                   "units": "1"},
+    "grid_points": {"long_name": "grid points per side", "units": "1"},
+    "box_length": {"long_name": "box side L", **unit_attributes("R")},
+    "end_time": attributes("end_time"),
+    "wall_time": attributes("wall_time"),
     "run_id": attributes("run_id"),
     "branch": {"long_name": "initial shape (branch)"},
     "status": attributes("status"),
@@ -257,6 +275,35 @@ def build_catalog(run_paths, out_dir) -> xr.Dataset:
     return ds
 
 
+def read_catalog(path) -> pd.DataFrame:
+    """Read ``catalog.csv`` of :func:`build_catalog` back into the frame it was written from
+    (text columns as strings, an empty cell as ""; the other columns as floats).
+
+    A missing file is a FileNotFoundError that names it; a file without the catalog's columns a
+    ValueError naming those missing."""
+    path = Path(path)
+    if not path.is_file():
+        raise FileNotFoundError(f"{path}: no shape catalog there (build it with `snakemake "
+                                "--configfile config/catalog.yaml results/catalog`)")
+    frame = pd.read_csv(path, dtype={name: str for name in _STRING_COLUMNS},
+                        keep_default_na=False, na_values={name: ["", "nan", "NaN"]
+                                                          for name in _FLOAT_COLUMNS})
+    missing = [name for name in (*_STRING_COLUMNS, *_FLOAT_COLUMNS) if name not in frame]
+    if missing:
+        raise ValueError(f"{path}: not a shape catalog, columns missing: {', '.join(missing)}")
+    frame[list(_FLOAT_COLUMNS)] = frame[list(_FLOAT_COLUMNS)].astype(float)
+    return frame
+
+
+def read_not_run(catalog_dir) -> pd.DataFrame:
+    """The runs not yet run beside the catalog in ``catalog_dir`` (:data:`NOT_RUN_FILE`; columns
+    :data:`NOT_RUN_COLUMNS`); an empty frame when the catalog lists none (a complete one)."""
+    path = Path(catalog_dir) / NOT_RUN_FILE
+    if not path.is_file():
+        return pd.DataFrame(columns=list(NOT_RUN_COLUMNS))
+    return pd.read_csv(path, dtype={"run_id": str, "branch": str})
+
+
 # --------------------------------------------------------------------------- figures
 
 
@@ -318,11 +365,11 @@ def plot_shapes(frame: pd.DataFrame, meshes, path_stem) -> list:
 
 
 def plot_energy(frame: pd.DataFrame, path_stem, crossings: pd.DataFrame | None = None,
-                limits: pd.DataFrame | None = None) -> list:
+                limits: pd.DataFrame | None = None, formats=None) -> list:
     """Plot E_b/(8πκ) against the measured reduced volume with the reference branches, the ε → 0
     limits (:func:`analysis.catalog_limits.sharp_interface_limits` of ``frame`` unless given)
     and the branch crossings (:mod:`analysis.branch_crossings`) at the finest width or ε → 0
-    beside the published ones."""
+    beside the published ones; written as ``path_stem.png`` and ``.svg`` (or ``formats``)."""
     if limits is None:
         limits = sharp_interface_limits(frame)
     fig, (ax,) = plotting.new_figure(width_per_panel=9.0, height_per_panel=4.8)
@@ -380,4 +427,4 @@ def plot_energy(frame: pd.DataFrame, path_stem, crossings: pd.DataFrame | None =
     ax.set_title("Equilibrium bending energy ($c_0$ = 0)", fontsize="medium")
     # beside the axes: a legend of every branch and width would hide the high-τ points
     ax.legend(fontsize="x-small", loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0.0)
-    return plotting.save_figure(fig, path_stem)
+    return plotting.save_figure(fig, path_stem, formats=formats)

@@ -61,8 +61,9 @@ def blank_figure(width: float, height: float):
     return fig
 
 
-def save_figure(fig, path_stem, dpi: int = 150) -> list:
-    """Write ``path_stem.png`` and ``path_stem.svg`` atomically; return the two paths.
+def save_figure(fig, path_stem, dpi: int = 150, formats=None) -> list:
+    """Write ``path_stem.png`` and ``path_stem.svg`` (or the ``formats`` given) atomically;
+    return the paths.
 
     The constrained layout is computed once and then frozen, so that the two formats share it
     (and the layout is not solved twice).
@@ -70,7 +71,7 @@ def save_figure(fig, path_stem, dpi: int = 150) -> list:
     if fig.get_layout_engine() is not None:
         fig.draw_without_rendering()
         fig.set_layout_engine("none")
-    return files.save_figure(fig, path_stem, formats=("png", VECTOR_FORMAT), dpi=dpi)
+    return files.save_figure(fig, path_stem, formats=formats or ("png", VECTOR_FORMAT), dpi=dpi)
 
 
 def _attr(da, key: str, name: str) -> str:

@@ -17,9 +17,9 @@
 name: full                          # results/validation/<name>/ holds the runs
 title: Full validation
 description: >-
-  Three interface widths per case (ε = 0.2, 0.15, 0.1 at ε/h = 1.2; the oblate branch at 0.125,
-  0.1, 0.075), relaxation up to 12 τ_κ with the settle stop, shear to a strain of 10 in L = 7.5
-  boxes, and a 4-step bisection of the tumbling threshold at two widths (ε = 0.2, 0.15).
+  Three interface widths per case (ε = 0.2, 0.15, 0.1 at ε/h = 1.2), the equilibrium shapes from
+  the complete shape catalog (every branch at ε = 0.15-0.05), shear to a strain of 10 in
+  L = 7.5 boxes, and a 4-step bisection of the tumbling threshold at two widths (ε = 0.2, 0.15).
 report: docs/validation.md          # the generated report
 figures: docs/validation            # its figures (PNG), linked from the report
 
@@ -39,28 +39,14 @@ cases:
     reduced_volume: 1.0
     parameters: {capillary_number: 0.0, initial_shape: sphere, end_time: 1.0}
 
-  # 2. Equilibrium shapes without flow, from prolate and oblate spheroids (and, below τ = 0.88,
-  #    from a biconcave disc): E_b/(8πκ) against
-  #    the reference table after ε → 0; the prolate branch (τ 0.95-0.7) must be within `tolerance`.
+  # 2. Equilibrium shapes without flow: read from the complete shape catalog
+  #    (`snakemake --configfile config/catalog.yaml results/catalog` beforehand): every branch
+  #    (prolate, convex oblate, discocyte, stomatocyte) at ε = 0.15-0.05, E_b/(8πκ) after
+  #    ε → 0 against the reference table, the branch crossings; the prolate and oblate branches
+  #    (τ 0.6-0.95) must be within `tolerance`. No runs of its own.
   equilibrium:
-    interface_width: [0.2, 0.15, 0.1]
-    reduced_volume: [0.95, 0.9, 0.85, 0.8, 0.7, 0.6]
-    initial_shape: prolate
-    tolerance: 0.03
-    # up to 12 τ_κ, stopped once E_b changes by < 10⁻³ over 1 τ_κ
-    parameters: {capillary_number: 0.0, end_time: 12.0, stop_when_settled: true,
-                 settle_window: 1.0, settle_tolerance: 1.0e-3}
-    # The oblate branch at finer widths and with the phase-field relaxation weakened to
-    # τ_φ = 1: its rim (radius 0.1-0.28 R) erodes at ε ≥ 0.125 with the default τ_φ = 0.2,
-    # which raises τ and keeps the shape convex (docs/physics.md, "Phase-field relaxation and
-    # the oblate rim").
-    # The same branch from a biconcave disc (discocyte, dimple depth 0.25): the dimples exist
-    # from the start instead of forming after ≈ 25 τ_κ (docs/physics.md, "Initial shapes").
-    branch_scan:
-      - {initial_shape: oblate, interface_width: [0.125, 0.1, 0.075],
-         phase_field_relaxation_time: 1.0}
-      - {initial_shape: discocyte, reduced_volume: [0.85, 0.8, 0.7, 0.6],
-         interface_width: [0.125, 0.1, 0.075], phase_field_relaxation_time: 1.0}
+    catalog: results/catalog
+    tolerance: 0.01
 
   # 3. Tank-treading at λ = 1: θ(τ) at C_κ = 0.5, in (0, 45°), falling as τ falls; plus the
   #    dependence on the box size and on C_κ at τ = 0.9 (at the widest interface width).

@@ -15,6 +15,10 @@ from pathlib import Path
 from analysis.files import atomic_path
 from analysis.validation import text
 from analysis.validation.equilibrium import equilibrium_results, equilibrium_section
+from analysis.validation.equilibrium_catalog import (
+    catalog_equilibrium_results,
+    catalog_equilibrium_section,
+)
 from analysis.validation.inextensibility import (
     inextensibility_results,
     inextensibility_section,
@@ -36,15 +40,23 @@ def _sections(vconfig: Mapping, plan: Mapping, runs_dir, bisections, figures_dir
     """Measure every configured case, then draw and write its section, in the report's order."""
     cases = vconfig["cases"]
     sphere = sphere_results(plan, runs_dir) if "sphere" in cases else None
-    equilibrium = (equilibrium_results(plan, runs_dir, float(cases["equilibrium"].get(
-        "tolerance", 0.03))) if "equilibrium" in cases else None)
+    from_catalog = "catalog" in (cases.get("equilibrium") or {})
+    equilibrium = None
+    if from_catalog:
+        catalog = catalog_equilibrium_results(cases["equilibrium"]["catalog"],
+                                              float(cases["equilibrium"].get("tolerance", 0.01)))
+    elif "equilibrium" in cases:
+        equilibrium = equilibrium_results(plan, runs_dir,
+                                          float(cases["equilibrium"].get("tolerance", 0.03)))
     tank = tank_treading_results(plan, runs_dir) if "tank_treading" in cases else None
     tumbling = tumbling_results(bisections) if "tumbling" in cases else []
     inext = inextensibility_results(plan, runs_dir) if "inextensibility" in cases else None
     sections = []
     if sphere is not None:
         sections.append(sphere_section(sphere, figures_dir))
-    if equilibrium is not None:
+    if from_catalog:
+        sections.append(catalog_equilibrium_section(catalog, figures_dir))
+    elif equilibrium is not None:
         sections.append(equilibrium_section(equilibrium, figures_dir))
     if tank is not None:
         sections.append(tank_treading_section(tank, figures_dir))

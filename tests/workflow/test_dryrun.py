@@ -9,6 +9,7 @@ import sys
 from pathlib import Path
 
 import pytest
+import yaml
 from conftest import (
     HERE,
     REPO,
@@ -225,3 +226,20 @@ def _validated(config):
     config = copy.deepcopy(config)
     validate(config, str(REPO / "workflow" / "schemas" / "config.schema.yaml"))
     return config
+
+
+def test_the_catalog_so_far_takes_the_finished_runs_only(tmp_path):
+    """Rule catalog_so_far plans no simulation: its input is the outcome records that exist."""
+    catalog_config = REPO / "config" / "catalog.yaml"
+    table = runtable.build_run_table(_validated(yaml.safe_load(catalog_config.read_text())))
+    catalog_runs = table.index[table["capillary_number"] == 0].tolist()
+    outcomes = tmp_path / "results" / "outcomes"
+    outcomes.mkdir(parents=True)
+    finished = catalog_runs[:2]
+    for run_id in finished:
+        (outcomes / f"{run_id}.json").write_text("{}")
+    done = snakemake(tmp_path, "-n", "catalog_so_far", configfile=catalog_config)
+    assert done.returncode == 0, done.stdout + done.stderr
+    assert planned_jobs(done.stdout) == {"catalog_so_far": 1}
+    assert all(run_id in done.stdout for run_id in finished)
+    assert catalog_runs[2] not in done.stdout.split("output:")[0].split("input:")[-1]

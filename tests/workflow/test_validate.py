@@ -51,27 +51,16 @@ def test_quick_plan_has_every_case():
 
 def test_full_plan_covers_the_issue():
     plan = validation_plan.build_plan(load(FULL))
-    eq = [plan["runs"][i]["parameters"] for i in uses(plan, "equilibrium")]
-    assert {p["reduced_volume"] for p in eq} == {0.95, 0.9, 0.85, 0.8, 0.7, 0.6}
-    assert {p["initial_shape"] for p in eq} == {"prolate"}
-    assert {p["interface_width"] for p in eq} == {0.2, 0.15, 0.1}
-    # the oblate branch: all six τ at finer widths, with the weaker phase-field relaxation
-    oblate = [plan["runs"][i]["parameters"] for i in uses(plan, "equilibrium", "branch_scan")]
-    spheroid = [p for p in oblate if p["initial_shape"] == "oblate"]
-    disc = [p for p in oblate if p["initial_shape"] == "discocyte"]
-    assert len(spheroid) + len(disc) == len(oblate)
-    assert {p["reduced_volume"] for p in spheroid} == {0.95, 0.9, 0.85, 0.8, 0.7, 0.6}
-    # and the biconcave part of the branch from a biconcave start
-    assert {p["reduced_volume"] for p in disc} == {0.85, 0.8, 0.7, 0.6}
-    assert {p["interface_width"] for p in oblate} == {0.125, 0.1, 0.075}
-    assert {p["phase_field_relaxation_time"] for p in oblate} == {1.0}
+    # the equilibrium case reads the complete shape catalog and plans no runs of its own
+    assert load(FULL)["cases"]["equilibrium"]["catalog"] == "results/catalog"
+    assert not uses(plan, "equilibrium") and not uses(plan, "equilibrium", "branch_scan")
+    assert validation_plan.catalog_files(load(FULL)) == ["results/catalog/catalog.csv"]
     tt = [plan["runs"][i]["parameters"] for i in uses(plan, "tank_treading")]
     assert {p["reduced_volume"] for p in tt} == {0.95, 0.9, 0.85, 0.8}
     assert {p["capillary_number"] for p in tt} == {0.5}
     assert {p["box_length"] for p in tt} == {7.5}
-    # sphere, equilibrium (both branches, the discocyte start), tank-treading, box scan, C_κ
-    # scan, inextensibility, bracket ends
-    assert len(plan["runs"]) == 3 + 36 + 12 + 12 + 3 + 3 + 3 + 4
+    # sphere, tank-treading, box scan, C_κ scan, inextensibility, bracket ends
+    assert len(plan["runs"]) == 3 + 12 + 3 + 3 + 3 + 4
     bisections = list(plan["bisections"].values())
     assert sorted(b["parameters"]["interface_width"] for b in bisections) == [0.15, 0.2]
     assert all(b["check_bracket"] and b["steps"] == 4 and b["max_expansions"] == 2
@@ -133,11 +122,50 @@ def test_dry_run_of_the_quick_validation(workdir):
 
 
 def test_dry_run_of_the_full_validation(workdir):
+    catalog = workdir / "results" / "catalog" / "catalog.csv"
+    catalog.parent.mkdir(parents=True)
+    catalog.write_text("run_id\n")  # the report reads it; the dry run only needs it to exist
     done = snakemake(workdir, "-n", "validate", configfile=SWEEP, env=_env(None))
     assert done.returncode == 0, done.stdout + done.stderr
     jobs = planned_jobs(done.stdout)
-    assert jobs["validation_run"] == 76 and jobs["validation_bisect"] == 2
+    assert jobs["validation_run"] == 28 and jobs["validation_bisect"] == 2
     assert "results/validation/full/outcomes/" in done.stdout
+
+
+def test_the_full_validation_needs_the_shape_catalog_first(workdir):
+    done = snakemake(workdir, "-n", "validate", configfile=SWEEP, env=_env(None))
+    assert done.returncode != 0
+    assert "results/catalog/catalog.csv" in done.stdout + done.stderr
+
+
+def test_the_equilibrium_validation_reads_the_catalog_and_runs_nothing():
+    config = load(REPO / "config" / "validation_equilibrium.yaml")
+    plan = validation_plan.build_plan(config)
+    assert plan == {"runs": {}, "bisections": {}}
+    assert validation_plan.catalog_files(config) == ["results/catalog_so_far/catalog.csv"]
+
+
+@pytest.mark.parametrize(
+    "case, edit, message",
+    [
+        ("tumbling", {"catalog": "results/catalog"}, "only the equilibrium case"),
+        ("equilibrium", {"catalog": "results/catalog", "interface_width": [0.1, 0.05]},
+         "runs nothing"),
+        ("equilibrium", {"catalog": "results/catalog", "branch_scan": {"initial_shape": "oblate"}},
+         "runs nothing"),
+        ("equilibrium", {"catalog": ""}, "must be the catalog's directory"),
+        ("equilibrium", {"catalog": "results/catalog", "tolerance": 2}, "tolerance: 2"),
+    ],
+)
+def test_a_case_that_reads_the_catalog_is_checked(case, edit, message):
+    config = load(QUICK)
+    if case == "equilibrium":
+        config["cases"]["equilibrium"] = dict(edit)
+    else:
+        config["cases"][case].update(edit)
+    with pytest.raises(validation_plan.ValidationConfigError) as info:
+        validation_plan.build_plan(config)
+    assert message in str(info.value)
 
 
 def test_validation_is_not_the_default_target(workdir):

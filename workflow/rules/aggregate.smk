@@ -48,6 +48,41 @@ rule catalog:
         "../scripts/catalog.py"
 
 
+def finished_catalog_runs():
+    """The catalog runs whose outcome record exists (finished, completed or failed)."""
+    return [run_id for run_id in CATALOG_RUNS if os.path.exists(OUTCOME.format(run_id=run_id))]
+
+
+rule catalog_so_far:
+    """The shape catalog of the equilibrium runs that have finished (results/catalog_so_far/: the
+    files of rule `catalog`, plus not_run.csv listing the config's runs still missing); it runs
+    again whenever the set of finished runs has changed (input trigger). Not part of `all`: for a
+    catalog too long to finish in one go (config/catalog.yaml), and for the validation report
+    that reads it (config/validation_equilibrium.yaml)."""
+    input:
+        lambda wildcards: expand(OUTCOME, run_id=finished_catalog_runs()),
+    output:
+        directory("results/catalog_so_far"),
+    params:
+        run_files=lambda wildcards: expand(RUN_FILE, run_id=finished_catalog_runs()),
+        not_run=lambda wildcards: [
+            {"run_id": run_id,
+             "branch": str(RUNS.loc[run_id, "parameters"].get("initial_shape", "prolate")),
+             "reduced_volume": float(RUNS.loc[run_id, "reduced_volume"]),
+             "interface_width": float(RUNS.loc[run_id, "interface_width"])}
+            for run_id in CATALOG_RUNS if run_id not in set(finished_catalog_runs())],
+    threads: 1
+    resources:
+        mem_mb=2000,
+        runtime=30,
+    log:
+        "logs/catalog_so_far.log",
+    conda:
+        "../envs/vesicle.yaml"
+    script:
+        "../scripts/catalog.py"
+
+
 rule config_record:
     """Write the configuration this sweep ran with (the config files merged and validated, with
     the schema's defaults) to results/config.yaml, for the report; re-written whenever it changes

@@ -5,7 +5,11 @@
 
 import yaml
 
-from vesicle_workflow.validation_plan import ValidationConfigError, build_plan  # importable since common.smk
+from vesicle_workflow.validation_plan import (  # importable since common.smk
+    ValidationConfigError,
+    build_plan,
+    catalog_files,
+)
 
 VALIDATION_CONFIG_FILE = os.environ.get("VESICLE_VALIDATION_CONFIG", "config/validation.yaml")
 with open(Path(workflow.basedir) / VALIDATION_CONFIG_FILE) as _handle:
@@ -86,14 +90,16 @@ rule validation_report:
     input:
         outcomes=expand(f"{VALIDATION_DIR}/outcomes/{{run_id}}.json", run_id=VALIDATION_RUNS),
         bisections=expand(f"{VALIDATION_DIR}/bisection/{{name}}.json", name=VALIDATION_BISECTIONS),
+        # an equilibrium case that reads the shape catalog: built beforehand with
+        # `snakemake --configfile config/catalog.yaml results/catalog`
+        catalog=catalog_files(VALIDATION),
     output:
         report=VALIDATION["report"],
         figures=directory(VALIDATION["figures"]),
     params:
         validation_config=VALIDATION,
         plan=VALIDATION_PLAN,
-        # results/validation/<name>/outcomes/<run_id>.json -> results/validation/<name>
-        runs_dir=lambda wildcards, input: str(Path(input.outcomes[0]).parent.parent),
+        runs_dir=VALIDATION_DIR,
     threads: 1
     resources:
         mem_mb=2000,

@@ -36,7 +36,12 @@ TOP_KEYS = {"name", "title", "description", "scope", "notes", "report", "figures
 #: Keys a case section may have besides its axes.
 CASE_KEYS = {"description", "parameters", "tolerance", "box_scan", "capillary_scan", "branch_scan",
              "bracket", "steps", "check_bracket", "decision_fraction", "max_expansions",
-             "expansion_factor", "width_overrides"}
+             "expansion_factor", "width_overrides", "catalog"}
+#: The case that may read its results from the shape catalog (``catalog``: the directory of
+#: ``results/catalog``) instead of running its own; it then takes no axes, parameters or scans.
+CATALOG_CASE = "equilibrium"
+#: Keys of a case that reads the catalog.
+CATALOG_CASE_KEYS = {"description", "tolerance", "catalog"}
 #: Keys of the tumbling search that ``width_overrides`` may set for one interface width.
 SEARCH_KEYS = ("bracket", "steps", "check_bracket", "decision_fraction", "max_expansions",
                "expansion_factor", "parameters")
@@ -116,6 +121,8 @@ def check_config(vconfig: Mapping) -> None:
         extra = sorted(set(section) - CASE_KEYS - set(CASE_AXES))
         if extra:
             raise ValidationConfigError(f"cases.{case}: unknown keys {extra}")
+        if "catalog" in section:
+            _check_catalog_case(case, section)
         for scan in SCANS:
             for index, spec in enumerate(_scan_specs(section.get(scan))):
                 if not isinstance(spec, Mapping):
@@ -141,6 +148,36 @@ def check_config(vconfig: Mapping) -> None:
                 raise ValidationConfigError(f"{where}: unknown keys {extra} (allowed: "
                                             f"{list(SEARCH_KEYS)})")
             _check_search(where, _merged_search(tumbling, override))
+
+
+def _check_catalog_case(case: str, section: Mapping) -> None:
+    """Raise ValidationConfigError unless a case that names a ``catalog`` may read one: the
+    equilibrium case, with a directory name and nothing that would plan runs of its own."""
+    where = f"cases.{case}.catalog"
+    if case != CATALOG_CASE:
+        raise ValidationConfigError(f"{where}: only the {CATALOG_CASE} case can read the shape "
+                                    "catalog")
+    if not isinstance(section["catalog"], str) or not section["catalog"]:
+        raise ValidationConfigError(f"{where}: {section['catalog']!r} must be the catalog's "
+                                    "directory (e.g. results/catalog)")
+    extra = sorted(set(section) - CATALOG_CASE_KEYS)
+    if extra:
+        raise ValidationConfigError(
+            f"cases.{case}: keys {extra} plan runs, but a case that reads the catalog runs "
+            f"nothing (allowed with catalog: {sorted(CATALOG_CASE_KEYS)}); the catalog's runs "
+            "are set in config/catalog.yaml")
+    tolerance = section.get("tolerance", 0.01)
+    if (not isinstance(tolerance, (int, float)) or isinstance(tolerance, bool)
+            or not 0.0 < float(tolerance) < 1.0):
+        raise ValidationConfigError(f"cases.{case}.tolerance: {tolerance!r} must be a number "
+                                    "in (0, 1)")
+
+
+def catalog_files(vconfig: Mapping) -> list[str]:
+    """The catalog files the report reads (``<catalog>/catalog.csv``), none when no case reads
+    the catalog."""
+    section = (vconfig.get("cases") or {}).get(CATALOG_CASE) or {}
+    return [f"{section['catalog'].rstrip('/')}/catalog.csv"] if "catalog" in section else []
 
 
 def _matching_width(width: Any, widths: list) -> float | None:
@@ -248,6 +285,8 @@ def build_plan(vconfig: Mapping) -> dict:
                         "expansion_factor": float(search.get("expansion_factor", 2.0)),
                         "bracket_runs": [make_run_id(e["parameters"]) for e in ends],
                     }
+            continue
+        if "catalog" in section:  # read from the shape catalog, nothing to run
             continue
         add(_runs_of(case, section, shared, "main"))
         first_width = _axis(case, "interface_width", section.get("interface_width"))[0]
