@@ -130,17 +130,27 @@ sweeps:
     seed_from: equilibrium
     seed_match: [reduced_volume, interface_width]
 
+  shear_c10:
+    description: C_kappa = 10 at lambda = 1 and 5, strain 33 (the tension under the strongest shear).
+    grid:
+      viscosity_ratio: [1.0, 5.0]
+    parameters: &c10
+      <<: *shear
+      capillary_number: 10.0
+      end_time: 3.3
+      settle_window: 0.5          # 5 strain units
+      output_interval: 0.0025
+      snapshot_interval: 0.1
+    seed_from: equilibrium
+    seed_match: [reduced_volume, interface_width]
+
   shear_c10_swinging:
     description: C_kappa = 10 at lambda = 12.5, strain 66, where theta swings.
     grid:
       viscosity_ratio: 12.5
     parameters:
-      <<: *shear
-      capillary_number: 10.0
+      <<: *c10
       end_time: 6.6
-      settle_window: 0.5
-      output_interval: 0.0025
-      snapshot_interval: 0.1
     seed_from: equilibrium
     seed_match: [reduced_volume, interface_width]
 
