@@ -11,6 +11,7 @@ import functools
 import types
 
 import numba
+from numba.core.compiler import CompilerBase, DefaultPassBuilder
 
 from vesiclecore import _environment  # noqa: F401  (the policy must precede numba's first use)
 
@@ -28,6 +29,23 @@ _forced = {"variant": None}
 #: machine code; fastmath restricted to flags that keep NaN/Inf semantics (blow-up detection relies
 #: on NaN propagating).
 _FASTMATH = {"nsz", "arcp", "contract", "reassoc"}
+
+
+class _DistinctArraysPipeline(CompilerBase):
+    """Numba's nopython pipeline, with the pointer arguments of the compiled function marked
+    ``noalias`` (no two array arguments share memory).
+
+    Numba's parallel lowering makes the same assumption for the loop nest of every ``prange``
+    kernel (``parfor_lowering``: the gufunc is compiled with the noalias flag unless the kernel's
+    own code makes two of its arrays alias), and it is what lets LLVM vectorise a stencil loop
+    that writes several arrays: without it the loop needs more run-time overlap checks than
+    LLVM will emit. The grid kernels of :func:`jit_parallel` are written for it: every array
+    they write is an argument of its own, never also read through another argument.
+    """
+
+    def define_pipelines(self):
+        self.state.flags.noalias = True
+        return [DefaultPassBuilder.define_nopython_pipeline(self.state)]
 
 
 def jit(func):
@@ -60,32 +78,31 @@ def jit_point(func):
     return inlined, called
 
 
-def jit_parallel(func=None, *, one_thread: str = "serial"):
+def jit_parallel(func):
     """Compile a grid kernel whose outer loop is a ``numba.prange``, serial and threaded.
 
-    Two machine-code variants are built from the one Python function. With more than one thread
-    the threaded variant runs; with one thread, the variant ``one_thread``. For most kernels the
-    two are about equally fast on one thread and the serial one compiles 2–3× faster, but the
-    parallel loop nest of a few kernels also vectorises better: ``one_thread="threaded"`` runs
-    them threaded at every thread count (the rates kernel 1.8× faster on one thread at 48³, 2.7×
-    at 96³; the normal field 2.2× and 3.1×; docs/performance.md, "Kernel variants"). A variant
-    is compiled (and cached) on its first call only. :func:`kernel_variant` forces one variant
-    on every kernel, for the comparison of ``vesicle bench``. The threaded variant is compiled
-    from a renamed copy of the function so that the two do not share one cache entry (numba
-    issue #6845).
+    Two machine-code variants are built from the one Python function: with more than one thread
+    the threaded variant runs, with one thread the serial one. The serial loop nest is compiled
+    as Numba compiles the threaded one's body: arrays distinct (:class:`_DistinctArraysPipeline`),
+    no exceptions from floating-point operations (``error_model="numpy"``: NaN and Inf
+    propagate, as the blow-up check expects) and no reference counting (``_nrt=False``: a grid
+    kernel allocates nothing). Together these let LLVM vectorise the stencil loops that write
+    several arrays, which the plain loop nest did not: the rates kernel and the normal field ran
+    2–3× slower serial than threaded on one thread before (docs/performance.md, "Kernel
+    variants"). A variant is compiled (and cached) on its first call only, and the serial one
+    compiles 2–3× faster than the threaded one. :func:`kernel_variant` forces one variant on
+    every kernel, for the comparison of ``vesicle bench``. The threaded variant is compiled from
+    a renamed copy of the function so that the two do not share one cache entry (numba issue
+    #6845).
     """
-    if one_thread not in KERNEL_VARIANTS:
-        raise ValueError(f"one_thread = {one_thread!r}: must be one of {', '.join(KERNEL_VARIANTS)}")
-    if func is None:
-        return functools.partial(jit_parallel, one_thread=one_thread)
-    serial = numba.njit(cache=True, fastmath=_FASTMATH, nogil=True)(func)
+    serial = numba.njit(cache=True, fastmath=_FASTMATH, nogil=True, error_model="numpy",
+                        _nrt=False, pipeline_class=_DistinctArraysPipeline)(func)
     renamed = types.FunctionType(func.__code__, func.__globals__, func.__name__ + "_threaded",
                                  func.__defaults__, func.__closure__)
     renamed.__qualname__ = func.__qualname__ + "_threaded"
     renamed.__module__ = func.__module__
     renamed.__doc__ = func.__doc__
     threaded = numba.njit(cache=True, fastmath=_FASTMATH, nogil=True, parallel=True)(renamed)
-    single = threaded if one_thread == "threaded" else serial
 
     @functools.wraps(func)
     def kernel(*args):
@@ -94,7 +111,7 @@ def jit_parallel(func=None, *, one_thread: str = "serial"):
             return (serial if forced == "serial" else threaded)(*args)
         if numba.get_num_threads() > 1:
             return threaded(*args)
-        return single(*args)
+        return serial(*args)
 
     kernel.serial = serial
     kernel.threaded = threaded

@@ -111,7 +111,7 @@ def _gate_kernel(phi, absgrad, gate, delta):
                 delta[i, j, k] = 0.5 * absgrad[i, j, k] * f
 
 
-@jit_parallel(one_thread="threaded")
+@jit_parallel
 def _normal_field_kernel(phi, h, eps_n, plus, minus, grad, absgrad, normal, gate, delta):
     n = phi.shape[0]
     inv12h = 1.0 / (12.0 * h)

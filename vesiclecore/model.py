@@ -106,7 +106,7 @@ def _rates_point(phi, sigma, grad_phi, normal, absgrad, gate, mean, ux, uy, uz,
 _rates_at, _rates_at_row_end = jit_point(_rates_point)
 
 
-@jit_parallel(one_thread="threaded")
+@jit_parallel
 def _rates_kernel(
     phi,
     sigma,

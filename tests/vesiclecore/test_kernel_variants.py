@@ -4,7 +4,7 @@
 import numpy as np
 import pytest
 
-from vesiclecore._runtime import KERNEL_VARIANTS, jit_parallel, kernel_variant
+from vesiclecore._runtime import KERNEL_VARIANTS, kernel_variant
 from vesiclecore.config import SimulationParameters
 from vesiclecore.initial_state import initial_phase_field_of
 from vesiclecore.model import VesicleModel
@@ -41,6 +41,23 @@ def test_unknown_variants_are_refused_by_name():
     with pytest.raises(ValueError, match=r"kernel variant = 'vector': must be one of serial, threaded"):
         with kernel_variant("vector"):
             pass
-    with pytest.raises(ValueError, match=r"one_thread = 'gpu': must be one of serial, threaded"):
-        jit_parallel(lambda x: x, one_thread="gpu")
     assert KERNEL_VARIANTS == ("serial", "threaded")
+
+
+def test_a_division_by_zero_gives_nan_not_an_exception_in_both_variants():
+    """The serial variant is compiled with NumPy's error model, as the threaded one: a kernel
+    fed a state with no gradient and no cutoff (ε_n = 0) divides 0 by 0 and writes NaN, which
+    the run's blow-up check then sees, instead of raising ZeroDivisionError mid-step."""
+    from vesiclecore import geometry
+
+    n = 8
+    phi = np.zeros((n, n, n))
+    plus, minus = geometry.neighbour_tables(n)
+    for variant in KERNEL_VARIANTS:
+        grad, normal = np.zeros((3, n, n, n)), np.zeros((3, n, n, n))
+        absgrad, gate, delta = (np.zeros((n, n, n)) for _ in range(3))
+        with kernel_variant(variant):
+            geometry._normal_field_kernel(phi, 0.1, 0.0, plus, minus, grad, absgrad, normal,
+                                          gate, delta)
+        assert np.isnan(normal).all(), variant
+        assert (absgrad == 0.0).all()
