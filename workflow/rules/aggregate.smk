@@ -48,11 +48,6 @@ rule catalog:
         "../scripts/catalog.py"
 
 
-def finished_catalog_runs():
-    """The catalog runs whose outcome record exists (finished, completed or failed)."""
-    return [run_id for run_id in CATALOG_RUNS if os.path.exists(OUTCOME.format(run_id=run_id))]
-
-
 rule catalog_so_far:
     """The shape catalog of the equilibrium runs that have finished (results/catalog_so_far/: the
     files of rule `catalog`, plus not_run.csv listing the config's runs still missing); it runs

@@ -86,6 +86,11 @@ SWEEP_RUNS = RUNS.index[RUNS["in_sweep_dataset"]].tolist()
 CATALOG_RUNS = RUNS.index[RUNS["capillary_number"] == 0].tolist()
 
 
+def finished_catalog_runs():
+    """The catalog runs whose outcome record exists (finished, completed or failed)."""
+    return [run_id for run_id in CATALOG_RUNS if os.path.exists(OUTCOME.format(run_id=run_id))]
+
+
 def final_targets():
     """Return the products of the workflow that the config has data for."""
     targets = ["results/config.yaml"]

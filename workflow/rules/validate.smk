@@ -99,7 +99,10 @@ rule validation_report:
     params:
         validation_config=VALIDATION,
         plan=VALIDATION_PLAN,
-        runs_dir=VALIDATION_DIR,
+        # results/validation/<name>/outcomes/<run_id>.json -> results/validation/<name> (a config
+        # whose only case reads the shape catalog has no runs)
+        runs_dir=lambda wildcards, input: (str(Path(input.outcomes[0]).parent.parent)
+                                           if input.outcomes else VALIDATION_DIR),
     threads: 1
     resources:
         mem_mb=2000,
