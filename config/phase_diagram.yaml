@@ -131,6 +131,8 @@ sweeps:
     seed_match: [reduced_volume, interface_width]
 
   shear_c10:
+    # the membrane stretches in bursts here (up to 0.6 γ on φ = 0; docs/physics.md, "Tension
+    # regularisation at high C_κ"): the verdicts at C_κ = 10 are not yet to be trusted
     description: C_kappa = 10 at lambda = 1 and 5, strain 33 (the tension under the strongest shear).
     grid:
       viscosity_ratio: [1.0, 5.0]
