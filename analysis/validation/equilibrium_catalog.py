@@ -89,7 +89,6 @@ def _group(branch: str, tau: float, runs: pd.DataFrame, limit: pd.Series | None,
     return {
         "branch": branch, "reduced_volume": tau, "reference_branch": reference or "",
         "widths": runs["interface_width"].tolist(),
-        "fitted_widths": _listed_floats(limit["widths"]) if has_limit else [],
         "excluded_widths": _listed_floats(limit["excluded_widths"]) if has_limit else [],
         "grids": runs["grid_points"].tolist(), "energy_cells": [_run_cell(r) for _, r in
                                                                  runs.iterrows()],
@@ -98,13 +97,8 @@ def _group(branch: str, tau: float, runs: pd.DataFrame, limit: pd.Series | None,
         "basis": "ε → 0" if has_limit else f"ε = {float(finest['interface_width']):g} only",
         "error": float(limit["sharp_energy_error"]) if has_limit else math.nan,
         "law_spread": float(limit["law_spread"]) if has_limit else math.nan,
-        "sharp_reduced_volume": float(limit["sharp_reduced_volume"]) if has_limit else float(
-            finest["final_reduced_volume"]),
         "reference": at_nominal, "deviation": deviation,
         "deviation_at_measured": deviation_measured,
-        "finest_width": float(finest["interface_width"]),
-        "finest_deviation": (float(finest["reduced_bending_energy"])
-                             / float(finest["reference_reduced_bending_energy"]) - 1.0),
         "shape_class": shape_class, "shape_variant": str(finest["shape_variant"]),
         "expected_shape": expected,
         "shape_ok": (None if not shape_class else shape_class == expected.split(" ")[0]
