@@ -42,8 +42,8 @@ from analysis.shape_classes import describe_shape, principal_frame_mesh
 from analysis.variables import attributes
 from vesiclecore.provenance import unit_attributes
 
-__all__ = ["NOT_RUN_FILE", "NOT_RUN_COLUMNS", "build_catalog", "read_catalog", "read_not_run",
-           "catalog_row", "run_catalog_row", "unreadable_row", "plot_shapes",
+__all__ = ["CATALOG_TABLE", "NOT_RUN_FILE", "NOT_RUN_COLUMNS", "build_catalog", "read_catalog",
+           "read_not_run", "catalog_row", "run_catalog_row", "unreadable_row", "plot_shapes",
            "plot_energy"]
 
 log = logging.getLogger(__name__)
@@ -70,6 +70,8 @@ _FLOAT_COLUMNS = (
     "end_time",
     "wall_time",
 )
+#: The catalog's table, one row per run, in the output directory of :func:`build_catalog`.
+CATALOG_TABLE = "catalog.csv"
 #: The runs of a catalog config not (yet) run, beside a catalog built from the finished ones
 #: (the workflow's rule ``catalog_so_far``), and its columns.
 NOT_RUN_FILE = "not_run.csv"
@@ -265,7 +267,7 @@ def build_catalog(run_paths, out_dir) -> xr.Dataset:
     ds = _dataset(frame)
     encoding = {name: {"dtype": str} for name in _STRING_COLUMNS}
     files.write_netcdf(ds, out / "catalog.nc", encoding=encoding)
-    files.write_csv(frame, out / "catalog.csv")
+    files.write_csv(frame, out / CATALOG_TABLE)
     crossings = catalog_crossings(frame)
     files.write_csv(crossings, out / "crossings.csv")
     limits = sharp_interface_limits(frame)
@@ -284,7 +286,8 @@ def read_catalog(path) -> pd.DataFrame:
     path = Path(path)
     if not path.is_file():
         raise FileNotFoundError(f"{path}: no shape catalog there (build it with `snakemake "
-                                "--configfile config/catalog.yaml results/catalog`)")
+                                "results/catalog --configfile config/catalog.yaml`, or "
+                                "`catalog_so_far` for the runs finished so far)")
     frame = pd.read_csv(path, dtype={name: str for name in _STRING_COLUMNS},
                         keep_default_na=False, na_values={name: ["", "nan", "NaN"]
                                                           for name in _FLOAT_COLUMNS})

@@ -22,7 +22,7 @@ import numpy as np
 import pandas as pd
 
 from analysis.branch_crossings import catalog_crossings
-from analysis.catalog import plot_energy, read_catalog, read_not_run
+from analysis.catalog import CATALOG_TABLE, plot_energy, read_catalog, read_not_run
 from analysis.catalog_limits import relaxed_on_branch, sharp_interface_limits
 from analysis.reference import reference_branch, reference_reduced_energy
 from analysis.validation import text
@@ -30,11 +30,9 @@ from analysis.validation.equilibrium import REFERENCE_SOURCE_SHAPES, expected_sh
 from analysis.validation.prose import render
 from analysis.validation.section import Section
 
-__all__ = ["CATALOG_FILE", "TOLERANCE_RANGE", "BRANCH_ORDER", "catalog_equilibrium_results",
+__all__ = ["TOLERANCE_RANGE", "BRANCH_ORDER", "catalog_equilibrium_results",
            "catalog_equilibrium_section"]
 
-#: The file of the catalog directory that the case reads.
-CATALOG_FILE = "catalog.csv"
 #: The reduced volumes over which the prolate and oblate branches must meet the tolerance.
 TOLERANCE_RANGE = (0.6, 0.95)
 #: Order of the branches (initial shapes) in the tables.
@@ -117,7 +115,7 @@ def catalog_equilibrium_results(catalog_dir, tolerance: float = 0.01) -> dict:
     :func:`~analysis.catalog.read_not_run`) and ``tolerance``: the largest |deviation| after
     ε → 0, at the nominal τ and at τ_meas, that passes on the prolate and oblate branches over
     :data:`TOLERANCE_RANGE`."""
-    frame = read_catalog(Path(catalog_dir) / CATALOG_FILE)
+    frame = read_catalog(Path(catalog_dir) / CATALOG_TABLE)
     limits = sharp_interface_limits(frame)
     by_point = {(row.branch, float(row.reduced_volume)): row for row in limits.itertuples()}
     summary = []

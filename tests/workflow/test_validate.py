@@ -12,6 +12,7 @@ import pytest
 import yaml
 from conftest import REPO, planned_jobs, snakemake
 
+from analysis.catalog import CATALOG_TABLE
 from vesicle_workflow import validation_plan
 
 QUICK = REPO / "config" / "validation_quick.yaml"
@@ -54,7 +55,7 @@ def test_full_plan_covers_the_issue():
     # the equilibrium case reads the complete shape catalog and plans no runs of its own
     assert load(FULL)["cases"]["equilibrium"]["catalog"] == "results/catalog"
     assert not uses(plan, "equilibrium") and not uses(plan, "equilibrium", "branch_scan")
-    assert validation_plan.catalog_files(load(FULL)) == ["results/catalog/catalog.csv"]
+    assert validation_plan.catalog_files(load(FULL)) == [f"results/catalog/{CATALOG_TABLE}"]
     tt = [plan["runs"][i]["parameters"] for i in uses(plan, "tank_treading")]
     assert {p["reduced_volume"] for p in tt} == {0.95, 0.9, 0.85, 0.8}
     assert {p["capillary_number"] for p in tt} == {0.5}

@@ -65,7 +65,7 @@ rule catalog_so_far:
              "branch": str(RUNS.loc[run_id, "parameters"].get("initial_shape", "prolate")),
              "reduced_volume": float(RUNS.loc[run_id, "reduced_volume"]),
              "interface_width": float(RUNS.loc[run_id, "interface_width"])}
-            for run_id in CATALOG_RUNS if run_id not in set(finished_catalog_runs())],
+            for run_id in sorted(set(CATALOG_RUNS) - set(finished_catalog_runs()))],
     threads: 1
     resources:
         mem_mb=2000,

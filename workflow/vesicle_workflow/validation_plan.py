@@ -174,8 +174,9 @@ def _check_catalog_case(case: str, section: Mapping) -> None:
 
 
 def catalog_files(vconfig: Mapping) -> list[str]:
-    """The catalog files the report reads (``<catalog>/catalog.csv``), none when no case reads
-    the catalog."""
+    """The catalog files the report reads (``<catalog>/catalog.csv``, the table
+    ``analysis.catalog.CATALOG_TABLE``, named here so that planning imports no analysis code),
+    none when no case reads the catalog."""
     section = (vconfig.get("cases") or {}).get(CATALOG_CASE) or {}
     return [f"{section['catalog'].rstrip('/')}/catalog.csv"] if "catalog" in section else []
 
