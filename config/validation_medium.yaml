@@ -31,33 +31,11 @@ cases:
     parameters: {capillary_number: 0.0, initial_shape: sphere, end_time: 0.3}
 
   equilibrium:
-    interface_width: [0.15, 0.125, 0.1]
-    reduced_volume: [0.95, 0.9, 0.85, 0.8, 0.7, 0.6]
-    initial_shape: prolate
-    tolerance: 0.03
-    parameters:
-      capillary_number: 0.0
-      end_time: 2.0
-      stop_when_settled: true
-      settle_window: 0.5
-      settle_tolerance: 1.0e-3
-    branch_scan:
-      # The oblate branch, relaxed like the prolate one where 2 τ_κ suffice, and where a
-      # discocyte must form out of the initial spheroid (τ = 0.8, 0.7) up to 10 τ_κ with the
-      # phase-field relaxation weakened to τ_φ = 1: at τ_φ = 0.2 the under-resolved rim loses
-      # area steadily (τ = 0.7: −3, −1, −0.2 %/τ_κ at ε = 0.15, 0.125, 0.1), which raises τ and
-      # keeps the shape convex (docs/physics.md, "Phase-field relaxation and the oblate rim").
-      - {initial_shape: oblate, reduced_volume: [0.95, 0.9, 0.85, 0.6],
-         interface_width: [0.15, 0.125, 0.1]}
-      - {initial_shape: oblate, reduced_volume: [0.8, 0.7], interface_width: [0.125, 0.1],
-         end_time: 10.0, settle_window: 1.0, phase_field_relaxation_time: 1.0}
-      # The oblate branch from a biconcave disc (discocyte, dimple depth 0.25, docs/physics.md,
-      # "Initial shapes"): the dimples exist from the start, so 6 τ_κ replace the ≈ 25 τ_κ the
-      # spheroid needs; four widths down to ε = 0.05 (80³) for the ε → 0 fit, since the thin
-      # centre of the disc is only 4-9 ε thick at ε ≥ 0.075.
-      - {initial_shape: discocyte, reduced_volume: [0.85, 0.8, 0.7, 0.6],
-         interface_width: [0.125, 0.1, 0.075, 0.05], end_time: 6.0, settle_window: 1.0,
-         phase_field_relaxation_time: 1.0}
+    # Read from the shape catalog (config/catalog.yaml: every branch at ε = 0.15-0.05, ε/h = 1.2,
+    # relaxed until settled), whatever of it has finished: build it first with
+    #   snakemake --cores 1 --configfile config/catalog.yaml catalog_so_far
+    catalog: results/catalog_so_far
+    tolerance: 0.01                 # on the prolate and oblate branches, τ = 0.6-0.95
 
   tank_treading:
     # Two widths in an L = 7.5 box: the default boxes (L = 4.8-5.4) hold the shape but not its
