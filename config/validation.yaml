@@ -6,7 +6,7 @@
 #
 #   snakemake validate --cores 1                                   # this config: 1–2 days of CPU
 #   VESICLE_VALIDATION_CONFIG=config/validation_quick.yaml snakemake validate --cores 1
-#   VESICLE_VALIDATION_CONFIG=config/validation_medium.yaml snakemake validate --cores 2   # ~6 h
+#   VESICLE_VALIDATION_CONFIG=config/validation_medium.yaml snakemake validate --cores 2   # ~1 h
 #
 # Every case runs at several interface widths ε with the grid spacing h = ε / width_to_spacing,
 # and the report extrapolates to ε → 0 (analysis.extrapolation.fit_sharp_interface_limit).
