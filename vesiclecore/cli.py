@@ -134,6 +134,14 @@ def build_parser(add_commands: Callable[..., None] | None = None) -> argparse.Ar
     bench.add_argument("--stokes-tolerance", type=float, default=None, metavar="TOL",
                        help="--time-to-solution, tumbling case: RKC2's relative GMRES tolerance "
                             "(default: the solver's; the RK4 reference keeps the default)")
+    bench.add_argument("--time-step-control", choices=("fixed", "adaptive"), default=None,
+                       help="--time-to-solution: RKC2's time_step_control (default: the "
+                            "solver's, fixed); RK4 keeps its fixed step")
+    bench.add_argument("--time-step-tolerance", type=float, default=None, metavar="TOL",
+                       help="--time-to-solution: RKC2's time_step_tolerance (adaptive steps)")
+    bench.add_argument("--rkc2-output-interval", type=float, default=None, metavar="DT",
+                       help="--time-to-solution: RKC2's output_interval (τ_κ; an adaptive step "
+                            "never passes an output time)")
     bench.add_argument("--reference", type=Path, default=None, metavar="REPORT.json",
                        help="--time-to-solution, tumbling case: take the RK4 reference from this "
                             "earlier report of the same case instead of running it (~1 h)")
@@ -284,15 +292,21 @@ def _bench(args) -> int:
                 print(f"vesicle: error: --reference = {args.reference}: not a readable JSON "
                       f"report ({error})", file=sys.stderr)
                 return EXIT_BAD_INPUT
+        rkc2_options = {name: value for name, value in (
+            ("time_step_control", args.time_step_control),
+            ("time_step_tolerance", args.time_step_tolerance),
+            ("output_interval", args.rkc2_output_interval)) if value is not None}
         measure = {
             "tank_treading": lambda: measure_time_to_solution(
                 points=args.points, interface_width=0.1 * 48 / args.points,
                 box_length=4.8, threads=args.threads or 1, progress=not args.json,
-                settle_tolerance=args.settle_tolerance, accuracy_degrees=args.accuracy),
+                settle_tolerance=args.settle_tolerance, accuracy_degrees=args.accuracy,
+                rkc2_options=rkc2_options),
             "tumbling": lambda: measure_tumbling_time_to_solution(
                 points=args.points, interface_width=0.15 * 48 / args.points,
                 threads=args.threads or 1, progress=not args.json,
-                stokes_tolerance=args.stokes_tolerance, stored_reference=stored_reference),
+                stokes_tolerance=args.stokes_tolerance, stored_reference=stored_reference,
+                rkc2_options=rkc2_options),
         }
         report = {"time_to_solution": {}}
         try:

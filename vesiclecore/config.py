@@ -48,6 +48,8 @@ CONSTRAINT_SURFACES = ("diffuse", "level_set")
 SETTLE_CRITERIA = ("approach", "window")
 FFTW_PLANNING = ("measure", "estimate", "patient")
 TIME_INTEGRATORS = ("rk4", "rkc2")
+#: How the time step is chosen over a run (:mod:`vesiclecore.step_control`).
+TIME_STEP_CONTROLS = ("fixed", "adaptive")
 #: T (κ/R²) of relaxation runs and the floor of the T derived from C_T under shear
 DEFAULT_TENSION_STIFFNESS = 500.0
 #: smallest accepted ε/h: below it the tanh profile is not resolved and the curvature is wrong
@@ -199,6 +201,16 @@ class SimulationParameters:
         "\"Time integration\")", exclusive_minimum=0)
     check_time_step: bool = parameter(
         True, "", "integrator", "refuse a time_step beyond the integrator's stable range")
+    time_step_control: str = parameter(
+        "fixed", "", "integrator", "fixed: one dt for the whole run (time_step, or the automatic "
+        "one); adaptive: RKC2's dt chosen after every step from its local error estimate "
+        "(time_step_tolerance) and the advection speeds the run measures, the first step being "
+        "time_step or the automatic one; a step never passes the next output time "
+        "(docs/physics.md, \"Adaptive time step\")", choices=TIME_STEP_CONTROLS)
+    time_step_tolerance: float = parameter(
+        1e-4, "1", "integrator", "local error allowed per adaptive step: the largest RKC2 "
+        "error estimate over the grid, absolute for φ and relative to max(1, max |σ|) for σ",
+        exclusive_minimum=0, maximum=0.1)
     # ---- run control
     end_time: float = parameter(1.0, "τ_κ", "run control", "simulated time",
                                 exclusive_minimum=0)
@@ -275,6 +287,12 @@ class SimulationParameters:
                 "constraint_surface = 'level_set' with area_relaxation_time = None: holding the "
                 "φ = 0 surface's area needs the area constraint; set area_relaxation_time "
                 "(e.g. 0.02) or use constraint_surface = 'diffuse'"
+            )
+        if self.time_step_control == "adaptive" and self.time_integrator != "rkc2":
+            raise ValueError(
+                f"time_step_control = 'adaptive' with time_integrator = {self.time_integrator!r}: "
+                "the adaptive step uses RKC2's error estimate; set time_integrator = 'rkc2' or "
+                "time_step_control = 'fixed'"
             )
         if self.time_step is not None:
             if self.time_step > self.end_time:

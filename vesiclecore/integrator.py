@@ -28,7 +28,10 @@ from vesiclecore._runtime import jit_parallel
 from vesiclecore.config import rkc2_stages_for
 from vesiclecore.model import VesicleModel
 
-__all__ = ["RK4Stepper", "RKC2Stepper", "rkc2_coefficients"]
+__all__ = ["RK4Stepper", "RKC2Stepper", "rkc2_coefficients", "RKC2_ERROR_ORDER"]
+
+#: RKC2's local error estimate (:meth:`RKC2Stepper.step_with_error`) is O(dt³)
+RKC2_ERROR_ORDER = 3
 
 
 @jit_parallel
@@ -81,6 +84,11 @@ class RK4Stepper:
         self._stage_sigma = np.zeros(shape)
         self._first_rate_ready = False
         self.interrupt_check = _no_interrupt
+
+    @property
+    def rate_ready(self) -> bool:
+        """Whether the rate at the current state is held (from :meth:`prepare`)."""
+        return self._first_rate_ready
 
     def prepare(self, phi: np.ndarray, sigma: np.ndarray) -> None:
         """Evaluate the rates at the current state; the model then holds its geometry and flow."""
@@ -172,6 +180,32 @@ def _rkc_stage(y0_a, y0_b, y1_a, y1_b, y2_a, y2_b, f_a, f_b, f0_a, f0_b, c0, c1,
         yb2[idx] = c0 * yb0[idx] + c1 * yb1[idx] + c2 * yb2[idx] + cf * fb[idx] + cf0 * fb0[idx]
 
 
+@jit_parallel
+def _rkc_error_slabs(y0_a, y0_b, y1_a, y1_b, f0_a, f0_b, f1_a, f1_b, dt, out):
+    """Per slab i of the first axis: max |est| of both fields, max |y0_b|, and a sum that is NaN
+    where any estimate is not finite; est = 4/5 (y0 − y1) + 2/5 dt (F(y0) + F(y1))."""
+    n, m, q = y0_a.shape
+    for i in numba.prange(n):
+        error_a = 0.0
+        error_b = 0.0
+        size_b = 0.0
+        finite = 0.0
+        for j in range(m):
+            for k in range(q):
+                est_a = abs(0.8 * (y0_a[i, j, k] - y1_a[i, j, k])
+                            + 0.4 * dt * (f0_a[i, j, k] + f1_a[i, j, k]))
+                est_b = abs(0.8 * (y0_b[i, j, k] - y1_b[i, j, k])
+                            + 0.4 * dt * (f0_b[i, j, k] + f1_b[i, j, k]))
+                error_a = max(error_a, est_a)
+                error_b = max(error_b, est_b)
+                size_b = max(size_b, abs(y0_b[i, j, k]))
+                finite += 0.0 * (est_a + est_b)
+        out[0, i] = error_a
+        out[1, i] = error_b
+        out[2, i] = size_b
+        out[3, i] = finite
+
+
 class RKC2Stepper:
     """Second-order Runge–Kutta–Chebyshev steps (Sommeijer, Shampine & Verwer 1997).
 
@@ -198,6 +232,14 @@ class RKC2Stepper:
         self._coefficients = {}
         self.last_stages = 0
         self.interrupt_check = _no_interrupt
+        self._next_phi = self._next_sigma = None  # F at the end of a step (adaptive steps only)
+        self._error_slabs = np.zeros((4, shape[0]))
+
+    @property
+    def rate_ready(self) -> bool:
+        """Whether the rate at the current state is held (from :meth:`prepare` or the end of an
+        accepted :meth:`step_with_error`): the model then holds that state's geometry and flow."""
+        return self._first_rate_ready
 
     def prepare(self, phi: np.ndarray, sigma: np.ndarray) -> None:
         """Evaluate the rates at the current state; the model then holds its geometry and flow."""
@@ -242,3 +284,48 @@ class RKC2Stepper:
             phi[...], sigma[...] = y0_a, y0_b
             raise
         self.last_stages = s
+
+    def step_with_error(self, phi: np.ndarray, sigma: np.ndarray, dt: float) -> float:
+        """Advance (φ, σ) by one RKC2 step and return its local error estimate (dimensionless).
+
+        The rate at the new state, which the next step starts from, is evaluated at once (the
+        model's step then begins there), and with it the estimate of Sommeijer, Shampine &
+        Verwer (1997), est = 4/5 (y_n − y_{n+1}) + 2/5 dt (F(y_n) + F(y_{n+1})), an O(dt³)
+        estimate of the step's local error. Returned: its maximum over the grid, for φ as it is
+        and for σ relative to max(1, max |σ_n|) (σ in κ/R²), the larger of the two; NaN if any
+        estimate is not finite. Then :meth:`accept` or :meth:`reject` the step.
+        """
+        if self._next_phi is None:
+            self._next_phi, self._next_sigma = np.zeros_like(phi), np.zeros_like(sigma)
+        self.step(phi, sigma, dt)
+        try:
+            self.interrupt_check()
+            self.model.begin_step()
+            self.model.rates(phi, sigma, self._next_phi, self._next_sigma)
+        except BaseException:  # the step is abandoned whole: (φ, σ) back at its start
+            self.restore_start(phi, sigma)
+            raise
+        slabs = self._error_slabs
+        _rkc_error_slabs(self._y0_phi, self._y0_sigma, phi, sigma, self._f0_phi, self._f0_sigma,
+                         self._next_phi, self._next_sigma, float(dt), slabs)
+        if not np.isfinite(slabs[3].sum()):
+            return float("nan")
+        return max(float(slabs[0].max()), float(slabs[1].max()) / max(1.0, float(slabs[2].max())))
+
+    def accept(self) -> None:
+        """Keep the step of :meth:`step_with_error`: its end rate is the next step's first."""
+        self._f0_phi, self._next_phi = self._next_phi, self._f0_phi
+        self._f0_sigma, self._next_sigma = self._next_sigma, self._f0_sigma
+        self._first_rate_ready = True
+
+    def restore_start(self, phi: np.ndarray, sigma: np.ndarray) -> None:
+        """Put (φ, σ) back to the start of the last step."""
+        phi[...], sigma[...] = self._y0_phi, self._y0_sigma
+        self._first_rate_ready = False
+
+    def reject(self, phi: np.ndarray, sigma: np.ndarray) -> None:
+        """Undo the step of :meth:`step_with_error`: (φ, σ) back at its start, and the rate there
+        evaluated again, so that the model's geometry, flow and level-set targets are those of
+        that state (one extra evaluation per rejected step)."""
+        self.restore_start(phi, sigma)
+        self.prepare(phi, sigma)

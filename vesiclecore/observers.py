@@ -242,18 +242,20 @@ class Checkpointer(Observer):
 
 
 class ProgressReporter(Observer):
-    """One line on stderr every ``seconds`` of wall time: time, state, step rate and ETA."""
+    """One line on stderr every ``seconds`` of wall time: time, state, step rate and ETA (from
+    the simulated time per wall second, so that it holds for an adaptive step too)."""
 
-    def __init__(self, seconds: float, first_step: int):
+    def __init__(self, seconds: float, first_step: int, first_time: float = 0.0):
         self.schedule = EveryWallSeconds(seconds)
         self.first_step = first_step
+        self.first_time = first_time
         self.start = time.perf_counter()
 
     def __call__(self, simulation):
         s = simulation.samples[-1] if simulation.samples else None
         elapsed = time.perf_counter() - self.start
         p = simulation.parameters
-        fraction = simulation.step_index / simulation.total_steps
+        fraction = simulation.time / p.end_time
         message = f"t = {simulation.time:.4g}/{p.end_time:g} ({100 * fraction:.1f} %)"
         if s is not None:
             message += (f"  E_b/8pi = {s.bending_energy / (8 * math.pi):.5f}"
@@ -261,6 +263,7 @@ class ProgressReporter(Observer):
                         f"  area drift = {s.area / simulation.samples[0].area - 1:+.2e}")
         rate = (simulation.step_index - self.first_step) / elapsed if elapsed > 0 else 0.0
         message += f"  {rate:.3g} steps/s  {elapsed:.0f} s elapsed"
-        if rate > 0:
-            message += f", ETA {(simulation.total_steps - simulation.step_index) / rate:.0f} s"
+        advanced = simulation.time - self.first_time
+        if advanced > 0 and elapsed > 0:
+            message += f", ETA {(p.end_time - simulation.time) * elapsed / advanced:.0f} s"
         print(message, file=sys.stderr, flush=True)

@@ -2,9 +2,11 @@
 
 The loop counts integer steps: samples are taken every ``output_interval`` (an integer number of
 steps), snapshots every ``snapshot_interval``, so that a resumed run samples exactly the same times
-as an uninterrupted one. Trouble (NaN/Inf, area or volume drift, runaway local stretch, a Stokes
-solve that does not converge) stops the run with ``status = failed``, its reason, time and step,
-and the last good state in the run file.
+as an uninterrupted one. With ``time_step_control: adaptive`` the steps vary
+(:mod:`vesiclecore.step_control`) and each output time is landed on exactly: samples and
+snapshots are taken at the same times as with a fixed step. Trouble (NaN/Inf, area or volume
+drift, runaway local stretch, a Stokes solve that does not converge) stops the run with
+``status = failed``, its reason, time and step, and the last good state in the run file.
 
 Checkpoints go to ``<output>.checkpoint.nc`` (not the run file, which a workflow manager may delete
 before rerunning a job): periodically and on SIGTERM/SIGINT. A run whose checkpoint exists and
@@ -58,6 +60,13 @@ from vesiclecore.output_checks import (
     write_or_keep,
 )
 from vesiclecore.provenance import config_hash
+from vesiclecore.step_control import (
+    MIN_STEP_FRACTION,
+    advection_time_step,
+    landing_time_step,
+    max_flow_speed,
+    proposed_time_step,
+)
 from vesiclecore.stokes import StokesConvergenceError
 
 __all__ = ["Simulation", "RunResult", "checkpoint_path", "RunInterrupted"]
@@ -121,6 +130,22 @@ class Simulation:
             self.steps_per_output * round(parameters.snapshot_interval / parameters.output_interval),
         )
         self.total_steps = max(1, round(parameters.end_time / self.time_step))
+        #: adaptive steps (``time_step_control: adaptive``): the output intervals to the end, the
+        #: ones completed, the time reached, the dt of the next step and the rejected steps
+        self.adaptive = parameters.time_step_control == "adaptive"
+        self.total_outputs = max(1, math.ceil(parameters.end_time / parameters.output_interval
+                                              - 1e-9))
+        self.outputs_per_snapshot = max(1, round(parameters.snapshot_interval
+                                                 / parameters.output_interval))
+        self.output_index = 0
+        self._adaptive_time = 0.0
+        self.current_time_step = self.time_step
+        self.rejected_steps = 0
+        #: max |u| (R/τ_κ) of the current state, from the rate its step starts from (None: not
+        #: measured yet); with the shear it bounds the next adaptive step
+        self.flow_speed: float | None = None
+        #: smallest and largest accepted dt and stage count of an adaptive run
+        self._step_range = [math.inf, 0.0, 10**9, 0]
         self.model = VesicleModel(parameters, self.grid)
         if parameters.time_integrator == "rkc2":
             radius = parameters.time_step_limits(self.grid.spacing,
@@ -181,7 +206,30 @@ class Simulation:
 
     @property
     def time(self) -> float:
+        if self.adaptive:
+            return self._adaptive_time
         return self.step_index * self.time_step
+
+    def _output_time(self, index: int) -> float:
+        """Time of the adaptive run's output ``index`` (the last one is end_time)."""
+        return min(index * self.parameters.output_interval, self.parameters.end_time)
+
+    def _sample_due(self) -> bool:
+        if self.adaptive:
+            return math.isclose(self._adaptive_time, self._output_time(self.output_index),
+                                rel_tol=0.0, abs_tol=1e-12)
+        step = self.step_index
+        return step % self.steps_per_output == 0 or step == self.total_steps
+
+    def _at_end(self) -> bool:
+        if self.adaptive:
+            return self._adaptive_time >= self.parameters.end_time - 1e-12
+        return self.step_index >= self.total_steps
+
+    def _snapshot_due(self) -> bool:
+        if self.adaptive:
+            return self.output_index % self.outputs_per_snapshot == 0
+        return self.step_index % self.steps_per_snapshot == 0
 
     def _resume_from_checkpoint(self) -> bool:
         """Continue from this run's checkpoint if there is a compatible one."""
@@ -205,15 +253,25 @@ class Simulation:
                         ", ".join(mismatched))
             return False
         steps_taken = int(stored["steps_taken"])
-        if steps_taken > self.total_steps:
+        reached = (float(stored["final_time"]) if self.adaptive
+                   else steps_taken * self.time_step)
+        if (reached > self.parameters.end_time + 1e-12 if self.adaptive
+                else steps_taken > self.total_steps):
             raise ValueError(
                 f"end_time = {self.parameters.end_time:g}: the checkpoint {path} is already at "
-                f"t = {steps_taken * self.time_step:.6g}; give a later end_time to continue it, or "
+                f"t = {reached:.6g}; give a later end_time to continue it, or "
                 "--no-resume to start afresh"
             )
         self.phi, self.sigma = phi.copy(), sigma.copy()
         self.model.velocity[...] = u
         self.step_index = steps_taken
+        if self.adaptive:
+            self._adaptive_time = reached
+            self.output_index = int(math.floor(reached / self.parameters.output_interval + 1e-9))
+            self.current_time_step = float(stored["adaptive_time_step"])
+            self.rejected_steps = int(stored["rejected_steps"])
+            speed = float(stored["adaptive_flow_speed"])
+            self.flow_speed = speed if math.isfinite(speed) else None
         earlier = float(stored.get("wall_time_seconds", 0.0))
         self._earlier_wall_seconds = earlier if math.isfinite(earlier) else 0.0
         times = dataset["time"].values
@@ -273,9 +331,11 @@ class Simulation:
         if self.output_path is None:
             return self._run(resume)
         checkpoint = checkpoint_path(self.output_path)
-        run_file_bytes = estimated_run_file_bytes(
-            self.grid.points, self.total_steps // self.steps_per_snapshot + 2,
-            self.total_steps // self.steps_per_output + 2)
+        outputs = (self.total_outputs if self.adaptive
+                   else self.total_steps // self.steps_per_output)
+        snapshots = (self.total_outputs // self.outputs_per_snapshot if self.adaptive
+                     else self.total_steps // self.steps_per_snapshot)
+        run_file_bytes = estimated_run_file_bytes(self.grid.points, snapshots + 2, outputs + 2)
         held = checkpoint.stat().st_size if checkpoint.is_file() else 0
         check_output_path(self.output_path, max(run_file_bytes, 2 * run_file_bytes - held))
         if overwrite:
@@ -304,7 +364,7 @@ class Simulation:
                             if p.checkpoint_interval is not None else None)
         on_sample = [HealthCheck()] + ([SettleTest()] if p.stop_when_settled else [])
         on_step = [FiniteFields(), Checkpointer(checkpoint_steps, p.checkpoint_wall_seconds),
-                   ProgressReporter(_PROGRESS_SECONDS, first_step)]
+                   ProgressReporter(_PROGRESS_SECONDS, first_step, self.time)]
         for observer in self.extra_observers:
             (on_sample if isinstance(observer.schedule, OnSample) else on_step).append(observer)
         return on_sample, on_step
@@ -325,21 +385,24 @@ class Simulation:
             "run: tau=%g C_kappa=%g lambda=%g eps=%g N=%d L=%.4g h=%.4g dt=%.3g steps=%d%s",
             p.reduced_volume, p.capillary_number, p.viscosity_ratio, p.interface_width,
             self.grid.points, self.grid.box_length, self.grid.spacing, self.time_step,
-            self.total_steps, " (resumed)" if resumed else "",
+            self.total_steps,
+            (f" (adaptive from this dt, tolerance {p.time_step_tolerance:g})" if self.adaptive
+             else "") + (" (resumed)" if resumed else ""),
         )
         try:
             while True:
                 step = self.step_index
-                if self._interrupt and step < self.total_steps:
+                if self._interrupt and not self._at_end():
                     # before this step's sample: the saved velocity is then the warm start the
                     # uninterrupted run uses next, so a resumed run repeats it bit for bit
                     self.write_checkpoint(interrupted=True)
                     raise RunInterrupted(f"interrupted at t = {self.time:.6g} (step {step})")
-                on_sample = step % self.steps_per_output == 0 or step == self.total_steps
+                on_sample = self._sample_due()
                 already_recorded = bool(self.samples) and math.isclose(
                     self.samples[-1].time, self.time, abs_tol=1e-12)
                 if on_sample and not already_recorded:
-                    self.stepper.prepare(self.phi, self.sigma)
+                    if not self.stepper.rate_ready:  # an adaptive step ends with this rate
+                        self.stepper.prepare(self.phi, self.sigma)
                     self._record_sample(step)
                     stop = [why for observer in sample_observers if (why := observer(self))]
                     good = self._copy_state()
@@ -349,10 +412,13 @@ class Simulation:
                         self.stop_reason = stop[0]
                         log.info("%s at t = %.6g: stopping", stop[0], self.time)
                         break
-                if step >= self.total_steps:
+                if self._at_end():
                     break
                 try:
-                    self.stepper.step(self.phi, self.sigma, self.time_step)
+                    if self.adaptive:
+                        self._adaptive_step()
+                    else:
+                        self.stepper.step(self.phi, self.sigma, self.time_step)
                 except _StepInterrupted:  # (φ, σ) are back at this step's start
                     self.write_checkpoint(interrupted=True)
                     raise RunInterrupted(f"interrupted at t = {self.time:.6g} (step {step}, "
@@ -386,6 +452,50 @@ class Simulation:
         return RunResult(status, reason, self.step_index, self.time, wall, path)
 
     # ------------------------------------------------------------------ pieces of the loop
+    def _adaptive_step(self) -> None:
+        """Take one accepted adaptive RKC2 step (:mod:`vesiclecore.step_control`).
+
+        dt is the smaller of the controller's proposal and the advection bound from the flow of
+        the current state, shortened to land on the next output time; a step whose error
+        estimate exceeds ``time_step_tolerance`` is undone and retried with the smaller dt the
+        estimate asks for. A dt below MIN_STEP_FRACTION of the first one fails the run.
+        """
+        p = self.parameters
+        target = self._output_time(self.output_index + 1)
+        if self.flow_speed is None:  # the flow of the rate at t = 0
+            self.flow_speed = max_flow_speed(self.model.velocity)
+        while True:
+            bound = advection_time_step(self.grid.spacing, p.shear_rate, self.grid.box_length,
+                                        self.flow_speed)
+            planned = min(self.current_time_step, bound)
+            dt, lands = landing_time_step(planned, target - self._adaptive_time)
+            ratio = (self.stepper.step_with_error(self.phi, self.sigma, dt)
+                     / p.time_step_tolerance)
+            if ratio <= 1.0:
+                break
+            self.rejected_steps += 1
+            self.stepper.reject(self.phi, self.sigma)
+            self.current_time_step = proposed_time_step(dt, ratio)
+            if self.current_time_step < MIN_STEP_FRACTION * self.time_step:
+                raise UnhealthyState(
+                    f"adaptive time step fell to {self.current_time_step:.3g} (below "
+                    f"{MIN_STEP_FRACTION:g} of the first, {self.time_step:.3g}): error estimate "
+                    f"{ratio:.3g} times time_step_tolerance at t = {self.time:.6g}")
+        self.stepper.accept()
+        self.flow_speed = max_flow_speed(self.model.velocity)  # the flow at the new state
+        proposal = proposed_time_step(dt, ratio)
+        # a step shortened to an output time or the advection bound does not hold back the next
+        self.current_time_step = (max(proposal, self.current_time_step)
+                                  if dt < self.current_time_step else proposal)
+        low, high, fewest, most = self._step_range
+        stages = self.stepper.last_stages
+        self._step_range = [min(low, dt), max(high, dt), min(fewest, stages), max(most, stages)]
+        if lands:
+            self.output_index += 1
+            self._adaptive_time = self._output_time(self.output_index)
+        else:
+            self._adaptive_time += dt
+
     def _on_signal(self, signum, _frame):
         log.warning("signal %d received: checkpointing before the next stage", signum)
         self._interrupt = True
@@ -401,11 +511,14 @@ class Simulation:
 
     def _copy_state(self):
         return (self.step_index, self.phi.copy(), self.sigma.copy(), self.model.velocity.copy(),
-                len(self.samples), len(self.snapshots))
+                len(self.samples), len(self.snapshots),
+                (self._adaptive_time, self.output_index, self.current_time_step,
+                 self.flow_speed))
 
     def _restore_state(self, good):
-        step, phi, sigma, u, n_samples, n_snapshots = good
+        step, phi, sigma, u, n_samples, n_snapshots, adaptive = good
         self.step_index = step
+        self._adaptive_time, self.output_index, self.current_time_step, self.flow_speed = adaptive
         self.phi[...], self.sigma[...] = phi, sigma
         self.model.velocity[...] = u
         del self.samples[n_samples:], self.unwrapped[n_samples:]
@@ -430,7 +543,7 @@ class Simulation:
             theta = theta + math.pi * round((previous - theta) / math.pi)
         self.samples.append(sample)
         self.unwrapped.append(theta)
-        if step % self.steps_per_snapshot == 0:
+        if self._snapshot_due():
             self._record_snapshot()
 
     def _record_snapshot(self):
@@ -465,10 +578,11 @@ class Simulation:
             "threads": get_threads(),
             "fftw_planning": self.model.stokes.planning,
             "stokes_method": "direct" if self.model._direct else "gmres-relaxation",
-            "time_integrator_description": (
-                "classical RK4" if self.parameters.time_integrator == "rk4" else
-                f"RKC2 with {self.stepper.stages_for(self.time_step)} stages"
-            ) + ", quasi-static Stokes flow per stage",
+            "time_integrator_description": self._integrator_description(),
+            # the adaptive step's state, which a resumed run continues from
+            "adaptive_time_step": self.current_time_step,
+            "rejected_steps": self.rejected_steps,
+            "adaptive_flow_speed": self.flow_speed if self.flow_speed is not None else math.nan,
             "created": utc_now(),
             "history": f"{utc_now()}: vesicle run (vesicle-sweeps {__version__})",
         }
@@ -486,6 +600,17 @@ class Simulation:
             u_final=self.model.velocity,
             attributes=attributes,
         )
+
+    def _integrator_description(self) -> str:
+        if self.parameters.time_integrator == "rk4":
+            scheme = "classical RK4"
+        elif self.adaptive and self._step_range[1] > 0.0:
+            low, high, fewest, most = self._step_range
+            scheme = (f"RKC2 with an adaptive dt of {low:.3g}-{high:.3g} tau_kappa "
+                      f"({fewest}-{most} stages, {self.rejected_steps} steps rejected)")
+        else:
+            scheme = f"RKC2 with {self.stepper.stages_for(self.time_step)} stages"
+        return scheme + ", quasi-static Stokes flow per stage"
 
     def _write_run_file(self, status, reason, wall):
         """Write the run file; when that fails (a full disk, an I/O error, a permission), write the

@@ -98,6 +98,12 @@ def _run(parameters: SimulationParameters, progress: bool, observers=()) -> dict
         "stokes_iterations": simulation.model.stokes.total_iterations,
         "stages_per_step": simulation.stepper.stages_for(simulation.time_step)
         if parameters.time_integrator == "rkc2" else 4,
+        "time_step_control": parameters.time_step_control,
+        "output_interval": parameters.output_interval,
+        **({"time_step_tolerance": parameters.time_step_tolerance,
+            "time_step_range": simulation._step_range[:2],
+            "stages_range": simulation._step_range[2:],
+            "rejected_steps": simulation.rejected_steps} if simulation.adaptive else {}),
         "area_drift": float(simulation.samples[-1].area / simulation.samples[0].area - 1.0),
         "volume_drift": float(simulation.samples[-1].volume / simulation.samples[0].volume - 1.0),
     }
@@ -116,12 +122,15 @@ def measure_time_to_solution(
     settle_tolerance: float = 5.0e-4,
     threads: int = 1,
     progress: bool = True,
+    rkc2_options: dict | None = None,
 ) -> dict:
     """Run the RK4 reference and the settled RKC2 run; return the comparison as a dict.
 
     Defaults are the tank-treading case of docs/performance.md (τ = 0.9, λ = 1, C_κ = 0.5);
     ``accuracy_degrees`` is the band around θ_ref both integrators must reach; ``settle_window``
-    (τ_κ) and ``settle_tolerance`` (rad) configure RKC2's stopping rule.
+    (τ_κ) and ``settle_tolerance`` (rad) configure RKC2's stopping rule. ``rkc2_options``:
+    parameters of the RKC2 run alone (e.g. ``time_step_control``, ``time_step_tolerance``,
+    ``output_interval``), checked before the reference runs.
     """
     for name, value in (("accuracy_degrees", accuracy_degrees),
                         ("reference_end_time", reference_end_time)):
@@ -143,7 +152,8 @@ def measure_time_to_solution(
                                           **common)
     rkc2_parameters = SimulationParameters(
         time_integrator="rkc2", end_time=reference_end_time, stop_when_settled=True,
-        settle_window=settle_window, settle_tolerance=settle_tolerance, **common)
+        settle_window=settle_window, settle_tolerance=settle_tolerance,
+        **{**common, **(rkc2_options or {})})
     accuracy = math.radians(accuracy_degrees)
     if progress:
         print(f"time to solution at {points}³ (ε = {interface_width:g}, L = {box_length:.4g}):",
@@ -254,6 +264,7 @@ def measure_tumbling_time_to_solution(
     progress: bool = True,
     stokes_tolerance: float | None = None,
     stored_reference: dict | None = None,
+    rkc2_options: dict | None = None,
 ) -> dict:
     """Time to ``periods`` tumbling periods: RK4 at its stable step (the reference) against RKC2.
 
@@ -266,7 +277,8 @@ def measure_tumbling_time_to_solution(
     ``stokes_tolerance``: RKC2's relative GMRES tolerance (None: the solver's default, which the
     RK4 reference always uses). ``stored_reference``: a stored report of this case (the JSON of an
     earlier measurement) whose RK4 run is taken instead of running it again; its case must match
-    this one in every parameter, which is checked before RKC2 starts.
+    this one in every parameter, which is checked before RKC2 starts. ``rkc2_options``:
+    parameters of the RKC2 run alone, as in :func:`measure_time_to_solution`.
     """
     if not (isinstance(periods, int) and not isinstance(periods, bool) and periods >= 1):
         raise ValueError(f"periods = {periods!r}: must be an integer >= 1")
@@ -284,7 +296,8 @@ def measure_tumbling_time_to_solution(
     # both parameter sets and a stored reference are checked before the first run starts
     rk4_parameters = SimulationParameters(time_integrator="rk4", **common)
     own_tolerance = {} if stokes_tolerance is None else {"stokes_tolerance": stokes_tolerance}
-    rkc2_parameters = SimulationParameters(time_integrator="rkc2", **common, **own_tolerance)
+    rkc2_parameters = SimulationParameters(time_integrator="rkc2",
+                                           **{**common, **own_tolerance, **(rkc2_options or {})})
     stored = (None if stored_reference is None
               else _check_stored_reference(stored_reference, {**common, "periods": periods}))
     if progress:

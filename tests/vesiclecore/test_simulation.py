@@ -96,13 +96,15 @@ LEVEL_SET_CONSTRAINTS = dict(constraint_surface="level_set", area_relaxation_tim
 
 @pytest.mark.parametrize(("integrator", "ratio", "stop_after", "options"),
                          [("rk4", 1.0, 7, {}), ("rk4", 1.0, 16, {}), ("rkc2", 1.0, 3, {}),
-                          ("rkc2", 2.0, 4, {}), ("rkc2", 1.0, 3, LEVEL_SET_CONSTRAINTS)])
+                          ("rkc2", 2.0, 4, {}), ("rkc2", 1.0, 3, LEVEL_SET_CONSTRAINTS),
+                          ("rkc2", 1.0, 3, {"time_step_control": "adaptive"})])
 def test_sigterm_checkpoint_and_restart_equal_an_uninterrupted_run(tmp_path, integrator, ratio,
                                                                   stop_after, options):
     """SIGTERM mid-run writes a checkpoint; rerunning resumes from it; the result is
     bit-identical to the uninterrupted run (same thread count; for λ ≠ 1 the checkpoint holds
     the GMRES warm start, so the iterative Stokes solve repeats exactly too; the level-set
-    constraints' targets follow from the state, so they need nothing from the checkpoint)."""
+    constraints' targets follow from the state, so they need nothing from the checkpoint; an
+    adaptive run's checkpoint holds its next dt and the flow speed that bounds it)."""
     changes = dict(reduced_volume=0.95, capillary_number=0.5, end_time=0.04,
                    time_integrator=integrator, viscosity_ratio=ratio, **options)
     _result, reference = _run(tmp_path, "reference.nc", **changes)

@@ -454,6 +454,20 @@ $defs:
       check_time_step:
         description: refuse a time_step beyond the integrator's stable range
         type: boolean
+      time_step_control:
+        description: 'fixed: one dt for the whole run (time_step, or the automatic one); adaptive: RKC2''s
+          dt chosen after every step from its local error estimate (time_step_tolerance) and the advection
+          speeds the run measures, the first step being time_step or the automatic one; a step never passes
+          the next output time (docs/physics.md, "Adaptive time step")'
+        enum:
+        - fixed
+        - adaptive
+      time_step_tolerance:
+        description: 'local error allowed per adaptive step: the largest RKC2 error estimate over the grid,
+          absolute for φ and relative to max(1, max |σ|) for σ'
+        type: number
+        exclusiveMinimum: 0
+        maximum: 0.1
       end_time:
         description: simulated time [τ_κ]
         type: number
