@@ -66,6 +66,7 @@ from vesiclecore.step_control import (
     landing_time_step,
     max_flow_speed,
     proposed_time_step,
+    stage_limited_time_step,
 )
 from vesiclecore.stokes import StokesConvergenceError
 
@@ -455,8 +456,9 @@ class Simulation:
     def _adaptive_step(self) -> None:
         """Take one accepted adaptive RKC2 step (:mod:`vesiclecore.step_control`).
 
-        dt is the smaller of the controller's proposal and the advection bound from the flow of
-        the current state, shortened to land on the next output time; a step whose error
+        dt is the smallest of the controller's proposal, the advection bound from the flow of
+        the current state and the dt of MAX_RKC_STAGES stages, shortened to land on the next
+        output time; a step whose error
         estimate exceeds ``time_step_tolerance`` is undone and retried with the smaller dt the
         estimate asks for. A dt below MIN_STEP_FRACTION of the first one fails the run.
         """
@@ -467,7 +469,8 @@ class Simulation:
         while True:
             bound = advection_time_step(self.grid.spacing, p.shear_rate, self.grid.box_length,
                                         self.flow_speed)
-            planned = min(self.current_time_step, bound)
+            planned = min(self.current_time_step, bound,
+                          stage_limited_time_step(self.stepper.spectral_radius))
             dt, lands = landing_time_step(planned, target - self._adaptive_time)
             ratio = (self.stepper.step_with_error(self.phi, self.sigma, dt)
                      / p.time_step_tolerance)

@@ -15,9 +15,11 @@ import numpy as np
 
 from vesiclecore._runtime import jit
 from vesiclecore.integrator import RKC2_ERROR_ORDER
-from vesiclecore.stability import RKC_EDGE_ADVECTION_NUMBER
+from vesiclecore.limits import MAX_RKC_STAGES
+from vesiclecore.stability import RKC_BETA, RKC_EDGE_ADVECTION_NUMBER
 
 __all__ = ["proposed_time_step", "advection_time_step", "max_flow_speed", "landing_time_step",
+           "stage_limited_time_step",
            "STEP_SAFETY", "MAX_STEP_GROWTH", "MAX_STEP_SHRINK", "MIN_STEP_FRACTION"]
 
 #: the next dt aims at this fraction of the tolerance
@@ -72,6 +74,13 @@ def advection_time_step(spacing: float, shear_rate: float, box_length: float,
     if speed <= 0.0:
         return math.inf
     return RKC_EDGE_ADVECTION_NUMBER * spacing / speed
+
+
+def stage_limited_time_step(spectral_radius: float) -> float:
+    """Return the largest dt (τ_κ) whose RKC2 step needs at most
+    :data:`vesiclecore.limits.MAX_RKC_STAGES` stages for the stiff spectral radius ρ (1/τ_κ)
+    (:func:`vesiclecore.stability.rkc2_stages_for` with its stage of margin)."""
+    return RKC_BETA * (MAX_RKC_STAGES - 1) ** 2 / spectral_radius
 
 
 def landing_time_step(time_step: float, remaining: float) -> tuple[float, bool]:

@@ -8,7 +8,9 @@ import pytest
 from vesiclecore.config import SimulationParameters
 from vesiclecore.integrator import RKC2Stepper
 from vesiclecore.io import open_run_file
+from vesiclecore.limits import MAX_RKC_STAGES
 from vesiclecore.simulation import Simulation
+from vesiclecore.stability import rkc2_stages_for
 from vesiclecore.step_control import (
     MAX_STEP_GROWTH,
     MAX_STEP_SHRINK,
@@ -17,6 +19,7 @@ from vesiclecore.step_control import (
     landing_time_step,
     max_flow_speed,
     proposed_time_step,
+    stage_limited_time_step,
 )
 
 
@@ -45,6 +48,13 @@ def test_the_advection_bound_counts_the_shear_at_the_box_edge_and_the_measured_f
     velocity = np.zeros((3, 4, 4, 4))
     velocity[:, 1, 2, 3] = (1.0, 2.0, 2.0)
     assert max_flow_speed(velocity) == pytest.approx(3.0)
+
+
+def test_the_stage_limit_bounds_the_step():
+    for radius in (1e3, 1e5, 1e7):
+        dt = stage_limited_time_step(radius)
+        assert rkc2_stages_for(dt * (1 - 1e-9), radius) <= MAX_RKC_STAGES
+        assert rkc2_stages_for(dt * 1.05, radius) > MAX_RKC_STAGES
 
 
 class _DecayModel:
