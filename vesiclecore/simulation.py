@@ -458,9 +458,9 @@ class Simulation:
 
         dt is the smallest of the controller's proposal, the advection bound from the flow of
         the current state and the dt of MAX_RKC_STAGES stages, shortened to land on the next
-        output time; a step whose error
-        estimate exceeds ``time_step_tolerance`` is undone and retried with the smaller dt the
-        estimate asks for. A dt below MIN_STEP_FRACTION of the first one fails the run.
+        output time; a step whose error estimate exceeds ``time_step_tolerance`` is undone and
+        retried with the smaller dt the estimate asks for. A dt below MIN_STEP_FRACTION of the
+        first one fails the run.
         """
         p = self.parameters
         target = self._output_time(self.output_index + 1)
@@ -583,9 +583,10 @@ class Simulation:
             "stokes_method": "direct" if self.model._direct else "gmres-relaxation",
             "time_integrator_description": self._integrator_description(),
             # the adaptive step's state, which a resumed run continues from
-            "adaptive_time_step": self.current_time_step,
-            "rejected_steps": self.rejected_steps,
-            "adaptive_flow_speed": self.flow_speed if self.flow_speed is not None else math.nan,
+            **({"adaptive_time_step": self.current_time_step,
+                "rejected_steps": self.rejected_steps,
+                "adaptive_flow_speed": (self.flow_speed if self.flow_speed is not None
+                                        else math.nan)} if self.adaptive else {}),
             "created": utc_now(),
             "history": f"{utc_now()}: vesicle run (vesicle-sweeps {__version__})",
         }
