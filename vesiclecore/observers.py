@@ -23,7 +23,7 @@ import numpy as np
 
 __all__ = ["UnhealthyState", "OnSample", "EverySteps", "EveryWallSeconds", "AnyOf", "Observer",
            "FiniteFields", "HealthCheck", "SettleTest", "PassageStop", "Checkpointer",
-           "ProgressReporter", "passage_times"]
+           "ProgressReporter", "passage_times", "tension_instability_hint"]
 
 
 class UnhealthyState(Exception):
@@ -267,3 +267,33 @@ class ProgressReporter(Observer):
         if advanced > 0 and elapsed > 0:
             message += f", ETA {(p.end_time - simulation.time) * elapsed / advanced:.0f} s"
         print(message, file=sys.stderr, flush=True)
+
+
+#: growth of the max local stretch over a run that makes a failure name the tension's grid mode
+STRETCH_GROWTH_FOR_HINT = 10.0
+
+
+def tension_instability_hint(stretch_history, tension_diffusion_time: float,
+                             tension_grid_damping: float = 0.0) -> str:
+    """A sentence to append to a failure reason when the local stretch ran away before it.
+
+    The grid-scale tension mode of strong shear (docs/physics.md, "Tension regularisation at high
+    C_κ") shows as a max local stretch |∇_s·v| that grows by an order of magnitude over the last
+    samples; the remedy is the grid damping of σ (or a stronger tension diffusion). Returns ""
+    when the history shows no such growth (fewer than four samples, or growth below
+    ``STRETCH_GROWTH_FOR_HINT``).
+    """
+    history = [float(value) for value in stretch_history if math.isfinite(value)]
+    if len(history) < 4:
+        return ""
+    early = float(np.median(history[: len(history) // 2]))
+    latest = max(history[-3:])
+    if early <= 0.0 or latest < STRETCH_GROWTH_FOR_HINT * early:
+        return ""
+    return (f"; the max local stretch grew from {early:.3g} to {latest:.3g} before the failure, the "
+            f"signature of the grid-scale tension mode of strong shear: raise "
+            f"tension_grid_damping (now {tension_grid_damping:g}; 200 holds C_kappa = 2 and 5) or "
+            f"lower tension_diffusion_time (now {tension_diffusion_time:g}; about 1 is stable at "
+            f"C_kappa = 2, at a cost in area), see docs/physics.md")
+
+

@@ -49,6 +49,7 @@ from vesiclecore.observers import (
     ProgressReporter,
     SettleTest,
     UnhealthyState,
+    tension_instability_hint,
 )
 from vesiclecore.output_checks import (
     check_existing_output,
@@ -60,14 +61,7 @@ from vesiclecore.output_checks import (
     write_or_keep,
 )
 from vesiclecore.provenance import config_hash
-from vesiclecore.step_control import (
-    MIN_STEP_FRACTION,
-    advection_time_step,
-    landing_time_step,
-    max_flow_speed,
-    proposed_time_step,
-    stage_limited_time_step,
-)
+from vesiclecore.step_control import AdaptiveTimeStep
 from vesiclecore.stokes import StokesConvergenceError
 
 __all__ = ["Simulation", "RunResult", "checkpoint_path", "RunInterrupted"]
@@ -131,22 +125,6 @@ class Simulation:
             self.steps_per_output * round(parameters.snapshot_interval / parameters.output_interval),
         )
         self.total_steps = max(1, round(parameters.end_time / self.time_step))
-        #: adaptive steps (``time_step_control: adaptive``): the output intervals to the end, the
-        #: ones completed, the time reached, the dt of the next step and the rejected steps
-        self.adaptive = parameters.time_step_control == "adaptive"
-        self.total_outputs = max(1, math.ceil(parameters.end_time / parameters.output_interval
-                                              - 1e-9))
-        self.outputs_per_snapshot = max(1, round(parameters.snapshot_interval
-                                                 / parameters.output_interval))
-        self.output_index = 0
-        self._adaptive_time = 0.0
-        self.current_time_step = self.time_step
-        self.rejected_steps = 0
-        #: max |u| (R/τ_κ) of the current state, from the rate its step starts from (None: not
-        #: measured yet); with the shear it bounds the next adaptive step
-        self.flow_speed: float | None = None
-        #: smallest and largest accepted dt and stage count of an adaptive run
-        self._step_range = [math.inf, 0.0, 10**9, 0]
         self.model = VesicleModel(parameters, self.grid)
         if parameters.time_integrator == "rkc2":
             radius = parameters.time_step_limits(self.grid.spacing,
@@ -154,6 +132,12 @@ class Simulation:
             self.stepper = RKC2Stepper(self.model, radius)
         else:
             self.stepper = RK4Stepper(self.model)
+        #: the adaptive step (``time_step_control: adaptive``), or None for the fixed one
+        self.adaptive_step = (AdaptiveTimeStep(
+            self.time_step, parameters.output_interval, parameters.end_time,
+            parameters.snapshot_interval, parameters.time_step_tolerance, self.grid.spacing,
+            parameters.shear_rate, self.grid.box_length, self.stepper.spectral_radius)
+            if parameters.time_step_control == "adaptive" else None)
         if seed is not None:
             _dataset, phi, sigma, u = seed
             self.phi, self.sigma = phi.copy(), sigma.copy()
@@ -206,30 +190,29 @@ class Simulation:
         return seed
 
     @property
+    def adaptive(self) -> bool:
+        return self.adaptive_step is not None
+
+    @property
     def time(self) -> float:
         if self.adaptive:
-            return self._adaptive_time
+            return self.adaptive_step.time
         return self.step_index * self.time_step
-
-    def _output_time(self, index: int) -> float:
-        """Time of the adaptive run's output ``index`` (the last one is end_time)."""
-        return min(index * self.parameters.output_interval, self.parameters.end_time)
 
     def _sample_due(self) -> bool:
         if self.adaptive:
-            return math.isclose(self._adaptive_time, self._output_time(self.output_index),
-                                rel_tol=0.0, abs_tol=1e-12)
+            return self.adaptive_step.sample_due()
         step = self.step_index
         return step % self.steps_per_output == 0 or step == self.total_steps
 
     def _at_end(self) -> bool:
         if self.adaptive:
-            return self._adaptive_time >= self.parameters.end_time - 1e-12
+            return self.adaptive_step.at_end()
         return self.step_index >= self.total_steps
 
     def _snapshot_due(self) -> bool:
         if self.adaptive:
-            return self.output_index % self.outputs_per_snapshot == 0
+            return self.adaptive_step.snapshot_due()
         return self.step_index % self.steps_per_snapshot == 0
 
     def _resume_from_checkpoint(self) -> bool:
@@ -267,12 +250,7 @@ class Simulation:
         self.model.velocity[...] = u
         self.step_index = steps_taken
         if self.adaptive:
-            self._adaptive_time = reached
-            self.output_index = int(math.floor(reached / self.parameters.output_interval + 1e-9))
-            self.current_time_step = float(stored["adaptive_time_step"])
-            self.rejected_steps = int(stored["rejected_steps"])
-            speed = float(stored["adaptive_flow_speed"])
-            self.flow_speed = speed if math.isfinite(speed) else None
+            self.adaptive_step.resume(reached, stored)
         earlier = float(stored.get("wall_time_seconds", 0.0))
         self._earlier_wall_seconds = earlier if math.isfinite(earlier) else 0.0
         times = dataset["time"].values
@@ -332,9 +310,10 @@ class Simulation:
         if self.output_path is None:
             return self._run(resume)
         checkpoint = checkpoint_path(self.output_path)
-        outputs = (self.total_outputs if self.adaptive
+        adaptive = self.adaptive_step
+        outputs = (adaptive.total_outputs if adaptive
                    else self.total_steps // self.steps_per_output)
-        snapshots = (self.total_outputs // self.outputs_per_snapshot if self.adaptive
+        snapshots = (adaptive.total_outputs // adaptive.outputs_per_snapshot if adaptive
                      else self.total_steps // self.steps_per_snapshot)
         run_file_bytes = estimated_run_file_bytes(self.grid.points, snapshots + 2, outputs + 2)
         held = checkpoint.stat().st_size if checkpoint.is_file() else 0
@@ -417,7 +396,7 @@ class Simulation:
                     break
                 try:
                     if self.adaptive:
-                        self._adaptive_step()
+                        self.adaptive_step.advance(self.stepper, self.phi, self.sigma, self.model)
                     else:
                         self.stepper.step(self.phi, self.sigma, self.time_step)
                 except _StepInterrupted:  # (φ, σ) are back at this step's start
@@ -453,52 +432,6 @@ class Simulation:
         return RunResult(status, reason, self.step_index, self.time, wall, path)
 
     # ------------------------------------------------------------------ pieces of the loop
-    def _adaptive_step(self) -> None:
-        """Take one accepted adaptive RKC2 step (:mod:`vesiclecore.step_control`).
-
-        dt is the smallest of the controller's proposal, the advection bound from the flow of
-        the current state and the dt of MAX_RKC_STAGES stages, shortened to land on the next
-        output time; a step whose error estimate exceeds ``time_step_tolerance`` is undone and
-        retried with the smaller dt the estimate asks for. A dt below MIN_STEP_FRACTION of the
-        first one fails the run.
-        """
-        p = self.parameters
-        target = self._output_time(self.output_index + 1)
-        if self.flow_speed is None:  # the flow of the rate at t = 0
-            self.flow_speed = max_flow_speed(self.model.velocity)
-        while True:
-            bound = advection_time_step(self.grid.spacing, p.shear_rate, self.grid.box_length,
-                                        self.flow_speed)
-            planned = min(self.current_time_step, bound,
-                          stage_limited_time_step(self.stepper.spectral_radius))
-            dt, lands = landing_time_step(planned, target - self._adaptive_time)
-            ratio = (self.stepper.step_with_error(self.phi, self.sigma, dt)
-                     / p.time_step_tolerance)
-            if ratio <= 1.0:
-                break
-            self.rejected_steps += 1
-            self.stepper.reject(self.phi, self.sigma)
-            self.current_time_step = proposed_time_step(dt, ratio)
-            if self.current_time_step < MIN_STEP_FRACTION * self.time_step:
-                raise UnhealthyState(
-                    f"adaptive time step fell to {self.current_time_step:.3g} (below "
-                    f"{MIN_STEP_FRACTION:g} of the first, {self.time_step:.3g}): error estimate "
-                    f"{ratio:.3g} times time_step_tolerance at t = {self.time:.6g}")
-        self.stepper.accept()
-        self.flow_speed = max_flow_speed(self.model.velocity)  # the flow at the new state
-        proposal = proposed_time_step(dt, ratio)
-        # a step shortened to an output time or the advection bound does not hold back the next
-        self.current_time_step = (max(proposal, self.current_time_step)
-                                  if dt < self.current_time_step else proposal)
-        low, high, fewest, most = self._step_range
-        stages = self.stepper.last_stages
-        self._step_range = [min(low, dt), max(high, dt), min(fewest, stages), max(most, stages)]
-        if lands:
-            self.output_index += 1
-            self._adaptive_time = self._output_time(self.output_index)
-        else:
-            self._adaptive_time += dt
-
     def _on_signal(self, signum, _frame):
         log.warning("signal %d received: checkpointing before the next stage", signum)
         self._interrupt = True
@@ -515,13 +448,13 @@ class Simulation:
     def _copy_state(self):
         return (self.step_index, self.phi.copy(), self.sigma.copy(), self.model.velocity.copy(),
                 len(self.samples), len(self.snapshots),
-                (self._adaptive_time, self.output_index, self.current_time_step,
-                 self.flow_speed))
+                self.adaptive_step.state() if self.adaptive else None)
 
     def _restore_state(self, good):
         step, phi, sigma, u, n_samples, n_snapshots, adaptive = good
         self.step_index = step
-        self._adaptive_time, self.output_index, self.current_time_step, self.flow_speed = adaptive
+        if adaptive is not None:
+            self.adaptive_step.restore(adaptive)
         self.phi[...], self.sigma[...] = phi, sigma
         self.model.velocity[...] = u
         del self.samples[n_samples:], self.unwrapped[n_samples:]
@@ -583,10 +516,7 @@ class Simulation:
             "stokes_method": "direct" if self.model._direct else "gmres-relaxation",
             "time_integrator_description": self._integrator_description(),
             # the adaptive step's state, which a resumed run continues from
-            **({"adaptive_time_step": self.current_time_step,
-                "rejected_steps": self.rejected_steps,
-                "adaptive_flow_speed": (self.flow_speed if self.flow_speed is not None
-                                        else math.nan)} if self.adaptive else {}),
+            **(self.adaptive_step.checkpoint_attributes() if self.adaptive else {}),
             "created": utc_now(),
             "history": f"{utc_now()}: vesicle run (vesicle-sweeps {__version__})",
         }
@@ -608,10 +538,8 @@ class Simulation:
     def _integrator_description(self) -> str:
         if self.parameters.time_integrator == "rk4":
             scheme = "classical RK4"
-        elif self.adaptive and self._step_range[1] > 0.0:
-            low, high, fewest, most = self._step_range
-            scheme = (f"RKC2 with an adaptive dt of {low:.3g}-{high:.3g} tau_kappa "
-                      f"({fewest}-{most} stages, {self.rejected_steps} steps rejected)")
+        elif self.adaptive:
+            scheme = self.adaptive_step.describe()
         else:
             scheme = f"RKC2 with {self.stepper.stages_for(self.time_step)} stages"
         return scheme + ", quasi-static Stokes flow per stage"
@@ -652,32 +580,3 @@ class Simulation:
                             "goes on", path, describe_write_error(error, path))
                 return
         log.info("checkpoint written at t = %.6g (step %d): %s", self.time, self.step_index, path)
-
-
-STRETCH_GROWTH_FOR_HINT = 10.0
-
-
-def tension_instability_hint(stretch_history, tension_diffusion_time: float,
-                             tension_grid_damping: float = 0.0) -> str:
-    """A sentence to append to a failure reason when the local stretch ran away before it.
-
-    The grid-scale tension mode of strong shear (docs/physics.md, "Tension regularisation at high
-    C_κ") shows as a max local stretch |∇_s·v| that grows by an order of magnitude over the last
-    samples; the remedy is the grid damping of σ (or a stronger tension diffusion). Returns ""
-    when the history shows no such growth (fewer than four samples, or growth below
-    ``STRETCH_GROWTH_FOR_HINT``).
-    """
-    history = [float(value) for value in stretch_history if math.isfinite(value)]
-    if len(history) < 4:
-        return ""
-    early = float(np.median(history[: len(history) // 2]))
-    latest = max(history[-3:])
-    if early <= 0.0 or latest < STRETCH_GROWTH_FOR_HINT * early:
-        return ""
-    return (f"; the max local stretch grew from {early:.3g} to {latest:.3g} before the failure, the "
-            f"signature of the grid-scale tension mode of strong shear: raise "
-            f"tension_grid_damping (now {tension_grid_damping:g}; 200 holds C_kappa = 2 and 5) or "
-            f"lower tension_diffusion_time (now {tension_diffusion_time:g}; about 1 is stable at "
-            f"C_kappa = 2, at a cost in area), see docs/physics.md")
-
-

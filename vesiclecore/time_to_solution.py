@@ -101,9 +101,10 @@ def _run(parameters: SimulationParameters, progress: bool, observers=()) -> dict
         "time_step_control": parameters.time_step_control,
         "output_interval": parameters.output_interval,
         **({"time_step_tolerance": parameters.time_step_tolerance,
-            "time_step_range": simulation._step_range[:2],
-            "stages_range": simulation._step_range[2:],
-            "rejected_steps": simulation.rejected_steps} if simulation.adaptive else {}),
+            "time_step_range": simulation.adaptive_step.time_step_range,
+            "stages_range": simulation.adaptive_step.stages_range,
+            "rejected_steps": simulation.adaptive_step.rejected_steps}
+           if simulation.adaptive else {}),
         "area_drift": float(simulation.samples[-1].area / simulation.samples[0].area - 1.0),
         "volume_drift": float(simulation.samples[-1].volume / simulation.samples[0].volume - 1.0),
     }

@@ -8,11 +8,11 @@ import pytest
 
 from vesiclecore.config import SimulationParameters
 from vesiclecore.io import open_run_file
+from vesiclecore.observers import tension_instability_hint
 from vesiclecore.simulation import (
     RunInterrupted,
     Simulation,
     checkpoint_path,
-    tension_instability_hint,
 )
 
 #: a small grid; dt = 0.005 (two steps per sample) so that a run of a few samples has many steps

@@ -129,7 +129,7 @@ def test_an_adaptive_run_follows_a_small_fixed_step_at_the_same_sample_times(tmp
     assert np.abs(adaptive["inclination_angle"] - small["inclination_angle"]).max() < 1e-3
     assert np.abs(adaptive["bending_energy"] / small["bending_energy"] - 1).max() < 1e-4
     # the step follows the run: short while the tension builds up, longer afterwards
-    low, high, _fewest, _most = simulation._step_range
+    low, high = simulation.adaptive_step.time_step_range
     assert low < 0.5 * high
     assert "adaptive dt" in adaptive.attrs["time_integrator_description"]
     assert adaptive.attrs["adaptive_time_step"] > 0
