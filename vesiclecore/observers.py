@@ -291,7 +291,8 @@ def tension_instability_hint(stretch_history, tension_diffusion_time: float,
     if early <= 0.0 or latest < STRETCH_GROWTH_FOR_HINT * early:
         return ""
     return (f"; the max local stretch grew from {early:.3g} to {latest:.3g} before the failure, the "
-            f"signature of the grid-scale tension mode of strong shear: raise "
+            f"signature of the grid-scale tension mode (of strong shear; also seen where a "
+            f"stomatocyte's neck closes): raise "
             f"tension_grid_damping (now {tension_grid_damping:g}; 200 holds C_kappa = 2 and 5) or "
             f"lower tension_diffusion_time (now {tension_diffusion_time:g}; about 1 is stable at "
             f"C_kappa = 2, at a cost in area), see docs/physics.md")
