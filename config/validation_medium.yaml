@@ -134,7 +134,7 @@ notes: |
     the finest width is the expected one everywhere: prolate (the dumbbell variant from τ = 0.8
     down), convex oblate at τ ≥ 0.9, discocyte below. The law spread (the straight line's
     intercept against the ε² law's) is the systematic error bar of each limit: 0.4–1.9 % from
-    τ = 0.8 up, 2.4–3.9 % below. The prolate/oblate crossing after ε → 0 is at τ = 0.654 ± 0.010
+    τ = 0.8 up, 2.4–3.9 % below. The prolate/oblate crossing after ε → 0 is at τ = 0.655 ± 0.010
     (Seifert, Berndl & Lipowsky: 0.652).
   - *Stomatocytes.* Relaxed from a cup, they stay stomatocytes with an open neck at τ = 0.65 and
     0.6 at ε = 0.075 and 0.05, and at τ = 0.55 at ε = 0.05; at ε = 0.1 the neck closes (τ = 0.6:
@@ -162,13 +162,18 @@ notes: |
     drift is −0.14 %/τ_κ at ε = 0.15 and below 0.03 %/τ_κ at ε = 0.125 and 0.1.
 
   **What does not, and why.**
-  - *The prolate shape at τ = 0.6* is +2.2 % off after ε → 0 (+2.7 % at τ_meas): its three widths,
-    ε = 0.15, 0.1, 0.075, are not yet asymptotic (its energy falls faster as ε shrinks: by 0.060
-    from 0.1 to 0.075 against 0.052 over the twice longer step from 0.15 to 0.1). Its ε = 0.05
-    run (180³) had not finished when this report was built.
-  - *The stomatocyte at τ = 0.55 and the oblate/stomatocyte crossing.* At ε = 0.075 the cup's neck
-    (0.13 R from the axis, 1.7 ε) closes and the run fails; at ε = 0.05 the stomatocyte is +6.0 %
-    off. The crossing with the discocyte is at τ = 0.560 at ε = 0.05 (published 0.591) and has no
+  - *The prolate shape at τ = 0.6* is +1.2 % off after ε → 0 from four widths (+1.5 % at τ_meas;
+    the fit's error ±1.0 %, law spread 3.4 %), just outside 1 %. Its ε = 0.05 run (180³, 10 265 s,
+    settled at t = 3.78) gives 2.0842, itself +1.2 %: the widest width is not in the ε² range
+    here. The energy's slope in ε² is 13.6 and 13.5 between the three finest widths and 4.2 from
+    ε = 0.15 to 0.1 (the dumbbell's neck, a few ε wide, is not resolved there); the three finest
+    widths alone extrapolate to 2.050, −0.5 %. The fits keep every width over which E is
+    monotonic in ε, so ε = 0.15 stays in this one.
+  - *The stomatocytes at τ = 0.55 and 0.5 and the oblate/stomatocyte crossing.* At τ = 0.55 and
+    ε = 0.075 the cup's neck (0.13 R from the axis, 1.7 ε) closes and the run fails; at ε = 0.05
+    the stomatocyte is +6.0 % off. At τ = 0.5 the run at ε = 0.1 fails (t = 2.2, the tension's
+    grid mode) and the one at 0.075 pinches (two nested vesicles), so that point has no energy
+    of its branch yet; its ε = 0.05 run had not finished. The crossing with the discocyte is at τ = 0.560 at ε = 0.05 (published 0.591) and has no
     ε → 0 value: it needs the stomatocytes at a second width below 0.05.
   - *Tumbling verdicts are provisional.* No bisection step settled or tumbled within its strain
     of 3–5 (only the λ = 5.5 bracket end at ε = 0.2 settled, at 20.3°): near λ_c the relaxation of

@@ -72,13 +72,15 @@ def _group(branch: str, tau: float, runs: pd.DataFrame, limit: pd.Series | None,
     on_branch = relaxed_on_branch(runs)
     finest = on_branch.iloc[0] if not on_branch.empty else runs.iloc[0]
     has_limit = limit is not None and math.isfinite(float(limit["sharp_energy"]))
+    # a point whose runs all pinched or failed has no energy of its branch to compare
+    relaxed = has_limit or not on_branch.empty
     at_nominal = (float(reference_reduced_energy(tau, reference)) if reference else math.nan)
-    value = float(limit["sharp_energy"]) if has_limit else float(
-        finest["reduced_bending_energy"])
+    value = (float(limit["sharp_energy"]) if has_limit else
+             float(finest["reduced_bending_energy"]) if relaxed else math.nan)
     deviation = value / at_nominal - 1.0 if math.isfinite(at_nominal) else math.nan
     deviation_measured = float(limit["deviation_at_measured"]) if has_limit else (
         float(finest["reduced_bending_energy"]) / float(finest["reference_reduced_bending_energy"])
-        - 1.0)
+        - 1.0 if relaxed else math.nan)
     expected = _expected(branch, tau)
     in_range = (reference in ("prolate", "oblate")
                 and TOLERANCE_RANGE[0] - 1e-9 <= tau <= TOLERANCE_RANGE[1] + 1e-9)
@@ -91,8 +93,9 @@ def _group(branch: str, tau: float, runs: pd.DataFrame, limit: pd.Series | None,
         "grids": runs["grid_points"].tolist(), "energy_cells": [_run_cell(r) for _, r in
                                                                  runs.iterrows()],
         "measured_reduced_volumes": runs["final_reduced_volume"].tolist(),
-        "has_limit": has_limit, "value": value,
-        "basis": "ε → 0" if has_limit else f"ε = {float(finest['interface_width']):g} only",
+        "has_limit": has_limit, "relaxed": relaxed, "value": value,
+        "basis": ("ε → 0" if has_limit else f"ε = {float(finest['interface_width']):g} only"
+                  if relaxed else "no run relaxed on the branch"),
         "error": float(limit["sharp_energy_error"]) if has_limit else math.nan,
         "law_spread": float(limit["law_spread"]) if has_limit else math.nan,
         "reference": at_nominal, "deviation": deviation,
@@ -238,7 +241,7 @@ def catalog_equilibrium_section(results: dict, figures_dir: Path) -> Section:
         caption="equilibrium energies of every branch against the reference curves")
     num, pct = text.number, text.percent
     for s in results["summary"]:
-        if not s["reference_branch"]:
+        if not s["reference_branch"] or not s["relaxed"]:
             continue
         section.summary_rows.append(
             [f"2 equilibrium, {s['branch']}", f"E_b/(8πκ) at τ = {s['reduced_volume']:g}, "

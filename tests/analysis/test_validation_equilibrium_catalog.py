@@ -53,7 +53,10 @@ def catalog_dir(tmp_path):
             + _ladder("discocyte", 0.8, 0.03, "oblate", "discocyte")
             + [_row("stomatocyte", 0.6, 0.1, 2.0, shape_class="pinched",
                     variant="enclosed pocket"),
-               _row("stomatocyte", 0.6, 0.05, 2.06, shape_class="stomatocyte", variant="cup")])
+               _row("stomatocyte", 0.6, 0.05, 2.06, shape_class="stomatocyte", variant="cup"),
+               # a point whose only run pinched (two nested spheres, near the reference by chance)
+               _row("stomatocyte", 0.5, 0.075, 1.993, shape_class="pinched",
+                    variant="enclosed pocket")])
     files.write_csv(pd.DataFrame(rows), tmp_path / "catalog.csv")
     files.write_csv(pd.DataFrame([["eq-x", "prolate", 0.6, 0.05]], columns=list(NOT_RUN_COLUMNS)),
                     tmp_path / NOT_RUN_FILE)
@@ -64,7 +67,7 @@ def test_read_catalog_gives_back_strings_and_floats(catalog_dir):
     frame = read_catalog(catalog_dir / "catalog.csv")
     assert frame["shape_variant"].tolist()[:3] == ["convex"] * 3
     assert frame.loc[frame["branch"] == "stomatocyte", "shape_class"].tolist() == [
-        "pinched", "stomatocyte"]
+        "pinched", "stomatocyte", "pinched"]
     assert frame["source_file"].tolist() == [""] * len(frame)  # empty text, not NaN
     assert frame["dimple"].isna().all()
 
@@ -80,7 +83,8 @@ def test_read_catalog_refuses_a_missing_file_and_a_foreign_one(tmp_path):
 def test_the_catalog_case_takes_the_eps2_limit_and_judges_each_branch(catalog_dir):
     results = catalog_equilibrium_results(catalog_dir, tolerance=0.01)
     by_point = {(s["branch"], s["reduced_volume"]): s for s in results["summary"]}
-    assert [s["branch"] for s in results["summary"]] == ["prolate", "discocyte", "stomatocyte"]
+    assert [s["branch"] for s in results["summary"]] == ["prolate", "discocyte", "stomatocyte",
+                                                        "stomatocyte"]
     prolate = by_point[("prolate", 0.9)]
     exact = float(reference_reduced_energy(0.9, "prolate"))
     assert prolate["value"] == pytest.approx(exact, rel=1e-9)  # the ε² law recovers E0
@@ -95,6 +99,10 @@ def test_the_catalog_case_takes_the_eps2_limit_and_judges_each_branch(catalog_di
     assert not stoma["has_limit"] and stoma["basis"] == "ε = 0.05 only"
     assert stoma["energy_cells"] == ["2.06", "2 (pinched)"]
     assert not stoma["in_tolerance_range"]
+    # with no run relaxed on its branch a point has no energy and no deviation to show
+    pinched = by_point[("stomatocyte", 0.5)]
+    assert not pinched["relaxed"] and math.isnan(pinched["value"])
+    assert math.isnan(pinched["deviation"]) and pinched["basis"] == "no run relaxed on the branch"
     assert results["not_run"]["run_id"].tolist() == ["eq-x"]
 
 
@@ -110,6 +118,7 @@ def test_the_catalog_section_states_the_verdicts_and_what_is_left(catalog_dir, t
     quantities = [row[1] for row in section.summary_rows]
     assert "E_b/(8πκ) at τ = 0.9, ε → 0" in quantities
     assert "E_b/(8πκ) at τ = 0.6, ε = 0.05 only" in quantities
+    assert not any("τ = 0.5," in quantity for quantity in quantities)
 
 
 def test_a_report_with_only_the_catalog_case_needs_no_runs(catalog_dir, tmp_path):
