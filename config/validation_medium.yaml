@@ -130,15 +130,15 @@ notes: |
     area constraint and the volume multiplier keep τ_meas within 0.0007 of τ at the finest
     width): prolate −0.1 % at τ = 0.95, 0.9, 0.85 and 0.8, +0.3 % at 0.7 and +0.6 % at 0.65;
     convex oblate +0.1 % and +0.5 % at τ = 0.95 and 0.9; discocytes −0.0 %, −0.0 %, +0.4 %, +0.5 %,
-    +0.3 % at τ = 0.85, 0.8, 0.7, 0.65, 0.6 (and −0.2 % at 0.55, from two widths). The shape at
+    +0.3 % at τ = 0.85, 0.8, 0.7, 0.65, 0.6 (and +0.6 % at 0.55). The shape at
     the finest width is the expected one everywhere: prolate (the dumbbell variant from τ = 0.8
     down), convex oblate at τ ≥ 0.9, discocyte below. The law spread (the straight line's
     intercept against the ε² law's) is the systematic error bar of each limit: 0.4–1.9 % from
     τ = 0.8 up, 2.4–3.9 % below. The prolate/oblate crossing after ε → 0 is at τ = 0.655 ± 0.010
     (Seifert, Berndl & Lipowsky: 0.652).
   - *Stomatocytes.* Relaxed from a cup, they stay stomatocytes with an open neck at τ = 0.65 and
-    0.6 at ε = 0.075 and 0.05, and at τ = 0.55 at ε = 0.05; at ε = 0.1 the neck closes (τ = 0.6:
-    `pinched`, left out of the fits). The two-width limits at τ = 0.65 and 0.6 are −0.6 % and +0.8 % off, with a law
+    0.6 at ε = 0.075 and 0.05, and at τ = 0.55 and 0.5 at ε = 0.05; at ε = 0.1 the neck closes
+    (τ = 0.65, 0.6, 0.55: `pinched`, left out of the fits). The two-width limits at τ = 0.65 and 0.6 are −0.6 % and +0.8 % off, with a law
     spread of 5 %, so they are estimates, not yet results.
   - *Tank-treading angles (L = 7.5).* θ lies inside (0, 45°) and falls as τ falls, on both widths
     and after ε → 0: 31.4°, 26.1°, 22.3°, 17.8° at τ = 0.95, 0.9, 0.85, 0.8 against Keller–Skalak
@@ -172,9 +172,9 @@ notes: |
   - *The stomatocytes at τ = 0.55 and 0.5 and the oblate/stomatocyte crossing.* At τ = 0.55 and
     ε = 0.075 the cup's neck (0.13 R from the axis, 1.7 ε) closes and the run fails; at ε = 0.05
     the stomatocyte is +6.0 % off. At τ = 0.5 the run at ε = 0.1 fails (t = 2.2, the tension's
-    grid mode) and the one at 0.075 pinches (two nested vesicles), so that point has no energy
-    of its branch yet; its ε = 0.05 run had not finished. The crossing with the discocyte is at τ = 0.560 at ε = 0.05 (published 0.591) and has no
-    ε → 0 value: it needs the stomatocytes at a second width below 0.05.
+    grid mode) and the one at 0.075 pinches (two nested vesicles); at ε = 0.05 the cup stays
+    open, +6.6 % off. The crossing with the discocyte is at τ = 0.559 at ε = 0.05 (published
+    0.591) and has no ε → 0 value: it needs the stomatocytes at a second width below 0.05.
   - *Tumbling verdicts are provisional.* No bisection step settled or tumbled within its strain
     of 3–5 (only the λ = 5.5 bracket end at ε = 0.2 settled, at 20.3°): near λ_c the relaxation of
     θ slows down, and every verdict comes from the Keller–Skalak B fitted to the second half of
