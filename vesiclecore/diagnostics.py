@@ -22,6 +22,7 @@ from vesiclecore.shape_measures import (
     reduced_volume,
     values_on_membrane,
 )
+from vesiclecore.step_control import max_flow_speed
 
 __all__ = ["Sample", "measure", "MEMBRANE_PHI", "tension_budget", "TENSION_BUDGET_TERMS"]
 
@@ -70,7 +71,7 @@ def measure(time: float, phi: np.ndarray, sigma: np.ndarray, model: VesicleModel
                                                               vertices, h))))
     weight = float(np.sum(delta))
     tension = float(np.sum(sigma * delta)) / weight if weight > 0 else 0.0
-    speed = float(np.sqrt(np.max(np.sum(model.velocity**2, axis=0))))
+    speed = max_flow_speed(model.velocity)
     return Sample(
         time=float(time),
         volume=volume,
