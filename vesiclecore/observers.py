@@ -22,7 +22,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 __all__ = ["UnhealthyState", "OnSample", "EverySteps", "EveryWallSeconds", "AnyOf", "Observer",
-           "FiniteFields", "HealthCheck", "SettleTest", "PassageStop", "Checkpointer",
+           "EverySimulatedTime", "FiniteFields", "HealthCheck", "SettleTest", "PassageStop", "Checkpointer",
            "ProgressReporter", "passage_times", "tension_instability_hint"]
 
 
@@ -46,6 +46,27 @@ class EverySteps:
 
     def due(self, step: int, wall: float) -> bool:
         return step % self.steps == 0
+
+
+class EverySimulatedTime:
+    """Due once the simulated time, read from ``clock`` (τ_κ), has reached the next multiple of
+    ``interval`` (τ_κ): the schedule of a run whose steps vary (``time_step_control:
+    adaptive``), where a count of steps is no measure of time."""
+
+    def __init__(self, interval: float, clock):
+        self.interval = float(interval)
+        self.clock = clock
+        self.next = self._after(clock())
+
+    def _after(self, now: float) -> float:
+        return (math.floor(now / self.interval + 1e-9) + 1) * self.interval
+
+    def due(self, step: int, wall: float) -> bool:
+        now = self.clock()
+        if now >= self.next - 1e-12:
+            self.next = self._after(now)
+            return True
+        return False
 
 
 @dataclass
@@ -230,12 +251,13 @@ class PassageStop(Observer):
 
 
 class Checkpointer(Observer):
-    """Write the checkpoint every ``checkpoint_interval`` (as steps) and every
-    ``checkpoint_wall_seconds`` of wall time."""
+    """Write the checkpoint on ``interval`` (``checkpoint_interval`` as an :class:`EverySteps`
+    or :class:`EverySimulatedTime` schedule, or None) and every ``checkpoint_wall_seconds`` of
+    wall time."""
 
-    def __init__(self, steps: int | None, wall_seconds: float):
+    def __init__(self, interval, wall_seconds: float):
         wall = EveryWallSeconds(wall_seconds)
-        self.schedule = AnyOf((EverySteps(steps), wall)) if steps is not None else wall
+        self.schedule = AnyOf((interval, wall)) if interval is not None else wall
 
     def __call__(self, simulation):
         simulation.write_checkpoint()

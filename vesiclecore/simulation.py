@@ -43,6 +43,8 @@ from vesiclecore.io import (
 from vesiclecore.model import VesicleModel
 from vesiclecore.observers import (
     Checkpointer,
+    EverySimulatedTime,
+    EverySteps,
     FiniteFields,
     HealthCheck,
     OnSample,
@@ -340,10 +342,14 @@ class Simulation:
         sample (health, then the settle test) and those of every step (finite fields,
         checkpoints, progress). :attr:`extra_observers` are appended to the ones they fit."""
         p = self.parameters
-        checkpoint_steps = (max(1, round(p.checkpoint_interval / self.time_step))
-                            if p.checkpoint_interval is not None else None)
+        if p.checkpoint_interval is None:
+            checkpoint_schedule = None
+        elif self.adaptive:  # the steps vary: the interval is counted in simulated time
+            checkpoint_schedule = EverySimulatedTime(p.checkpoint_interval, lambda: self.time)
+        else:
+            checkpoint_schedule = EverySteps(max(1, round(p.checkpoint_interval / self.time_step)))
         on_sample = [HealthCheck()] + ([SettleTest()] if p.stop_when_settled else [])
-        on_step = [FiniteFields(), Checkpointer(checkpoint_steps, p.checkpoint_wall_seconds),
+        on_step = [FiniteFields(), Checkpointer(checkpoint_schedule, p.checkpoint_wall_seconds),
                    ProgressReporter(_PROGRESS_SECONDS, first_step, self.time)]
         for observer in self.extra_observers:
             (on_sample if isinstance(observer.schedule, OnSample) else on_step).append(observer)

@@ -9,6 +9,7 @@ from vesiclecore.config import SimulationParameters
 from vesiclecore.integrator import RKC2Stepper
 from vesiclecore.io import open_run_file
 from vesiclecore.limits import MAX_RKC_STAGES
+from vesiclecore.observers import EverySimulatedTime
 from vesiclecore.simulation import Simulation
 from vesiclecore.stability import rkc2_stages_for
 from vesiclecore.step_control import (
@@ -149,3 +150,20 @@ def test_adaptive_steps_need_rkc2():
         SimulationParameters(**SHEAR, time_integrator="rk4", time_step_control="adaptive")
     with pytest.raises(ValueError, match="time_step_tolerance"):
         SimulationParameters(**SHEAR, time_step_control="adaptive", time_step_tolerance=0.0)
+
+
+def test_the_checkpoint_interval_of_an_adaptive_run_is_counted_in_simulated_time(tmp_path):
+    clock = {"t": 0.0}
+    schedule = EverySimulatedTime(0.1, lambda: clock["t"])
+    fired = []
+    for t in (0.03, 0.09, 0.1, 0.14, 0.26, 0.29, 0.31):
+        clock["t"] = t
+        fired.append(schedule.due(0, 0.0))
+    assert fired == [False, False, True, False, True, False, True]
+    # a whole run: checkpoints every 0.1 τ_κ of simulated time, whatever the step
+    params = SimulationParameters(**SHEAR, time_step_control="adaptive", checkpoint_interval=0.1)
+    simulation = Simulation(params, tmp_path / "run.nc")
+    times = []
+    simulation.write_checkpoint = lambda interrupted=False: times.append(simulation.time)
+    assert simulation.run().status == "completed"
+    assert len(times) == 3 and all(t >= 0.1 * (k + 1) - 1e-12 for k, t in enumerate(times))
