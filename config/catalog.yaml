@@ -77,6 +77,16 @@ sweeps:
       end_time: 8.0    # still relaxing at t = 4 (docs/physics.md, "Settled relaxations")
     in_sweep_dataset: false
 
+  stomatocyte_fine:
+    description: The stomatocyte at tau = 0.55 at a width below 0.05, for the oblate/stomatocyte crossing after eps -> 0.
+    grid:
+      reduced_volume: [0.55]
+      interface_width: [0.035]   # its neck (0.13 R) splits at 0.075 and closes at 0.1: 0.05 is its only other width
+    parameters:
+      initial_shape: stomatocyte
+      end_time: 8.0
+    in_sweep_dataset: false
+
 parameters:
   capillary_number: 0.0
   viscosity_ratio: 1.0
