@@ -7,13 +7,13 @@ shape, a ``discocyte`` start on the oblate branch) the energies at the widths ε
 in the variable ε²) and E₀ + a ε (its degree chosen there). The limit is the ε² law's: the
 energy of a symmetric (tanh) profile has no O(ε) term at c0 = 0, the grid spacing scales with ε
 (ε/h fixed) and the stencils are of second order or higher (the sphere converges with order ≈ 3
-in h, docs/validation.md); of the catalog's twelve (branch, τ) with three or four widths in the
-asymptotic range, the ε² limits all lie within 0.6 % of the exact energies, while the line's
-intercepts of ten fall 0.5–3.1 % below them (docs/catalog.md, "Four widths").
+in h, docs/validation.md); of the catalog's thirteen (branch, τ) with three or four widths in
+the asymptotic range, the ε² limits all lie within 0.6 % of the exact energies, while the line's
+intercepts fall 0.5–3.9 % below them (docs/catalog.md, "The asymptotic range").
 ``law_spread``, the difference between the two E₀, is what that choice is worth and is reported
 as the systematic error of the limit. τ_meas of the φ = 0 surface is extrapolated linearly in ε.
 Only the widths of the asymptotic range enter the fits, the finest ones over which E changes
-monotonically with ε (:func:`asymptotic_widths`); the coarser ones are listed in
+with ε² at one rate (:func:`asymptotic_widths`); the coarser ones are listed in
 ``excluded_widths``.
 The limit is compared with the exact axisymmetric energy of its reference branch
 (:func:`analysis.reference.reference_reduced_energy`) twice: at the nominal τ and at the
@@ -32,7 +32,16 @@ import pandas as pd
 from analysis.extrapolation import fit_sharp_interface_limit
 from analysis.reference import reference_branch, reference_reduced_energy
 
-__all__ = ["FIT_LAWS", "LIMIT_COLUMNS", "asymptotic_widths", "relaxed_on_branch", "sharp_interface_limits"]
+__all__ = ["FIT_LAWS", "LIMIT_COLUMNS", "RATE_AGREEMENT", "asymptotic_widths", "relaxed_on_branch",
+           "sharp_interface_limits"]
+
+#: The largest factor by which a coarser pair's rate ΔE/Δ(ε²) may differ from the finest pair's
+#: inside the asymptotic range (:func:`asymptotic_widths`). In the range the next term of the
+#: expansion, c ε⁴, changes the rate by c Δ(ε²), small beside b; a factor of 2 is a next term as
+#: large as the leading one. Tested by prediction: from the widths 0.075–0.15 that the rule keeps,
+#: the ε² law predicts E at ε = 0.05 within 0.005 on every four-width series of the prolate and
+#: convex oblate branches (docs/catalog.md, "The asymptotic range").
+RATE_AGREEMENT = 2.0
 
 #: The laws of :func:`sharp_interface_limits`.
 FIT_LAWS = ("quadratic", "linear", "best")
@@ -61,14 +70,28 @@ def relaxed_on_branch(frame: pd.DataFrame) -> pd.DataFrame:
 
 def asymptotic_widths(widths, energies) -> int:
     """How many of the finest widths (``widths`` ascending, with their ``energies``) lie in the
-    asymptotic range of the ε → 0 fit: the longest run from the finest width on over which E
-    changes monotonically with ε (at least two). A coarser width whose energy turns back (the
-    discocytes at ε = 0.15, whose thin centre is only 2–3 ε thick, lie below those at 0.1 and
-    above the limit: docs/catalog.md) is outside it, and a fit through it extrapolates the wrong
-    trend."""
-    steps = np.sign(np.diff(np.asarray(energies, dtype=float)))
+    asymptotic range of the ε² law, the range over which E changes with ε² at one rate.
+
+    The rate of each pair of neighbouring widths, s = ΔE/Δ(ε²), is compared with the finest
+    pair's, s₁ (Roache's asymptotic-range check of a grid-convergence study, in the variable
+    ε²: the ε² law holds where s is constant). Going to coarser widths, the range ends
+
+    * at a pair whose rate has the other sign, an energy that turns back (the discocytes at
+      ε = 0.15, whose thin centre is only 2–3 ε thick, lie below those at 0.1 and above the
+      limit: docs/catalog.md); a fit through it extrapolates the wrong trend;
+    * at a pair whose rate differs from s₁ by more than :data:`RATE_AGREEMENT`: the prolate
+      dumbbells at τ ≤ 0.65 and the convex oblates at ε = 0.15, where the energy falls 2–12
+      times more slowly than between the finer widths, and the discocytes at τ = 0.55 and 0.7,
+      whose energy falls twice as fast between 0.075 and 0.05 as between 0.1 and 0.075.
+
+    Returns at least two (all the widths, if fewer): with two the limit has no error estimate."""
+    widths = np.asarray(widths, dtype=float)
+    rates = np.diff(np.asarray(energies, dtype=float)) / np.diff(widths**2)
     kept = 2
-    while kept < len(widths) and steps[kept - 1] == steps[0] and steps[0] != 0:
+    while kept < len(widths):
+        ratio = rates[kept - 1] / rates[0] if rates[0] != 0.0 else -1.0
+        if not 1.0 / RATE_AGREEMENT <= ratio <= RATE_AGREEMENT:  # a sign change included
+            break
         kept += 1
     return min(kept, len(widths))
 

@@ -155,7 +155,9 @@ def _energy_table(summary: list[dict]) -> str:
             return "n/a"
         if not s["has_limit"]:
             return "**no limit** (one width)"
-        return "yes" if s["within_tolerance"] else "**no**"
+        if not s["within_tolerance"]:
+            return "**no**"
+        return "yes" if math.isfinite(s["error"]) else "yes (two widths: no error bar)"
 
     def shape(s):
         found = f"{s['shape_class'] or '—'} {s['shape_variant']}".strip()

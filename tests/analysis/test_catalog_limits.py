@@ -87,6 +87,26 @@ def test_a_coarse_width_whose_energy_turns_back_is_left_out_of_the_fit():
     assert asymptotic_widths([0.05, 0.1], [1.0, 1.0]) == 2
 
 
+def test_a_coarse_width_off_the_fine_widths_rate_is_left_out_of_the_fit():
+    """The prolate dumbbell at τ = 0.6: E ∝ ε² over 0.05–0.1 (rate ΔE/Δ(ε²) = 13.5), but from
+    0.1 to 0.15 the energy rises at a third of that rate. The coarsest width is left out and the
+    limit recovers the reference; through all four the ε² law would end ≈ 1.7 % above it. A
+    series whose coarse rate differs by less than RATE_AGREEMENT keeps all its widths."""
+    widths = [0.05, 0.075, 0.1, 0.15]
+    exact = float(reference_reduced_energy(0.6, "prolate"))
+    energies = [exact + 13.5 * e**2 for e in widths[:3]]
+    energies.append(energies[-1] + 4.2 * (0.15**2 - 0.1**2))  # rate 4.2 = 13.5 / 3.2
+    rows = [("prolate", 0.6, e, 0.6, E) for e, E in zip(widths, energies, strict=True)]
+    limit = sharp_interface_limits(_frame(rows)).iloc[0]
+    assert limit["widths"] == "0.05, 0.075, 0.1" and limit["excluded_widths"] == "0.15"
+    assert limit["deviation_at_nominal"] == pytest.approx(0.0, abs=1e-9)
+    assert asymptotic_widths(widths, energies) == 3
+    assert asymptotic_widths(widths[:2] + [0.1, 0.15], energies[:3] + [
+        energies[2] + 0.6 * 13.5 * (0.15**2 - 0.1**2)]) == 4  # rate 0.6 s₁: inside the factor
+    assert asymptotic_widths(widths[:2] + [0.1, 0.15], energies[:3] + [
+        energies[2] + 2.5 * 13.5 * (0.15**2 - 0.1**2)]) == 3  # 2.5 s₁: outside, either way
+
+
 def test_the_limit_takes_the_eps_squared_law_and_reports_the_lines_as_its_spread():
     """By default the ε² law is the limit, whichever law the points follow; with ``best`` the
     law with the smaller residual is taken; an unknown law is refused by name."""

@@ -50,6 +50,7 @@ def _ladder(branch, tau, offset, shape_class, variant=""):
 @pytest.fixture
 def catalog_dir(tmp_path):
     rows = (_ladder("prolate", 0.9, 0.0, "prolate", "convex")
+            + _ladder("prolate", 0.95, 0.0, "prolate", "convex")[1:]  # two widths
             + _ladder("discocyte", 0.8, 0.03, "oblate", "discocyte")
             + [_row("stomatocyte", 0.6, 0.1, 2.0, shape_class="pinched",
                     variant="enclosed pocket"),
@@ -83,13 +84,15 @@ def test_read_catalog_refuses_a_missing_file_and_a_foreign_one(tmp_path):
 def test_the_catalog_case_takes_the_eps2_limit_and_judges_each_branch(catalog_dir):
     results = catalog_equilibrium_results(catalog_dir, tolerance=0.01)
     by_point = {(s["branch"], s["reduced_volume"]): s for s in results["summary"]}
-    assert [s["branch"] for s in results["summary"]] == ["prolate", "discocyte", "stomatocyte",
-                                                        "stomatocyte"]
+    assert [s["branch"] for s in results["summary"]] == ["prolate", "prolate", "discocyte",
+                                                        "stomatocyte", "stomatocyte"]
     prolate = by_point[("prolate", 0.9)]
     exact = float(reference_reduced_energy(0.9, "prolate"))
     assert prolate["value"] == pytest.approx(exact, rel=1e-9)  # the ε² law recovers E0
     assert prolate["law_spread"] > 0.01  # the line through the same points misses it
     assert prolate["within_tolerance"] and prolate["shape_ok"]
+    two_widths = by_point[("prolate", 0.95)]
+    assert two_widths["within_tolerance"] and math.isnan(two_widths["error"])
     disc = by_point[("discocyte", 0.8)]
     assert disc["deviation"] == pytest.approx(0.03, abs=1e-9)
     assert disc["in_tolerance_range"] and not disc["within_tolerance"]
@@ -112,9 +115,10 @@ def test_the_catalog_section_states_the_verdicts_and_what_is_left(catalog_dir, t
     body = "\n".join(section.body)
     assert (tmp_path / "figures" / section.figure).is_file()
     assert "| prolate | 0.9 |" in body and "| yes |" in body and "| **no** |" in body
+    assert "| yes (two widths: no error bar) |" in body  # τ = 0.95: a limit without a residual
     assert "Not yet run: 1 runs" in body and "prolate at (τ, ε) (0.6, 0.05)" in body
     (finding,) = section.findings
-    assert "1 of 2 points" in finding and "discocyte τ = 0.8 (+3.0 %)" in finding
+    assert "2 of 3 points" in finding and "discocyte τ = 0.8 (+3.0 %)" in finding
     quantities = [row[1] for row in section.summary_rows]
     assert "E_b/(8πκ) at τ = 0.9, ε → 0" in quantities
     assert "E_b/(8πκ) at τ = 0.6, ε = 0.05 only" in quantities
