@@ -77,6 +77,17 @@ sweeps:
       end_time: 8.0    # still relaxing at t = 4 (docs/physics.md, "Settled relaxations")
     in_sweep_dataset: false
 
+  discocyte_fine:
+    description: The discocyte at tau = 0.7 at a width below 0.05, a third width in its asymptotic range.
+    grid:
+      reduced_volume: [0.7]
+      interface_width: [0.035]   # its rate dE/d(eps^2) doubles from 0.075-0.1 to 0.05-0.075 (docs/catalog.md)
+    parameters:
+      initial_shape: discocyte
+      end_time: 6.0
+      phase_field_relaxation_time: 1.0
+    in_sweep_dataset: false
+
   stomatocyte_fine:
     description: The stomatocyte at tau = 0.55 at a width below 0.05, for the oblate/stomatocyte crossing after eps -> 0.
     grid:
