@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
 import pandas as pd
 import pytest
 
@@ -90,7 +91,7 @@ def test_a_coarse_width_whose_energy_turns_back_is_left_out_of_the_fit():
 def test_a_coarse_width_off_the_fine_widths_rate_is_left_out_of_the_fit():
     """The prolate dumbbell at τ = 0.6: E ∝ ε² over 0.05–0.1 (rate ΔE/Δ(ε²) = 13.5), but from
     0.1 to 0.15 the energy rises at a third of that rate. The coarsest width is left out and the
-    limit recovers the reference; through all four the ε² law would end ≈ 1.7 % above it. A
+    limit recovers the reference; through all four the ε² law would end 1.6 % above it. A
     series whose coarse rate differs by less than RATE_AGREEMENT keeps all its widths."""
     widths = [0.05, 0.075, 0.1, 0.15]
     exact = float(reference_reduced_energy(0.6, "prolate"))
@@ -100,11 +101,13 @@ def test_a_coarse_width_off_the_fine_widths_rate_is_left_out_of_the_fit():
     limit = sharp_interface_limits(_frame(rows)).iloc[0]
     assert limit["widths"] == "0.05, 0.075, 0.1" and limit["excluded_widths"] == "0.15"
     assert limit["deviation_at_nominal"] == pytest.approx(0.0, abs=1e-9)
+    all_four = np.polyfit(np.square(widths), energies, 1)[1]
+    assert all_four / exact - 1.0 == pytest.approx(0.0164, abs=5e-4)  # what the rule avoids
     assert asymptotic_widths(widths, energies) == 3
     assert asymptotic_widths(widths[:2] + [0.1, 0.15], energies[:3] + [
         energies[2] + 0.6 * 13.5 * (0.15**2 - 0.1**2)]) == 4  # rate 0.6 s₁: inside the factor
     assert asymptotic_widths(widths[:2] + [0.1, 0.15], energies[:3] + [
-        energies[2] + 2.5 * 13.5 * (0.15**2 - 0.1**2)]) == 3  # 2.5 s₁: outside, either way
+        energies[2] + 2.5 * 13.5 * (0.15**2 - 0.1**2)]) == 3  # 2.5 s₁: outside
 
 
 def test_the_limit_takes_the_eps_squared_law_and_reports_the_lines_as_its_spread():
