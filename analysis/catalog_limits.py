@@ -39,8 +39,8 @@ __all__ = ["FIT_LAWS", "LIMIT_COLUMNS", "RATE_AGREEMENT", "asymptotic_widths", "
 #: inside the asymptotic range (:func:`asymptotic_widths`). In the range the next term of the
 #: expansion, c ε⁴, changes the rate by c Δ(ε²), small beside b; a factor of 2 is a next term as
 #: large as the leading one. Tested by prediction: from the widths 0.075–0.15 that the rule keeps,
-#: the ε² law predicts E at ε = 0.05 within 0.005 on every four-width series of the prolate and
-#: convex oblate branches (docs/catalog.md, "The asymptotic range").
+#: the ε² law predicts E at ε = 0.05 within 0.007 (0.4 %) on every four-width series of the
+#: prolate and convex oblate branches (docs/catalog.md, "The asymptotic range").
 RATE_AGREEMENT = 2.0
 
 #: The laws of :func:`sharp_interface_limits`.
