@@ -23,7 +23,7 @@ import pandas as pd
 
 from analysis.branch_crossings import catalog_crossings
 from analysis.catalog import CATALOG_TABLE, plot_energy, read_catalog, read_not_run
-from analysis.catalog_limits import relaxed_on_branch, sharp_interface_limits
+from analysis.catalog_limits import RATE_AGREEMENT, relaxed_on_branch, sharp_interface_limits
 from analysis.reference import reference_branch, reference_reduced_energy
 from analysis.validation import text
 from analysis.validation.equilibrium import REFERENCE_SOURCE_SHAPES, expected_shape
@@ -235,7 +235,8 @@ def catalog_equilibrium_section(results: dict, figures_dir: Path) -> Section:
     section = Section(
         body=["", render("equilibrium_catalog", "intro", reference=REFERENCE_SOURCE_SHAPES,
                          catalog=results["catalog_dir"], tolerance=f"{results['tolerance']:.0%}",
-                         low=f"{TOLERANCE_RANGE[0]:g}", high=f"{TOLERANCE_RANGE[1]:g}"), "",
+                         low=f"{TOLERANCE_RANGE[0]:g}", high=f"{TOLERANCE_RANGE[1]:g}",
+                         rate_agreement=f"{RATE_AGREEMENT:g}"), "",
               _energy_table(results["summary"]), "",
               render("equilibrium_catalog", "crossings"), "",
               _crossing_table(results["crossings"]), "", _not_run_text(results["not_run"])],
