@@ -124,18 +124,20 @@ notes: |
   **What agrees.**
   - *Sphere.* E_b = 8πκ to 0.1 % and ĉR = −2 to 0.2 % from ε = 0.15 down; area and volume kept
     to ≤ 0.1 % over 0.3 τ_κ at rest; the energy error falls as h^3.1.
-  - *Equilibrium shapes, prolate and oblate branches.* After ε → 0 (the ε² law through three or
-    four widths down to ε = 0.075 or 0.05) 13 of the 14 points with τ from 0.6 to 0.95 are within
-    1 % of the exact axisymmetric energies, at the nominal τ and at the measured τ alike (the
-    area constraint and the volume multiplier keep τ_meas within 0.0007 of τ at the finest
-    width): prolate −0.1 % at τ = 0.95, 0.9, 0.85 and 0.8, +0.3 % at 0.7 and +0.6 % at 0.65;
-    convex oblate +0.1 % and +0.5 % at τ = 0.95 and 0.9; discocytes −0.0 %, −0.0 %, +0.4 %, +0.5 %,
-    +0.3 % at τ = 0.85, 0.8, 0.7, 0.65, 0.6 (and +0.6 % at 0.55). The shape at
-    the finest width is the expected one everywhere: prolate (the dumbbell variant from τ = 0.8
-    down), convex oblate at τ ≥ 0.9, discocyte below. The law spread (the straight line's
-    intercept against the ε² law's) is the systematic error bar of each limit: 0.4–1.9 % from
-    τ = 0.8 up, 2.4–3.9 % below. The prolate/oblate crossing after ε → 0 is at τ = 0.655 ± 0.010
-    (Seifert, Berndl & Lipowsky: 0.652).
+  - *Equilibrium shapes, prolate and oblate branches.* After ε → 0 (the ε² law through the
+    widths of its asymptotic range, those whose rates ΔE/Δ(ε²) agree within a factor 2: three or
+    four down to ε = 0.05, two for the discocyte at τ = 0.7) all 14 points with τ from 0.6 to 0.95
+    are within 1 % of the exact axisymmetric energies, at the nominal τ and at the measured τ
+    alike (the area constraint and the volume multiplier keep τ_meas within 0.0007 of τ at the
+    finest width): prolate −0.1 % at τ = 0.95, 0.9, 0.85 and 0.8, +0.1 % at 0.7, −0.5 % at 0.65
+    and 0.6; convex oblate −0.2 % and −0.1 % at τ = 0.95 and 0.9; discocytes −0.0 %, −0.0 %,
+    −0.4 %, +0.5 %, +0.3 % at τ = 0.85, 0.8, 0.7, 0.65, 0.6. The shape at the finest width is the
+    expected one everywhere: prolate (the dumbbell variant from τ = 0.8 down), convex oblate at
+    τ ≥ 0.9, discocyte below. The law spread (the straight line's intercept against the ε²
+    law's) is the systematic error bar of each limit: 0.4–1.9 % from τ = 0.8 up, 2.4–3.5 % below.
+    The width rule was tested by prediction: from the widths 0.075–0.15 it keeps, the ε² law
+    predicts the energies at ε = 0.05 of every prolate and convex oblate point within 0.4 %
+    (docs/catalog.md, "The asymptotic range").
   - *Stomatocytes.* Relaxed from a cup, they stay stomatocytes with an open neck at τ = 0.65 and
     0.6 at ε = 0.075 and 0.05, and at τ = 0.55 and 0.5 at ε = 0.05; at ε = 0.1 the neck closes
     (τ = 0.65, 0.6, 0.55: `pinched`, left out of the fits). The two-width limits at τ = 0.65 and 0.6 are −0.6 % and +0.8 % off, with a law
@@ -162,13 +164,15 @@ notes: |
     drift is −0.14 %/τ_κ at ε = 0.15 and below 0.03 %/τ_κ at ε = 0.125 and 0.1.
 
   **What does not, and why.**
-  - *The prolate shape at τ = 0.6* is +1.2 % off after ε → 0 from four widths (+1.5 % at τ_meas;
-    the fit's error ±1.0 %, law spread 3.4 %), just outside 1 %. Its ε = 0.05 run (180³, 10 265 s,
-    settled at t = 3.78) gives 2.0842, itself +1.2 %: the widest width is not in the ε² range
-    here. The energy's slope in ε² is 13.6 and 13.5 between the three finest widths and 4.2 from
-    ε = 0.15 to 0.1 (the dumbbell's neck, a few ε wide, is not resolved there); the three finest
-    widths alone extrapolate to 2.050, −0.5 %. The fits keep every width over which E is
-    monotonic in ε, so ε = 0.15 stays in this one.
+  - *The discocytes between ε = 0.1 and 0.05.* Their energy falls faster at the finer widths (the
+    rate ΔE/Δ(ε²) roughly doubles from the 0.075–0.1 pair to the 0.05–0.075 pair, the thin centre
+    being a few ε thick), so from ε = 0.075 and 0.1 the ε² law predicts E at 0.05 0.2–3 % too
+    high. At τ = 0.7 and 0.55 the rates differ by more than the factor 2 and the limits rest on
+    ε = 0.05 and 0.075 alone, with no error bar (τ = 0.55: −1.6 %).
+  - *The prolate/oblate crossing* after ε → 0 is at τ = 0.640 ± 0.009, 1.9 % below the published
+    0.652. The two branches' energies differ by only ≈ 2 per unit τ there, so the crossing moves
+    by 0.005 for each 0.5 % of either limit: the −0.5 % of the prolate limit at τ = 0.65 is most
+    of the distance.
   - *The stomatocytes at τ = 0.55 and 0.5 and the oblate/stomatocyte crossing.* At τ = 0.55 and
     ε = 0.075 the cup's neck (0.13 R from the axis, 1.7 ε) closes and the run fails; at ε = 0.05
     the stomatocyte is +6.0 % off. At τ = 0.5 the run at ε = 0.1 fails (t = 2.2, the tension's
