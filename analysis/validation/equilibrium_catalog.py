@@ -183,8 +183,11 @@ def _crossing_table(crossings: pd.DataFrame) -> str:
     rows = []
     for _, c in crossings.sort_values(["first", "second", "interface_width"]).iterrows():
         width = "ε → 0" if c["interface_width"] == 0.0 else f"{c['interface_width']:g}"
+        unquantified = int(c["unquantified_limits"])
+        note = (f" (without the error of {unquantified} two-width limit"
+                f"{'s' if unquantified > 1 else ''} beside it)" if unquantified else "")
         rows.append([f"{c['first']}/{c['second']}", width,
-                     f"{c['reduced_volume']:.3f} ± {c['uncertainty']:.3f}",
+                     f"{c['reduced_volume']:.3f} ± {c['uncertainty']:.3f}{note}",
                      f"{c['published']:g}", text.percent(c["reduced_volume"] / c["published"]
                                                          - 1.0)])
     return text.table(["crossing", "ε", "τ (interpolated)", "published", "rel. difference"],

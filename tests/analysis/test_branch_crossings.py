@@ -57,6 +57,25 @@ def test_a_crossing_is_found_at_every_width_and_in_the_sharp_limit():
     assert found.loc[0.05, "reduced_volume"] == pytest.approx(0.605, abs=1e-6)
     assert found.loc[0.0, "reduced_volume"] == pytest.approx(0.6, abs=1e-3)
     assert (found["published"] == 0.591).all()
+    # two widths: the limits have no error estimate, and the crossing says how many are beside it
+    assert found.loc[0.0, "unquantified_limits"] == 4
+    assert (found.loc[[0.05, 0.1], "unquantified_limits"] == 0).all()
+
+
+def test_a_reduced_volume_relaxed_at_one_width_leaves_the_sharp_limit_to_the_others():
+    """A stomatocyte at τ = 0.45 relaxed at ε = 0.05 only (its wider run pinched, say) is no
+    point of the ε → 0 branch, which the other τ still make: the crossing at 0.6 stays."""
+    rows = []
+    for eps in (0.15, 0.1, 0.05):
+        rows += _branch_rows("oblate", [0.5, 0.55, 0.6, 0.65], eps,
+                             lambda t, e=eps: 2.0 - (t - 0.6) + 2.0 * e**2)
+        rows += _branch_rows("stomatocyte", [0.5, 0.55, 0.6, 0.65], eps,
+                             lambda t, e=eps: 2.0 - 2.0 * (t - 0.6) + 4.0 * e**2)
+    rows += _branch_rows("stomatocyte", [0.45], 0.05, lambda t: 2.3)
+    found = catalog_crossings(_frame(rows)).set_index("interface_width")
+    assert found.loc[0.0, "reduced_volume"] == pytest.approx(0.6, abs=1e-3)
+    assert found.loc[0.0, "points_second"] == 4  # τ = 0.45 left out of the limit
+    assert found.loc[0.0, "unquantified_limits"] == 0  # three widths: every limit has its error
 
 
 def test_no_crossing_without_overlap_or_sign_change():
