@@ -18,7 +18,9 @@
 #                at 0.1 the invagination is sealed off and the run is classified `pinched`).
 # Every branch is relaxed at ε = 0.15, 0.1, 0.075 and 0.05 (the stomatocytes from 0.1): the
 # discocytes' thin centre needs ε ≲ 0.05, and three widths did not decide the ε law of the
-# prolate branch (docs/catalog.md).
+# prolate branch (docs/catalog.md). Two points also at ε = 0.035 (144³, ≈ 1-2 h each):
+# the stomatocyte at τ = 0.55, whose only other width is 0.05, and the discocyte at τ = 0.7,
+# whose energies at 0.1 and 0.15 lie outside the asymptotic range of the ε² law.
 # The branches share their (τ, ε) points, which the sweep dataset (one point per parameter set of
 # the four sweep axes) cannot tell apart, so the catalog (results/catalog/, every run without
 # flow, labelled by branch) is this config's product and results/sweep.nc is not made.
