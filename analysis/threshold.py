@@ -22,7 +22,12 @@ that tank-treads at a positive angle (λ_c is above it) and the smallest λ that
 settles at θ ≤ 0 (λ_c is at most it).
 
 λ_c(ε) of three widths is then extrapolated to ε → 0 by :func:`analysis.extrapolation.
-fit_sharp_interface_limit` (a line in ε), weighted by the per-width uncertainties.
+fit_sharp_interface_limit` (a line in ε), weighted by the per-width uncertainties. A second limit
+takes the coupling g = 1/(λ_c − 1) = r f2 as the line in ε instead (``coupling_threshold``): the
+width weakens the viscosity contrast's hold on the rotation, f2(ε) = f2(0)(1 − αε + …), so both
+variables are linear in ε to first order and differ in the second. Where λ_c(ε) lies far from its
+limit (at ε = 0.1 the threshold is still 40 % above Keller–Skalak's) the two limits differ by
+more than either fit's error, and that difference is the extrapolation's systematic error.
 """
 
 from __future__ import annotations
@@ -186,7 +191,9 @@ def sharp_interface_thresholds(rows: list[dict]) -> list[dict]:
     -------
     One dict per (reduced_volume, capillary_number): the axes, ``widths`` and ``thresholds`` (the
     finite per-width estimates), ``fit`` (:class:`~analysis.extrapolation.ExtrapolationResult`)
-    and ``error`` (the error bar of λ_c(0) described above).
+    and ``error`` (the error bar of λ_c(0) described above); ``coupling_threshold`` and
+    ``coupling_error``, the limit with the coupling 1/(λ_c − 1) linear in ε instead (module
+    docstring).
     """
     groups: dict[tuple[float, float], list[dict]] = {}
     for row in rows:
@@ -203,6 +210,28 @@ def sharp_interface_thresholds(rows: list[dict]) -> list[dict]:
         unweighted = fit_sharp_interface_limit(widths, values, degree=1)
         finite = [e for e in (fit.error, unweighted.error) if math.isfinite(e)]
         error = max(finite) if finite else math.nan
+        coupling, coupling_error = _coupling_limit(widths, values, errors if weighted else None)
         limits.append({"reduced_volume": tau, "capillary_number": capillary,
-                       "widths": widths, "thresholds": values, "fit": fit, "error": error})
+                       "widths": widths, "thresholds": values, "fit": fit, "error": error,
+                       "coupling_threshold": coupling, "coupling_error": coupling_error})
     return limits
+
+
+def _coupling_limit(widths, thresholds, errors=None) -> tuple[float, float]:
+    """λ_c(ε → 0) = 1 + 1/g(0) from the line g(ε) = 1/(λ_c(ε) − 1) (module docstring),
+    weighted by δg = δλ_c/(λ_c − 1)² where ``errors`` are given, and its error propagated from
+    g(0)'s (the larger of the weighted and the residual-based one). NaN with fewer than two widths
+    or a λ_c ≤ 1."""
+    thresholds = np.asarray(thresholds, dtype=float)
+    if thresholds.size < 2 or np.any(thresholds <= 1.0):
+        return math.nan, math.nan
+    coupling = 1.0 / (thresholds - 1.0)
+    coupling_errors = (None if errors is None
+                       else np.asarray(errors, dtype=float) / (thresholds - 1.0) ** 2)
+    fit = fit_sharp_interface_limit(widths, coupling, degree=1, errors=coupling_errors)
+    unweighted = fit_sharp_interface_limit(widths, coupling, degree=1)
+    if not math.isfinite(fit.value) or fit.value <= 0.0:
+        return math.nan, math.nan
+    finite = [e for e in (fit.error, unweighted.error) if math.isfinite(e)]
+    error = max(finite) / fit.value**2 if finite else math.nan
+    return 1.0 + 1.0 / fit.value, error

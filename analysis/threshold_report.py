@@ -129,18 +129,24 @@ def _width_table(rows: list[dict]) -> str:
 
 
 def _limit_table(limits: list[dict]) -> str:
-    lines = ["| τ | C_κ | widths | λ_c(ε → 0) | Keller–Skalak | ratio | small deformation |",
-             "|---|---|---|---|---|---|---|"]
+    lines = ["| τ | C_κ | widths | λ_c(ε → 0) | Keller–Skalak | ratio | "
+             "λ_c(ε → 0), 1/(λ_c − 1) linear in ε | ratio | small deformation |",
+             "|---|---|---|---|---|---|---|---|---|"]
     for limit in limits:
         tau, fit = limit["reduced_volume"], limit["fit"]
         ks = theory.keller_skalak_prolate_critical_viscosity_ratio(tau)
         value = (f"{fit.value:.2f} ± {_number(limit['error'])}" if math.isfinite(fit.value)
                  else fit.reason)
         ratio = _number(fit.value / ks) if math.isfinite(fit.value) else "–"
+        coupling = limit["coupling_threshold"]
+        coupling_value = (f"{coupling:.2f} ± {_number(limit['coupling_error'])}"
+                          if math.isfinite(coupling) else "–")
+        coupling_ratio = _number(coupling / ks) if math.isfinite(coupling) else "–"
         lines.append(
             f"| {tau:g} | {limit['capillary_number']:g} | "
             f"{', '.join(f'{w:g}' for w in limit['widths']) or '–'} | {value} | {ks:.2f} | "
-            f"{ratio} | {_number(theory.small_deformation_critical_viscosity_ratio(tau))} |")
+            f"{ratio} | {coupling_value} | {coupling_ratio} | "
+            f"{_number(theory.small_deformation_critical_viscosity_ratio(tau))} |")
     return "\n".join(lines) + "\n"
 
 

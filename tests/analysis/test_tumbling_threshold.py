@@ -104,6 +104,20 @@ def test_thresholds_of_three_widths_extrapolate_to_the_sharp_limit():
     (limit,) = sharp_interface_thresholds(rows)
     assert limit["fit"].value == pytest.approx(5.0, abs=1e-3)
     assert limit["widths"] == sorted(widths)
+    # the coupling 1/(λ_c − 1) is not linear in ε here: its line ends above 5
+    assert limit["coupling_threshold"] > 5.3
+
+
+def test_the_coupling_law_recovers_a_threshold_whose_coupling_is_linear_in_eps():
+    """λ_c(ε) = 1 + 1/(0.25 − 0.75 ε) (the coupling r f2 weakened linearly by the width; 11, 8.3
+    and 6.7 at ε = 0.2, 0.15, 0.1): the coupling law returns λ_c(0) = 5, the line in λ_c falls
+    short of it, as at τ = 0.9 (3.9 against 5.8 from the same three widths)."""
+    widths = (0.2, 0.15, 0.1)
+    rows = threshold_rows(_table({eps: 1.0 + 1.0 / (0.25 - 0.75 * eps) for eps in widths}))
+    (limit,) = sharp_interface_thresholds(rows)
+    assert limit["coupling_threshold"] == pytest.approx(5.0, rel=1e-3)
+    assert math.isfinite(limit["coupling_error"]) and limit["coupling_error"] >= 0.0
+    assert limit["fit"].value < 4.5
 
 
 def test_a_run_settled_at_a_negative_angle_bounds_the_threshold_from_above():
@@ -135,6 +149,10 @@ def test_report_has_the_tables_the_figure_and_what_is_left(tmp_path):
                   if line.startswith("| 0.9 ")]
     assert len(width_rows) == 3
     assert "(2, 0.1, 7)." in text
+    limit_table = text.split("## The sharp")[1].split("\n\n")[1].splitlines()
+    assert "λ_c(ε → 0), 1/(λ_c − 1) linear in ε" in limit_table[0]
+    (limit_row,) = [line for line in limit_table if line.startswith("| 0.9 ")]
+    assert limit_row.count("|") == limit_table[0].count("|")
     # θ = θ_KS + 0.3 ε: wider interfaces tank-tread at larger angles, so λ_c grows with ε
     rows = threshold_rows(_synthetic(directory))
     values = [row["estimate"].value for row in rows]

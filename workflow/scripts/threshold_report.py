@@ -16,7 +16,10 @@ def _preamble(configfiles, parameters) -> str:
         "θ²(λ) (the line through the two largest λ, the parabola through the three largest). The "
         "bounds are what the verdicts alone prove: the largest λ that tank-treads at θ > 0 and "
         "the smallest that tumbles, swings or settles at θ ≤ 0. The limit ε → 0 is a line in ε "
-        "weighted by those uncertainties. Keller–Skalak: the rigid prolate spheroid of the same "
+        "weighted by those uncertainties, of λ_c and, beside it, of the coupling "
+        "1/(λ_c − 1) = r f2; both are linear in ε to first order, and where they differ, the "
+        "difference is the extrapolation's systematic error. Keller–Skalak: the rigid prolate "
+        "spheroid of the same "
         "τ (docs/references.md). Wall times on one core."
     )
 
