@@ -126,12 +126,12 @@ notes: |
     to ≤ 0.1 % over 0.3 τ_κ at rest; the energy error falls as h^3.1.
   - *Equilibrium shapes, prolate and oblate branches.* After ε → 0 (the ε² law through the
     widths of its asymptotic range, those whose rates ΔE/Δ(ε²) agree within a factor 2: three or
-    four down to ε = 0.05, two for the discocyte at τ = 0.7) all 14 points with τ from 0.6 to 0.95
+    four down to ε = 0.05, four down to 0.035 for the discocyte at τ = 0.7) all 14 points with τ from 0.6 to 0.95
     are within 1 % of the exact axisymmetric energies, at the nominal τ and at the measured τ
     alike (the area constraint and the volume multiplier keep τ_meas within 0.0007 of τ at the
     finest width): prolate −0.1 % at τ = 0.95, 0.9, 0.85 and 0.8, +0.1 % at 0.7, −0.5 % at 0.65
     and 0.6; convex oblate −0.2 % and −0.1 % at τ = 0.95 and 0.9; discocytes −0.0 %, −0.0 %,
-    −0.4 %, +0.5 %, +0.3 % at τ = 0.85, 0.8, 0.7, 0.65, 0.6. The shape at the finest width is the
+    +0.1 %, +0.5 %, +0.3 % at τ = 0.85, 0.8, 0.7, 0.65, 0.6. The shape at the finest width is the
     expected one everywhere: prolate (the dumbbell variant from τ = 0.8 down), convex oblate at
     τ ≥ 0.9, discocyte below. The law spread (the straight line's intercept against the ε²
     law's) is the systematic error bar of each limit: 0.4–1.9 % from τ = 0.8 up, 2.4–3.5 % below.
@@ -167,8 +167,10 @@ notes: |
   - *The discocytes between ε = 0.1 and 0.05.* Their energy falls faster at the finer widths (the
     rate ΔE/Δ(ε²) roughly doubles from the 0.075–0.1 pair to the 0.05–0.075 pair, the thin centre
     being a few ε thick), so from ε = 0.075 and 0.1 the ε² law predicts E at 0.05 0.2–3 % too
-    high. At τ = 0.7 and 0.55 the rates differ by more than the factor 2 and the limits rest on
-    ε = 0.05 and 0.075 alone, with no error bar (τ = 0.55: −1.6 %).
+    high. At τ = 0.55 the rates differ by more than the factor 2 and the limit rests on ε = 0.05
+    and 0.075 alone, with no error bar (−1.6 %). At τ = 0.7 a run at ε = 0.035 (144³) brought
+    the finest rate to 9.3, within the factor of the others, and the limit rests on four widths
+    (+0.1 % ± 0.4 %).
   - *The prolate/oblate crossing* after ε → 0 is at τ = 0.640 ± 0.009, 1.9 % below the published
     0.652. The two branches' energies differ by only ≈ 2 per unit τ there, so the crossing moves
     by 0.005 for each 0.5 % of either limit: the −0.5 % of the prolate limit at τ = 0.65 is most
