@@ -213,11 +213,12 @@ class RKC2Stepper:
     diffusion — have real negative eigenvalues of modulus up to ρ. RKC2 with s stages is stable
     for dt·ρ ≲ 0.653 s², against 2.785 for the four stages of RK4, so a step of s stages can be
     ~s²/4 times longer than the RK4 step at s/4 times its cost. The number of stages follows the
-    spectral-radius estimate ρ of :func:`vesiclecore.config.time_step_limits` (with the same
-    factor-2 margin as the RK4 step), and the accuracy is second order (verified against RK4 in
-    the tests). Weakly damped advection modes grow by |R(iy)| − 1 per step: 2.2e-3 at the
-    advection number y = dt|v|/h = 0.5 that the automatic dt keeps at the membrane and at the box
-    edge (:func:`vesiclecore.stability.rkc2_time_step`).
+    spectral-radius estimate ρ of :func:`vesiclecore.config.time_step_limits` (the sum of the
+    stiff rates, :attr:`~vesiclecore.stability.TimeStepLimits.stiff_spectral_radius`, with one
+    stage of margin), and the accuracy is second order (verified against RK4 in the tests).
+    Weakly damped advection modes grow by |R(iy)| − 1 per step: 2.2e-3 at the advection number
+    y = dt|v|/h = 0.5 that the automatic dt keeps at the membrane and at the box edge
+    (:func:`vesiclecore.stability.rkc2_time_step`).
     """
 
     def __init__(self, model: VesicleModel, spectral_radius: float):

@@ -87,9 +87,12 @@ class TimeStepLimits:
 
     @property
     def stiff_spectral_radius(self) -> float:
-        """ρ of the stiff real-axis processes, with the factor-2 margin of the RK4 step (1/τ_κ)."""
-        return RK4_REAL_STABILITY / (TIME_STEP_SAFETY * min(self.tension, self.bending,
-                                                            self.phase_field))
+        """ρ of the stiff real-axis processes (1/τ_κ): the sum of their decay rates, a bound of
+        the spectral radius of their sum. RKC2's stage count keeps its own margin of one stage
+        (:func:`rkc2_stages_for`); the RK4 step's factor-2 safety (:data:`TIME_STEP_SAFETY`)
+        does not enter (docs/physics.md, "Time integration")."""
+        return RK4_REAL_STABILITY * (1.0 / self.tension + 1.0 / self.bending
+                                     + 1.0 / self.phase_field)
 
     @property
     def limiting_process(self) -> str:
