@@ -105,8 +105,9 @@ scope: |
   ends among them, and five bisection steps, on the project's shared 2-core machine with
   `--cores 2`; section 2 runs nothing here). *Section 2* reads the shape catalog
   (`config/catalog.yaml`, docs/catalog.md: prolate, convex oblate, discocyte and stomatocyte
-  branches at ε = 0.15, 0.1, 0.075, 0.05 at ε/h = 1.2, each run relaxed until its energy is within
-  10⁻³ of the limit of its approach, with the area and volume of the φ = 0 surface held), as far
+  branches at ε = 0.15, 0.1, 0.075, 0.05 at ε/h = 1.2, two points also at 0.035, each run
+  relaxed until its energy is within 10⁻³ of the limit of its approach, with the area and volume
+  of the φ = 0 surface held), as far
   as it has run (`results/catalog_so_far`, the runs not yet run listed in the section); its wall
   times are the catalog runs'. *The other sections*: interface widths ε = 0.15, 0.125, 0.1 at
   ε/h = 1.0 (grids 24³–80³). Shear at ε = 0.15 and 0.1 in L = 7.5 boxes to a strain of 2 with the
@@ -139,9 +140,14 @@ notes: |
     predicts the energies at ε = 0.05 of every prolate and convex oblate point within 0.4 %
     (docs/catalog.md, "The asymptotic range").
   - *Stomatocytes.* Relaxed from a cup, they stay stomatocytes with an open neck at τ = 0.65 and
-    0.6 at ε = 0.075 and 0.05, and at τ = 0.55 and 0.5 at ε = 0.05; at ε = 0.1 the neck closes
-    (τ = 0.65, 0.6, 0.55: `pinched`, left out of the fits). The two-width limits at τ = 0.65 and 0.6 are −0.6 % and +0.8 % off, with a law
-    spread of 5 %, so they are estimates, not yet results.
+    0.6 at ε = 0.075 and 0.05, at τ = 0.55 at ε = 0.05 and 0.035, and at τ = 0.5 at ε = 0.05; at
+    ε = 0.1 the neck closes (τ = 0.65, 0.6, 0.55: `pinched`, left out of the fits). The
+    two-width limits at τ = 0.65, 0.6 and 0.55 are −0.6 %, +0.8 % and −0.7 % off, with a law
+    spread of 5 %, and no error bar of their own.
+  - *The oblate/stomatocyte crossing* after ε → 0 is at τ = 0.585 ± 0.004 (published 0.591,
+    −0.9 %). Its uncertainty leaves out the errors of the three two-width limits beside it (the
+    stomatocytes at τ = 0.55 and 0.6, the discocyte at 0.55), which have none; at ε = 0.05 alone
+    the crossing is at 0.559.
   - *Tank-treading angles (L = 7.5).* θ lies inside (0, 45°) and falls as τ falls, on both widths
     and after ε → 0: 31.4°, 26.1°, 22.3°, 17.8° at τ = 0.95, 0.9, 0.85, 0.8 against Keller–Skalak
     32.3°, 27.0°, 23.0°, 19.7° (−2.9 %, −3.5 %, −2.9 %, −9.8 %). Only τ = 0.8 at ε = 0.1 is still
@@ -171,16 +177,16 @@ notes: |
     and 0.075 alone, with no error bar (−1.6 %). At τ = 0.7 a run at ε = 0.035 (144³) brought
     the finest rate to 9.3, within the factor of the others, and the limit rests on four widths
     (+0.1 % ± 0.4 %).
-  - *The prolate/oblate crossing* after ε → 0 is at τ = 0.640 ± 0.009, 1.9 % below the published
+  - *The prolate/oblate crossing* after ε → 0 is at τ = 0.640 ± 0.009, 1.8 % below the published
     0.652. The two branches' energies differ by only ≈ 2 per unit τ there, so the crossing moves
     by 0.005 for each 0.5 % of either limit: the −0.5 % of the prolate limit at τ = 0.65 is most
     of the distance.
-  - *The stomatocytes at τ = 0.55 and 0.5 and the oblate/stomatocyte crossing.* At τ = 0.55 and
-    ε = 0.075 the cup's neck (0.13 R from the axis, 1.7 ε) closes and the run fails; at ε = 0.05
-    the stomatocyte is +6.0 % off. At τ = 0.5 the run at ε = 0.1 fails (t = 2.2, the tension's
-    grid mode) and the one at 0.075 pinches (two nested vesicles); at ε = 0.05 the cup stays
-    open, +6.6 % off. The crossing with the discocyte is at τ = 0.559 at ε = 0.05 (published
-    0.591) and has no ε → 0 value: it needs the stomatocytes at a second width below 0.05.
+  - *The stomatocytes at τ = 0.55 and 0.5.* At τ = 0.55 and ε = 0.075 the cup's neck (0.13 R
+    from the axis, 1.7 ε) closes and the run fails; at ε = 0.05 the stomatocyte is +6.0 % off and
+    at 0.035 (144³, 6199 s) +2.6 %, so its limit rests on those two widths. At τ = 0.5 the run at
+    ε = 0.1 fails (t = 2.2, the tension's grid mode) and the one at 0.075 pinches (two nested
+    vesicles); at ε = 0.05 the cup stays open, +6.6 % off, and τ = 0.5 has no ε → 0 value. No
+    stomatocyte limit rests on three widths yet.
   - *Tumbling verdicts are provisional.* No bisection step settled or tumbled within its strain
     of 3–5 (only the λ = 5.5 bracket end at ε = 0.2 settled, at 20.3°): near λ_c the relaxation of
     θ slows down, and every verdict comes from the Keller–Skalak B fitted to the second half of
