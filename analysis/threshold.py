@@ -205,16 +205,21 @@ def sharp_interface_thresholds(rows: list[dict]) -> list[dict]:
         values = [m["estimate"].value for m in usable]
         errors = [m["estimate"].uncertainty for m in usable]
         weighted = all(math.isfinite(e) and e > 0 for e in errors) and len(errors) > 0
-        fit: ExtrapolationResult = fit_sharp_interface_limit(
-            widths, values, degree=1, errors=errors if weighted else None)
-        unweighted = fit_sharp_interface_limit(widths, values, degree=1)
-        finite = [e for e in (fit.error, unweighted.error) if math.isfinite(e)]
-        error = max(finite) if finite else math.nan
+        fit, error = _line_limit(widths, values, errors if weighted else None)
         coupling, coupling_error = _coupling_limit(widths, values, errors if weighted else None)
         limits.append({"reduced_volume": tau, "capillary_number": capillary,
                        "widths": widths, "thresholds": values, "fit": fit, "error": error,
                        "coupling_threshold": coupling, "coupling_error": coupling_error})
     return limits
+
+
+def _line_limit(widths, values, errors=None) -> tuple[ExtrapolationResult, float]:
+    """The line in ε through ``values`` (weighted by ``errors`` if given) and the error of its
+    value at ε = 0: the larger of the propagated one and the one from the unweighted residuals."""
+    fit = fit_sharp_interface_limit(widths, values, degree=1, errors=errors)
+    unweighted = fit_sharp_interface_limit(widths, values, degree=1)
+    finite = [e for e in (fit.error, unweighted.error) if math.isfinite(e)]
+    return fit, (max(finite) if finite else math.nan)
 
 
 def _coupling_limit(widths, thresholds, errors=None) -> tuple[float, float]:
@@ -228,10 +233,7 @@ def _coupling_limit(widths, thresholds, errors=None) -> tuple[float, float]:
     coupling = 1.0 / (thresholds - 1.0)
     coupling_errors = (None if errors is None
                        else np.asarray(errors, dtype=float) / (thresholds - 1.0) ** 2)
-    fit = fit_sharp_interface_limit(widths, coupling, degree=1, errors=coupling_errors)
-    unweighted = fit_sharp_interface_limit(widths, coupling, degree=1)
+    fit, error = _line_limit(widths, coupling, coupling_errors)
     if not math.isfinite(fit.value) or fit.value <= 0.0:
         return math.nan, math.nan
-    finite = [e for e in (fit.error, unweighted.error) if math.isfinite(e)]
-    error = max(finite) / fit.value**2 if finite else math.nan
-    return 1.0 + 1.0 / fit.value, error
+    return 1.0 + 1.0 / fit.value, error / fit.value**2
