@@ -87,10 +87,12 @@ class TimeStepLimits:
 
     @property
     def stiff_spectral_radius(self) -> float:
-        """ρ of the stiff real-axis processes (1/τ_κ): the sum of their decay rates, a bound of
-        the spectral radius of their sum. RKC2's stage count keeps its own margin of one stage
+        """ρ of the stiff real-axis processes (1/τ_κ): the sum of their decay rates, which
+        bounds the spectral radius of their sum where their operators commute and is the estimate
+        otherwise (checked against the earlier 2 × largest rate: docs/physics.md, "Time
+        integration"). RKC2's stage count keeps its own margin of one stage
         (:func:`rkc2_stages_for`); the RK4 step's factor-2 safety (:data:`TIME_STEP_SAFETY`)
-        does not enter (docs/physics.md, "Time integration")."""
+        does not enter."""
         return RK4_REAL_STABILITY * (1.0 / self.tension + 1.0 / self.bending
                                      + 1.0 / self.phase_field)
 
