@@ -18,9 +18,9 @@
 #                at 0.1 the invagination is sealed off and the run is classified `pinched`).
 # Every branch is relaxed at ε = 0.15, 0.1, 0.075 and 0.05 (the stomatocytes from 0.1): the
 # discocytes' thin centre needs ε ≲ 0.05, and three widths did not decide the ε law of the
-# prolate branch (docs/catalog.md). Two points also at ε = 0.035 (144³, ≈ 1-2 h each):
-# the stomatocyte at τ = 0.55, whose only other width is 0.05, and the discocyte at τ = 0.7,
-# whose energies at 0.1 and 0.15 lie outside the asymptotic range of the ε² law.
+# prolate branch (docs/catalog.md). Four points also at ε = 0.035 (144³, ≈ 1-2 h each): the
+# stomatocytes at τ = 0.55, whose only other width is 0.05, and 0.6, and the discocytes at
+# τ = 0.55 and 0.7, whose energies at 0.1 and 0.15 lie outside the asymptotic range of the ε² law.
 # The branches share their (τ, ε) points, which the sweep dataset (one point per parameter set of
 # the four sweep axes) cannot tell apart, so the catalog (results/catalog/, every run without
 # flow, labelled by branch) is this config's product and results/sweep.nc is not made.
@@ -80,9 +80,9 @@ sweeps:
     in_sweep_dataset: false
 
   discocyte_fine:
-    description: The discocyte at tau = 0.7 at a width below 0.05, a third width in its asymptotic range.
+    description: The discocytes at tau = 0.55 and 0.7 at a width below 0.05, a third width in their asymptotic range.
     grid:
-      reduced_volume: [0.7]
+      reduced_volume: [0.55, 0.7]
       interface_width: [0.035]   # its rate dE/d(eps^2) doubles from 0.075-0.1 to 0.05-0.075 (docs/catalog.md)
     parameters:
       initial_shape: discocyte
@@ -91,10 +91,10 @@ sweeps:
     in_sweep_dataset: false
 
   stomatocyte_fine:
-    description: The stomatocyte at tau = 0.55 at a width below 0.05, for the oblate/stomatocyte crossing after eps -> 0.
+    description: The stomatocytes at tau = 0.55 and 0.6 at a width below 0.05, for the oblate/stomatocyte crossing after eps -> 0.
     grid:
-      reduced_volume: [0.55]
-      interface_width: [0.035]   # its neck (0.13 R) splits at 0.075 and closes at 0.1: 0.05 is its only other width
+      reduced_volume: [0.55, 0.6]
+      interface_width: [0.035]   # the neck (0.13 R at τ = 0.55) splits at 0.075 and closes at 0.1
     parameters:
       initial_shape: stomatocyte
       end_time: 8.0
