@@ -21,9 +21,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-__all__ = ["UnhealthyState", "OnSample", "EverySteps", "EveryWallSeconds", "AnyOf", "Observer",
-           "EverySimulatedTime", "FiniteFields", "HealthCheck", "SettleTest", "PassageStop", "Checkpointer",
-           "ProgressReporter", "passage_times", "tension_instability_hint"]
+__all__ = ["UnhealthyState", "OnSample", "EverySteps", "EverySimulatedTime", "EveryWallSeconds",
+           "AnyOf", "Observer", "FiniteFields", "HealthCheck", "SettleTest", "PassageStop",
+           "Checkpointer", "ProgressReporter", "passage_times", "tension_instability_hint"]
 
 
 class UnhealthyState(Exception):
@@ -318,5 +318,3 @@ def tension_instability_hint(stretch_history, tension_diffusion_time: float,
             f"tension_grid_damping (now {tension_grid_damping:g}; 200 holds C_kappa = 2 and 5) or "
             f"lower tension_diffusion_time (now {tension_diffusion_time:g}; about 1 is stable at "
             f"C_kappa = 2, at a cost in area), see docs/physics.md")
-
-
