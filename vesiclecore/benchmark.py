@@ -14,7 +14,8 @@ C_κ = 0.5) and measures, as medians over repeats with min–max:
   threads, plus the time to stream the bytes a fully fused step must read and write once, at the
   bandwidth of a triad measured over arrays of that size;
 - the same rate evaluation written with the NumPy reference twins (N ≤ 48);
-- peak memory of the solver's arrays; 1 versus 2 threads at the largest size;
+- peak memory of the solver's arrays; 1 versus 2 threads at the largest size, the step and the
+  phases of a rate evaluation, each timed interleaved in one process (``thread_scaling``);
 - with one thread, the RKC2 step with every grid kernel in its serial variant, in its threaded
   one and as dispatched by default (``kernel_variants``, interleaved).
 Compile time is measured in a fresh subprocess with an empty and then with a warm Numba cache.
@@ -134,6 +135,49 @@ def _phase_breakdown(model, phi, sigma, repeats):
     result["pointwise_updates"] = max(
         0.0, total - result["geometry"] - result["forces"] - result["stokes_solve"]
     )
+    return result
+
+
+def _thread_scaling(points, repeats, threads):
+    """The RK4 step and the phases of one rate evaluation (λ = 1) with one thread and with
+    ``threads``, each pair timed interleaved (1, n, 1, n, …) so that a drifting machine affects
+    both alike. One model per thread count: an FFTW plan keeps the thread count it was made with.
+    """
+    timings = {}
+    for count in (1, threads):
+        set_threads(count)
+        params = _parameters(points, 1.0, count)
+        model = VesicleModel(params, params.grid())
+        stepper = RK4Stepper(model)
+        phi, sigma = _state(model, params)
+        dt = params.resolved_time_step()
+        stepper.step(phi, sigma, dt)
+        dphi, dsigma = np.zeros_like(phi), np.zeros_like(phi)
+        stokes = model.stokes
+        timings[count] = {
+            "step": lambda s=stepper, f=phi, g=sigma, d=dt: s.step(f, g, d),
+            "rate_evaluation": lambda m=model, f=phi, g=sigma, a=dphi, b=dsigma: m.rates(f, g, a, b),
+            "geometry": lambda m=model, f=phi: m.geometry(f),
+            "forces": lambda m=model, g=sigma: m.forces(g),
+            "stokes_ffts": lambda st=stokes: [plan.execute() for plan in st._forward + st._backward],
+        }
+
+    def on_threads(count, function):
+        def timed():
+            set_threads(count)
+            function()
+        return timed
+
+    result = {"size": points, "interleaved": True, "phase_seconds": {}, "phase_speedup": {}}
+    for phase in timings[1]:
+        medians = _interleaved({count: on_threads(count, timings[count][phase])
+                                for count in (1, threads)}, repeats)
+        result["phase_seconds"][phase] = {"1": medians[1], str(threads): medians[threads]}
+        result["phase_speedup"][phase] = medians[1] / medians[threads]
+    step = result["phase_seconds"]["step"]
+    result["step_seconds_1_thread"] = step["1"]
+    result[f"step_seconds_{threads}_threads"] = step[str(threads)]
+    result["speedup"] = result["phase_speedup"]["step"]
     return result
 
 
@@ -270,13 +314,10 @@ def run_benchmark(sizes=None, repeats=5, threads=None, progress=True, compile_ti
             report["numpy_reference_speedup"][str(points)] = entry["numpy_reference_speedup"]
     largest = max(sizes)
     if threads > 1:
-        single = _measure_size(largest, repeats, 1, numpy_reference=False, contrast=False)
-        report["thread_scaling"] = {
-            "size": largest,
-            "step_seconds_1_thread": single["step_seconds"],
-            f"step_seconds_{threads}_threads": report["sizes"][str(largest)]["step_seconds"],
-            "speedup": single["step_seconds"] / report["sizes"][str(largest)]["step_seconds"],
-        }
+        if progress:
+            print(f"bench: 1 against {threads} threads at N = {largest}", file=sys.stderr,
+                  flush=True)
+        report["thread_scaling"] = _thread_scaling(largest, repeats, threads)
     set_threads(threads)
     if len(sizes) >= 2:
         small, large = sorted(sizes)[-2], largest

@@ -7,6 +7,7 @@ import sys
 import numpy as np
 import pytest
 
+from vesiclecore import benchmark
 from vesiclecore.benchmark import run_benchmark
 
 
@@ -42,6 +43,24 @@ def test_benchmark_report_has_the_documented_keys_and_sane_values():
     for ratio in ("2", "5", "10"):
         assert contrasts[ratio]["viscosity_ratio"] == float(ratio)
         assert contrasts[ratio]["step_ratio_to_uniform"] > 1.0
+
+
+def test_thread_scaling_times_both_thread_counts_interleaved(monkeypatch):
+    """Each phase is timed 1, n, 1, n, … with the thread count set before every call."""
+    calls = []
+    monkeypatch.setattr(benchmark, "set_threads", lambda count: calls.append(count))
+    result = benchmark._thread_scaling(32, repeats=2, threads=2)
+    phases = ("step", "rate_evaluation", "geometry", "forces", "stokes_ffts")
+    assert tuple(result["phase_seconds"]) == phases
+    # two set-ups, then per phase one warm-up call each and two interleaved repeats
+    assert calls == [1, 2] + [1, 2, 1, 2, 1, 2] * len(phases)
+    for phase in phases:
+        seconds = result["phase_seconds"][phase]
+        assert seconds["1"] > 0 and seconds["2"] > 0
+        assert result["phase_speedup"][phase] == pytest.approx(seconds["1"] / seconds["2"])
+    assert result["speedup"] == result["phase_speedup"]["step"]
+    assert result["step_seconds_2_threads"] == result["phase_seconds"]["step"]["2"]
+    assert result["interleaved"] is True and result["size"] == 32
 
 
 @pytest.mark.slow
