@@ -118,6 +118,9 @@ def build_parser(add_commands: Callable[..., None] | None = None) -> argparse.Ar
                        default=None, help="grid sizes, e.g. 32,48,64,96,128")
     bench.add_argument("--repeats", type=int, default=5)
     bench.add_argument("--threads", type=int, default=None)
+    bench.add_argument("--no-compile-times", action="store_true",
+                       help="leave out the cold and cached compilation in a subprocess (the "
+                       "cold one takes minutes)")
     bench.add_argument("--time-to-solution", action="store_true",
                        help="instead: wall time to a converged tank-treading angle and to two "
                             "tumbling periods, RK4 against RKC2 (docs/performance.md; ~1.5 h)")
@@ -325,7 +328,7 @@ def _bench(args) -> int:
     from vesiclecore.benchmark import run_benchmark
 
     report = run_benchmark(sizes=args.sizes, repeats=args.repeats, threads=args.threads,
-                           progress=not args.json)
+                           progress=not args.json, compile_times=not args.no_compile_times)
     if args.json:
         print(json.dumps(report, indent=2))
     return 0

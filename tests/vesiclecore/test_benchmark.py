@@ -63,6 +63,23 @@ def test_thread_scaling_times_both_thread_counts_interleaved(monkeypatch):
     assert result["interleaved"] is True and result["size"] == 32
 
 
+@pytest.mark.parametrize("flag, compile_times", [([], True), (["--no-compile-times"], False)])
+def test_bench_command_leaves_out_the_compile_times_on_request(monkeypatch, capsys, flag,
+                                                                 compile_times):
+    from vesiclecore import cli
+
+    seen = {}
+
+    def fake_run_benchmark(**options):
+        seen.update(options)
+        return {"threads": 1}
+
+    monkeypatch.setattr(benchmark, "run_benchmark", fake_run_benchmark)
+    assert cli.main(["bench", "--json", "--sizes", "32", *flag]) == 0
+    assert seen["compile_times"] is compile_times and seen["sizes"] == [32]
+    assert json.loads(capsys.readouterr().out) == {"threads": 1}
+
+
 @pytest.mark.slow
 def test_bench_command_prints_one_json_object():
     out = subprocess.run([sys.executable, "-m", "vesiclecore.cli", "bench", "--json", "--sizes",
