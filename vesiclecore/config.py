@@ -42,6 +42,7 @@ STOKES_SOLVERS = ("auto", "direct", "relaxation")
 BENDING_FORCES = ("helfrich", "variational")
 TENSION_SOURCES = ("flow", "interface")
 TENSION_SOURCE_WEIGHTS = ("gate", "profile")
+TENSION_SOURCE_EXTENSIONS = ("none", "normal")
 #: Which surface's area and volume the global constraints hold (:meth:`VesicleModel.follow_level_set`).
 CONSTRAINT_SURFACES = ("diffuse", "level_set")
 #: How a relaxation run (C_κ = 0) decides that E_b has settled (:class:`vesiclecore.observers.SettleTest`).
@@ -128,6 +129,11 @@ class SimulationParameters:
         "gate", "", "membrane", "where the σ source acts: on every level set inside the gate, "
         "T f ∇_s·v (Eq. 12), or with the force's profile, T f (1 − φ²) ∇_s·v (docs/physics.md, "
         "\"Tension source weight\")", choices=TENSION_SOURCE_WEIGHTS)
+    tension_source_extension: str = parameter(
+        "none", "", "membrane", "whose stretch drives σ: none, every level set's own (Eq. 12); "
+        "normal, the membrane's, read at each level set's foot point on φ = 0 along n̂ "
+        "(docs/physics.md, \"Tension regularisation at high C_κ\")",
+        choices=TENSION_SOURCE_EXTENSIONS)
     area_relaxation_time: float | None = parameter(
         None, "τ_κ", "membrane", "τ_A of the global area constraint in the σ source, T f (A_d − "
         "A_d⁰)/(A_d⁰ τ_A), which returns the diffuse area to that of the initial shape at the "
@@ -348,10 +354,12 @@ class SimulationParameters:
     def option_field_count(self) -> int:
         """Scalar fields the model's options add (vesiclecore.model): ψ and ∇ψ of a sharpened
         viscosity profile (λ ≠ 1 only), the two Laplacians of the grid damping of σ, the flux and
-        its divergence of the normal relaxation of σ."""
+        its divergence of the normal relaxation of σ, the stretch at the foot points of the source's
+        extension."""
         sharpened = not self.uses_direct_stokes and self.viscosity_width_ratio != 1.0
         return (4 * sharpened + 2 * (self.tension_grid_damping > 0.0)
-                + 4 * (self.tension_normal_relaxation_time is not None))
+                + 4 * (self.tension_normal_relaxation_time is not None)
+                + (self.tension_source_extension == "normal"))
 
     @property
     def snapshot_count(self) -> int:

@@ -113,8 +113,9 @@ def tension_budget(phi: np.ndarray, sigma: np.ndarray, model: VesicleModel) -> d
     model.rates(phi, sigma, dphi, total)
     stiffness = p.resolved_tension_stiffness
     profile_weight = 1.0 if p.tension_source_weight == "profile" else 0.0
-    terms = {"source": stiffness * model.gate * (1.0 - profile_weight * phi * phi)
-             * model.surface_divergence}
+    stretch = (model.foot_point_stretch(phi) if p.tension_source_extension == "normal"
+               else model.surface_divergence)  # the stretch the source reads
+    terms = {"source": stiffness * model.gate * (1.0 - profile_weight * phi * phi) * stretch}
     grad_sigma = gradient(sigma, h)
     u = model.velocity
     applied = p.shear_rate * grid.coordinates[None, :, None]

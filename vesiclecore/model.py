@@ -28,6 +28,9 @@ Options of the σ equation (docs/physics.md; all off by default, the paper's mod
 - ``tension_normal_relaxation_time`` τ_n: + ∇·(f D_n n̂ n̂·∇σ), D_n = ε²/τ_n, which makes σ
   uniform along the normals across the shell (:meth:`VesicleModel._add_normal_relaxation`,
   "What sets the membrane's stretch");
+- ``tension_source_extension = "normal"``: the source's stretch read at each level set's foot
+  point on φ = 0, x − √2 ε artanh(φ) n̂, so that every level set is driven by the membrane's
+  stretch (:meth:`VesicleModel._add_foot_point_source`, :mod:`vesiclecore.source_extension`);
 - ``constraint_surface = "level_set"``: the area constraint (and ``conserve_volume``) hold the
   area and volume of the φ = 0 surface instead of the diffuse integrals, through targets reset
   at every step (:meth:`VesicleModel.follow_level_set`, "Area constraint");
@@ -65,6 +68,7 @@ from vesiclecore.limits import STOKES_HISTORY
 from vesiclecore.observers import UnhealthyState
 from vesiclecore.operators import divergence, grad_at, gradient, lap_at, laplacian, neighbour_tables
 from vesiclecore.shape_measures import membrane_mesh, mesh_area_volume
+from vesiclecore.source_extension import add_foot_point_source, stretch_at_foot_points
 from vesiclecore.stokes import StokesSolver
 
 __all__ = ["VesicleModel"]
@@ -229,6 +233,7 @@ class VesicleModel:
         self._viscosity_profile = self._viscosity_gradient = None
         self._laplacians = None
         self._normal_flux = self._normal_relaxation = None
+        self._foot_stretch = None
         self.evaluations = 0
         #: True while the tension's warm start holds φ fixed (``rates`` then gives ∂φ/∂t = 0)
         self.phase_field_frozen = False
@@ -423,6 +428,8 @@ class VesicleModel:
             self._add_grid_damping(sigma, dsigma)
         if p.tension_normal_relaxation_time is not None:
             self._add_normal_relaxation(sigma, dsigma)
+        if p.tension_source_extension == "normal":
+            self._add_foot_point_source(phi, dsigma)
         if p.tension_source == "interface":
             self._add_relaxation_stretch(dsigma)
         if p.area_relaxation_time is not None:
@@ -432,6 +439,24 @@ class VesicleModel:
         if self.phase_field_frozen:
             dphi[...] = 0.0
         self.evaluations += 1
+
+    def foot_point_stretch(self, phi: np.ndarray) -> np.ndarray:
+        """∇_s·v at the foot point on φ = 0 of every point of the gate, from the last evaluation's
+        ``surface_divergence`` (:func:`vesiclecore.source_extension.stretch_at_foot_points`)."""
+        if self._foot_stretch is None:
+            self._foot_stretch = np.empty_like(phi)
+        stretch_at_foot_points(phi, self.gate, self.normal, self.surface_divergence,
+                               self.parameters.interface_width, self.grid.spacing,
+                               self._foot_stretch)
+        return self._foot_stretch
+
+    def _add_foot_point_source(self, phi: np.ndarray, dsigma: np.ndarray) -> None:
+        """Move the source of Eq. 12 from each level set's stretch to the membrane's
+        (``tension_source_extension: normal``): + T f (1 − wφ²)(∇_s·v(x₀) − ∇_s·v)."""
+        p = self.parameters
+        add_foot_point_source(phi, self.gate, self.surface_divergence,
+                              self.foot_point_stretch(phi), p.resolved_tension_stiffness,
+                              1.0 if p.tension_source_weight == "profile" else 0.0, dsigma)
 
     def _add_relaxation_stretch(self, dsigma: np.ndarray) -> None:
         """Add T f ε̇_φ to ∂σ/∂t: the areal strain rate of the membrane by the phase-field

@@ -53,6 +53,20 @@ def test_the_budget_terms_add_up_to_the_models_rate_on_the_membrane(shear_run):
     assert not terms["relaxation_stretch"].any()  # tension_source "flow": no such term
 
 
+def test_with_the_source_read_at_the_foot_points_the_budget_still_adds_up(shear_run):
+    """``tension_source_extension: normal``: the source term is the membrane's stretch carried
+    to each level set, and the terms still sum to the model's ∂σ/∂t."""
+    dataset, phi, sigma, _u = load_state(shear_run)
+    parameters = parameters_from_attributes(dataset.attrs)
+    extended = parameters.replace(tension_source_extension="normal")
+    terms = tension_budget(phi, sigma, VesicleModel(extended, extended.grid()))
+    own = tension_budget(phi, sigma, VesicleModel(parameters, parameters.grid()))
+    total = sum(terms[name] for name in TENSION_BUDGET_TERMS)
+    scale = np.abs(terms["source"]).max()
+    np.testing.assert_allclose(total, terms["total"], atol=1e-9 * scale)
+    assert np.abs(terms["source"] - own["source"]).max() > 1e-3 * scale
+
+
 def test_the_budget_command_reports_every_term(shear_run, capsys):
     assert cli.main(["tension-budget", str(shear_run), "--json"]) == 0
     report = json.loads(capsys.readouterr().out)

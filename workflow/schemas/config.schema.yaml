@@ -336,6 +336,13 @@ $defs:
         enum:
         - gate
         - profile
+      tension_source_extension:
+        description: 'whose stretch drives σ: none, every level set''s own (Eq. 12); normal, the membrane''s,
+          read at each level set''s foot point on φ = 0 along n̂ (docs/physics.md, "Tension regularisation
+          at high C_κ")'
+        enum:
+        - none
+        - normal
       area_relaxation_time:
         description: 'τ_A of the global area constraint in the σ source, T f (A_d − A_d⁰)/(A_d⁰ τ_A), which
           returns the diffuse area to that of the initial shape at the target τ; null: off, the paper''s

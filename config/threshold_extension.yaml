@@ -1,0 +1,60 @@
+# The tumbling threshold λ_c of a τ = 0.9 vesicle at C_κ = 0.5, as config/threshold.yaml, with the
+# tension source read at each level set's foot point on φ = 0 (tension_source_extension: normal):
+# every level set of the shell is driven by the membrane's own stretch instead of its own, which
+# holds the membrane about ten times tighter at C_κ = 0.5 (docs/physics.md, "Tension
+# regularisation at high C_κ"). Its report is docs/threshold_extension.md.
+#
+#   snakemake --cores all --configfile config/threshold_extension.yaml
+#   snakemake --cores all --configfile config/threshold_extension.yaml threshold_report
+#
+# The relaxed shapes that seed the shear runs are those of config/threshold.yaml (same
+# parameters, same runs). Cost on one core: about that of config/threshold.yaml (≈ 3, 8 and 45 min
+# per run at ε = 0.2, 0.15 and 0.1).
+
+sweeps:
+  equilibrium:
+    description: The relaxed tau = 0.9 shape at each width, which seeds its shear runs.
+    grid:
+      reduced_volume: 0.9
+      interface_width: [0.2, 0.15, 0.1]
+    parameters:
+      capillary_number: 0.0
+      viscosity_ratio: 1.0
+      initial_shape: prolate
+      end_time: 6.0
+      stop_when_settled: true
+      settle_window: 1.0
+      output_interval: 0.02
+      snapshot_interval: 1.0
+    in_sweep_dataset: false
+
+  threshold_c05_extension:
+    description: C_kappa = 0.5, tank-treading angles below the threshold, the source at the foot points.
+    grid:
+      viscosity_ratio: [3.0, 5.0, 7.0]
+      interface_width: [0.2, 0.15, 0.1]
+    parameters:
+      capillary_number: 0.5
+      end_time: 44.0
+      stop_when_settled: true
+      settle_window: 4.0          # τ_κ: 2 strain units
+      output_interval: 0.05
+      snapshot_interval: 2.0
+      tension_source_extension: normal
+    seed_from: equilibrium
+    seed_match: [reduced_volume, interface_width]
+
+parameters:
+  interface_width: 0.15
+  width_to_spacing: 1.2
+  box_length: 6.0
+  tension_source_weight: profile
+  area_relaxation_time: 0.02
+  tension_grid_damping: 200.0
+  conserve_volume: true
+
+simulate:
+  threads: 1
+
+reports:
+  threshold: docs/threshold_extension
