@@ -44,6 +44,21 @@ sweeps:
     seed_from: equilibrium
     seed_match: [reduced_volume, interface_width]
 
+  threshold_c05_extension_bound:
+    description: C_kappa = 0.5 at lambda = 10, strain 32 without a settle stop, the upper bound.
+    grid:
+      viscosity_ratio: 10.0
+      interface_width: [0.2, 0.15]
+    parameters:
+      capillary_number: 0.5
+      end_time: 64.0
+      stop_when_settled: false    # as config/threshold.yaml: θ ≈ 0 for 4 τ_κ can be a marginal state
+      output_interval: 0.05
+      snapshot_interval: 2.0
+      tension_source_extension: normal
+    seed_from: equilibrium
+    seed_match: [reduced_volume, interface_width]
+
 parameters:
   interface_width: 0.15
   width_to_spacing: 1.2
