@@ -264,6 +264,24 @@ def test_the_order4_threshold_study_reuses_the_seeds_and_has_its_own_report():
     assert set(shear["seed_run_id"]) == set(seeds.index)
 
 
+def test_the_foot_point_threshold_study_reuses_the_seeds_and_has_its_own_report():
+    """config/threshold_extension.yaml changes the tension source of the shear runs only: its
+    relaxed shapes are those of config/threshold.yaml, every shear run reads the source at the
+    foot points, and its report goes to docs/threshold_extension."""
+    def config(name):
+        return validated(load_config_file(REPO / "config" / name))
+
+    extension, threshold = config("threshold_extension.yaml"), config("threshold.yaml")
+    assert extension["reports"]["threshold"] == "docs/threshold_extension"
+    new, old = (runtable.build_run_table(c, check=False) for c in (extension, threshold))
+    seeds = new[new["capillary_number"] == 0]
+    assert len(seeds) == 3 and set(seeds.index) <= set(old.index)
+    shear = new[new["capillary_number"] > 0]
+    assert len(shear) == 11 and not set(shear.index) & set(old.index)
+    assert set(shear["seed_run_id"]) == set(seeds.index)
+    assert {p["tension_source_extension"] for p in shear["parameters"]} == {"normal"}
+
+
 def test_an_integer_solver_parameter_stays_an_integer():
     """Every integer parameter of the solver's contract (not only grid_points) reaches the solver
     as an int: a sweep's ``tension_grid_damping_order: 4`` was once turned into 4.0 and refused."""
