@@ -17,7 +17,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from vesiclecore import limits
-from vesiclecore.contract import check_field, is_number, parameter, parameter_schema, parameter_table
+from vesiclecore.contract import check_field, contract_main, is_number, parameter
 from vesiclecore.grid import Grid, fft_friendly_size
 from vesiclecore.limits import MAX_GRID_POINTS
 from vesiclecore.shapes import (
@@ -584,21 +584,5 @@ def _coerce(key, value):
     return value
 
 
-def _main(argv: list[str]) -> int:
-    """``python -m vesiclecore.config schema|table``: print the generated schema section (YAML,
-    for workflow/schemas/config.schema.yaml) or the parameter table (for docs/interfaces.md)."""
-    import yaml
-
-    if argv == ["schema"]:
-        print(yaml.safe_dump({"parameters": parameter_schema(SimulationParameters)},
-                             sort_keys=False, allow_unicode=True, width=100), end="")
-        return 0
-    if argv == ["table"]:
-        print(parameter_table(SimulationParameters), end="")
-        return 0
-    print("usage: python -m vesiclecore.config schema|table", file=sys.stderr)
-    return 2
-
-
-if __name__ == "__main__":
-    sys.exit(_main(sys.argv[1:]))
+if __name__ == "__main__":  # python -m vesiclecore.config schema|table
+    sys.exit(contract_main(SimulationParameters, sys.argv[1:]))

@@ -25,7 +25,8 @@ from dataclasses import dataclass
 from typing import Any
 
 __all__ = ["GROUPS", "ParameterSpec", "parameter", "spec_of", "check_field", "parameter_schema",
-           "parameter_table", "option_help", "is_number", "integer_parameter_names"]
+           "parameter_table", "option_help", "is_number", "integer_parameter_names",
+           "contract_main"]
 
 #: the groups of parameters, in the order the docs and the help list them
 GROUPS = ("shape", "membrane", "flow", "discretisation", "integrator", "run control")
@@ -238,3 +239,21 @@ def option_help(field: dataclasses.Field) -> str:
     allowed = _type_text(field).replace(" \\| ", ", ").replace("`", "")
     default = _default_text(field).strip("`")
     return f"{spec.description}{unit}; {allowed}; default {default}".replace("%", "%%")
+
+
+def contract_main(parameters_class, argv: list[str]) -> int:
+    """``python -m vesiclecore.config schema|table``: print the generated schema section (YAML,
+    for workflow/schemas/config.schema.yaml) or the parameter table (for docs/interfaces.md)."""
+    import sys
+
+    import yaml
+
+    if argv == ["schema"]:
+        print(yaml.safe_dump({"parameters": parameter_schema(parameters_class)},
+                             sort_keys=False, allow_unicode=True, width=100), end="")
+        return 0
+    if argv == ["table"]:
+        print(parameter_table(parameters_class), end="")
+        return 0
+    print("usage: python -m vesiclecore.config schema|table", file=sys.stderr)
+    return 2

@@ -27,6 +27,11 @@ def table_of(config: dict):
     return runtable.build_run_table(validated(config))
 
 
+def repo_config(name: str) -> dict:
+    """A config of the repository's config/ directory, validated."""
+    return validated(load_config_file(REPO / "config" / name))
+
+
 def sweep(**grid):
     return {"grid": grid}
 
@@ -249,10 +254,7 @@ def test_the_order4_threshold_study_reuses_the_seeds_and_has_its_own_report():
     """config/threshold_order4.yaml changes the grid damping of the shear runs only: its relaxed
     shapes are those of config/threshold.yaml (same ids), its shear runs are new, and its report
     goes to docs/threshold_order4 while the others keep the default paths."""
-    def config(name):
-        return validated(load_config_file(REPO / "config" / name))
-
-    order4, threshold = config("threshold_order4.yaml"), config("threshold.yaml")
+    order4, threshold = repo_config("threshold_order4.yaml"), repo_config("threshold.yaml")
     assert order4["reports"]["threshold"] == "docs/threshold_order4"
     assert threshold["reports"] == {"threshold": "docs/threshold",
                                     "phase_diagram": "docs/phase_diagram"}
@@ -268,10 +270,7 @@ def test_the_foot_point_threshold_study_reuses_the_seeds_and_has_its_own_report(
     """config/threshold_extension.yaml changes the tension source of the shear runs only: its
     relaxed shapes are those of config/threshold.yaml, every shear run reads the source at the
     foot points, and its report goes to docs/threshold_extension."""
-    def config(name):
-        return validated(load_config_file(REPO / "config" / name))
-
-    extension, threshold = config("threshold_extension.yaml"), config("threshold.yaml")
+    extension, threshold = repo_config("threshold_extension.yaml"), repo_config("threshold.yaml")
     assert extension["reports"]["threshold"] == "docs/threshold_extension"
     new, old = (runtable.build_run_table(c, check=False) for c in (extension, threshold))
     seeds = new[new["capillary_number"] == 0]
