@@ -1,5 +1,6 @@
-# The tumbling threshold λ_c of a τ = 0.9 vesicle at C_κ = 0.5, as config/threshold.yaml, with the
-# tension source read at each level set's foot point on φ = 0 (tension_source_extension: normal):
+# The tumbling threshold λ_c of a τ = 0.9 vesicle at C_κ = 0.5 and 2, as config/threshold.yaml,
+# with the tension source read at each level set's foot point on φ = 0
+# (tension_source_extension: normal):
 # every level set of the shell is driven by the membrane's own stretch instead of its own, which
 # holds the membrane about ten times tighter at C_κ = 0.5 (docs/physics.md, "Tension
 # regularisation at high C_κ"). Its report is docs/threshold_extension.md.
@@ -41,6 +42,25 @@ sweeps:
       output_interval: 0.05
       snapshot_interval: 2.0
       tension_source_extension: normal
+    seed_from: equilibrium
+    seed_match: [reduced_volume, interface_width]
+
+  threshold_c2_extension:
+    # alone the foot-point source is slowly unstable at C_κ = 2; relaxing σ along the normals at
+    # γ τ_n = 0.1 holds it (docs/physics.md, "Tension regularisation at high C_κ")
+    description: C_kappa = 2, tank-treading angles below the threshold, the source at the foot points.
+    grid:
+      viscosity_ratio: [3.0, 5.0, 7.0]
+      interface_width: [0.2, 0.15, 0.1]
+    parameters:
+      capillary_number: 2.0
+      end_time: 16.5
+      stop_when_settled: true
+      settle_window: 2.5
+      output_interval: 0.0125
+      snapshot_interval: 0.5
+      tension_source_extension: normal
+      tension_normal_relaxation_time: 0.05
     seed_from: equilibrium
     seed_match: [reduced_volume, interface_width]
 

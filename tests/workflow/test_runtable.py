@@ -276,9 +276,13 @@ def test_the_foot_point_threshold_study_reuses_the_seeds_and_has_its_own_report(
     seeds = new[new["capillary_number"] == 0]
     assert len(seeds) == 3 and set(seeds.index) <= set(old.index)
     shear = new[new["capillary_number"] > 0]
-    assert len(shear) == 11 and not set(shear.index) & set(old.index)
+    assert len(shear) == 20 and not set(shear.index) & set(old.index)
     assert set(shear["seed_run_id"]) == set(seeds.index)
     assert {p["tension_source_extension"] for p in shear["parameters"]} == {"normal"}
+    # at C_κ = 2 with the normal relaxation of σ at γ τ_n = 0.1, which holds it there
+    strong = shear[shear["capillary_number"] == 2.0]
+    assert len(strong) == 9
+    assert {p["tension_normal_relaxation_time"] for p in strong["parameters"]} == {0.05}
 
 
 def test_an_integer_solver_parameter_stays_an_integer():
