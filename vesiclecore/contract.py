@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import sys
 from dataclasses import dataclass
 from typing import Any
 
@@ -244,8 +245,6 @@ def option_help(field: dataclasses.Field) -> str:
 def contract_main(parameters_class, argv: list[str]) -> int:
     """``python -m vesiclecore.config schema|table``: print the generated schema section (YAML,
     for workflow/schemas/config.schema.yaml) or the parameter table (for docs/interfaces.md)."""
-    import sys
-
     import yaml
 
     if argv == ["schema"]:

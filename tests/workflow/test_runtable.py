@@ -250,34 +250,36 @@ def test_the_box_threshold_study_seeds_every_run_in_its_own_box():
     assert config["reports"]["threshold"] == "docs/threshold_box"
 
 
+def threshold_variant_shear_runs(name: str, report: str):
+    """The shear runs of a variant of config/threshold.yaml, checked to reuse its three relaxed
+    shapes (same ids), to be new runs themselves and to write their own report."""
+    variant, threshold = repo_config(name), repo_config("threshold.yaml")
+    assert variant["reports"]["threshold"] == report
+    new, old = (runtable.build_run_table(c, check=False) for c in (variant, threshold))
+    seeds = new[new["capillary_number"] == 0]
+    assert len(seeds) == 3 and set(seeds.index) <= set(old.index)
+    shear = new[new["capillary_number"] > 0]
+    assert not set(shear.index) & set(old.index)
+    assert set(shear["seed_run_id"]) == set(seeds.index)
+    return shear
+
+
 def test_the_order4_threshold_study_reuses_the_seeds_and_has_its_own_report():
     """config/threshold_order4.yaml changes the grid damping of the shear runs only: its relaxed
     shapes are those of config/threshold.yaml (same ids), its shear runs are new, and its report
     goes to docs/threshold_order4 while the others keep the default paths."""
-    order4, threshold = repo_config("threshold_order4.yaml"), repo_config("threshold.yaml")
-    assert order4["reports"]["threshold"] == "docs/threshold_order4"
-    assert threshold["reports"] == {"threshold": "docs/threshold",
-                                    "phase_diagram": "docs/phase_diagram"}
-    new, old = (runtable.build_run_table(c, check=False) for c in (order4, threshold))
-    seeds = new[new["capillary_number"] == 0]
-    assert len(seeds) == 3 and set(seeds.index) <= set(old.index)
-    shear = new[new["capillary_number"] > 0]
-    assert len(shear) == 9 and not set(shear.index) & set(old.index)
-    assert set(shear["seed_run_id"]) == set(seeds.index)
+    assert repo_config("threshold.yaml")["reports"] == {"threshold": "docs/threshold",
+                                                        "phase_diagram": "docs/phase_diagram"}
+    shear = threshold_variant_shear_runs("threshold_order4.yaml", "docs/threshold_order4")
+    assert len(shear) == 9
 
 
 def test_the_foot_point_threshold_study_reuses_the_seeds_and_has_its_own_report():
     """config/threshold_extension.yaml changes the tension source of the shear runs only: its
     relaxed shapes are those of config/threshold.yaml, every shear run reads the source at the
     foot points, and its report goes to docs/threshold_extension."""
-    extension, threshold = repo_config("threshold_extension.yaml"), repo_config("threshold.yaml")
-    assert extension["reports"]["threshold"] == "docs/threshold_extension"
-    new, old = (runtable.build_run_table(c, check=False) for c in (extension, threshold))
-    seeds = new[new["capillary_number"] == 0]
-    assert len(seeds) == 3 and set(seeds.index) <= set(old.index)
-    shear = new[new["capillary_number"] > 0]
-    assert len(shear) == 20 and not set(shear.index) & set(old.index)
-    assert set(shear["seed_run_id"]) == set(seeds.index)
+    shear = threshold_variant_shear_runs("threshold_extension.yaml", "docs/threshold_extension")
+    assert len(shear) == 20
     assert {p["tension_source_extension"] for p in shear["parameters"]} == {"normal"}
     # at C_κ = 2 with the normal relaxation of σ at γ τ_n = 0.1, which holds it there
     strong = shear[shear["capillary_number"] == 2.0]
