@@ -27,6 +27,7 @@ from vesiclecore.shapes import (
 )
 from vesiclecore.stability import (  # noqa: F401  (TimeStepLimits, rkc2_stages_for: re-exported)
     LAPLACIAN_MAX_EIGENVALUE_FACTOR,
+    RKC_EXTENSION_STEP_RATIO,
     RKC_MAX_ADVECTION_NUMBER,
     TIME_STEP_SAFETY,
     TimeStepLimits,
@@ -120,6 +121,13 @@ class SimulationParameters:
         "which makes σ uniform along the normals across the shell in ≈ τ_n; measured to stretch "
         "the membrane more, not less, since each level set's source then rebuilds its own "
         "tension; null: off, the paper (docs/physics.md, \"What sets the membrane's stretch\")",
+        exclusive_minimum=0)
+    tension_extension_strain: float | None = parameter(
+        None, "1", "membrane", "γ τ_e of the extension of the membrane's σ off φ = 0: σ at every "
+        "point of the gate relaxes towards σ at its foot point on φ = 0 along n̂, "
+        "+ f (σ(x₀) − σ)/τ_e with τ_e = strain/γ, so that the shell carries the membrane's "
+        "tension instead of growing its own; needs capillary_number > 0; null: off, the paper "
+        "(docs/physics.md, \"Extending the membrane's tension off φ = 0\")",
         exclusive_minimum=0)
     tension_source: str = parameter(
         "flow", "", "membrane", "what stretches the membrane in the σ equation: the flow "
@@ -294,6 +302,13 @@ class SimulationParameters:
                 "φ = 0 surface's area needs the area constraint; set area_relaxation_time "
                 "(e.g. 0.02) or use constraint_surface = 'diffuse'"
             )
+        if self.tension_extension_strain is not None and self.capillary_number <= 0.0:
+            raise ValueError(
+                f"tension_extension_strain = {self.tension_extension_strain!r} with "
+                f"capillary_number = {self.capillary_number!r}: the extension's time is a strain "
+                "over the shear rate, so it needs capillary_number > 0; set "
+                "tension_extension_strain = null for runs without shear"
+            )
         if self.time_step_control == "adaptive" and self.time_integrator != "rkc2":
             raise ValueError(
                 f"time_step_control = 'adaptive' with time_integrator = {self.time_integrator!r}: "
@@ -355,11 +370,12 @@ class SimulationParameters:
         """Scalar fields the model's options add (vesiclecore.model): ψ and ∇ψ of a sharpened
         viscosity profile (λ ≠ 1 only), the two Laplacians of the grid damping of σ, the flux and
         its divergence of the normal relaxation of σ, the stretch at the foot points of the source's
-        extension."""
+        extension, σ at the foot points of the tension's extension."""
         sharpened = not self.uses_direct_stokes and self.viscosity_width_ratio != 1.0
         return (4 * sharpened + 2 * (self.tension_grid_damping > 0.0)
                 + 4 * (self.tension_normal_relaxation_time is not None)
-                + (self.tension_source_extension == "normal"))
+                + (self.tension_source_extension == "normal")
+                + (self.tension_extension_strain is not None))
 
     @property
     def snapshot_count(self) -> int:
@@ -393,6 +409,14 @@ class SimulationParameters:
                     f"time_step = {self.time_step!r}: beyond the advection limit of RKC2 on this "
                     f"grid (must be <= {bound:.3g} = {RKC_MAX_ADVECTION_NUMBER} h/|v| at the box "
                     "edge); leave time_step unset to choose it automatically"
+                )
+            if self.time_step > self.extension_time_step_limit:
+                raise ValueError(
+                    f"time_step = {self.time_step!r}: beyond the stable range of RKC2 with "
+                    f"tension_extension_strain = {self.tension_extension_strain!r} (must be <= "
+                    f"{self.extension_time_step_limit:.3g} = {RKC_EXTENSION_STEP_RATIO:g} τ_e, "
+                    f"τ_e = {1.0 / self.tension_extension_rate:.3g}); leave time_step unset or "
+                    "raise tension_extension_strain"
                 )
         else:
             if self.time_step > limit.tightest:
@@ -456,7 +480,8 @@ class SimulationParameters:
             box_length if box_length is not None else self.resolved_box_length,
             self.capillary_number,
             self.tension_grid_damping + self.tension_normal_relaxation_rate(
-                spacing if spacing is not None else self.grid_spacing),
+                spacing if spacing is not None else self.grid_spacing)
+            + 2.0 * self.tension_extension_rate,
         )
 
     def resolved_time_step(self, spacing: float | None = None, box_length: float | None = None):
@@ -469,7 +494,7 @@ class SimulationParameters:
             # stiffness is absorbed by the stage count; dt follows advection and accuracy
             dt = rkc2_time_step(spacing if spacing is not None else self.grid_spacing,
                                 self.shear_rate, box_length or self.resolved_box_length,
-                                self.membrane_extent, self.rkc_max_time_step)
+                                self.membrane_extent, self.rkc_largest_time_step)
         else:
             dt = TIME_STEP_SAFETY * limits.tightest
         steps = math.ceil(self.output_interval / dt)
@@ -499,6 +524,29 @@ class SimulationParameters:
         if self.tension_normal_relaxation_time is None:
             return 0.0
         return self.interface_width**2 / self.tension_normal_relaxation_time
+
+    @property
+    def extension_time_step_limit(self) -> float:
+        """RKC_EXTENSION_STEP_RATIO τ_e (τ_κ): the largest stable RKC2 dt with the tension's
+        extension, whose decay rates are complex; inf when it is off."""
+        if self.tension_extension_strain is None:
+            return math.inf
+        return RKC_EXTENSION_STEP_RATIO / self.tension_extension_rate
+
+    @property
+    def rkc_largest_time_step(self) -> float:
+        """The largest automatic dt (τ_κ) of fixed-step RKC2: ``rkc_max_time_step``, and
+        :attr:`extension_time_step_limit`."""
+        return min(self.rkc_max_time_step, self.extension_time_step_limit)
+
+    @property
+    def tension_extension_rate(self) -> float:
+        """1/τ_e = γ/``tension_extension_strain`` (1/τ_κ) of the extension of σ off φ = 0; 0 when
+        it is off. The extension's decay rates lie in a disc of radius 1/τ_e about −1/τ_e (the
+        foot-point interpolation has weights in [0, 1] that sum to one), so 2/τ_e bounds them."""
+        if self.tension_extension_strain is None:
+            return 0.0
+        return self.shear_rate / self.tension_extension_strain
 
     def tension_normal_relaxation_rate(self, spacing: float) -> float:
         """Bound of the largest decay rate (1/τ_κ) of the normal relaxation on a grid of spacing

@@ -91,14 +91,14 @@ def measure(time: float, phi: np.ndarray, sigma: np.ndarray, model: VesicleModel
 
 #: the terms of ∂σ/∂t that :func:`tension_budget` separates, in the order of Eq. 12 and its options
 TENSION_BUDGET_TERMS = ("source", "advection", "diffusion", "grid_damping",
-                        "normal_relaxation", "relaxation_stretch", "area_constraint")
+                        "normal_relaxation", "extension", "relaxation_stretch", "area_constraint")
 
 
 def tension_budget(phi: np.ndarray, sigma: np.ndarray, model: VesicleModel) -> dict[str, np.ndarray]:
     """Return the terms of ∂σ/∂t (κ/R²/τ_κ) on the φ = 0 surface, one value per mesh vertex.
 
     ∂σ/∂t = T f (1 − wφ²)∇_s·v − v·∇σ + D_σ∇²σ − D(−∇²)^m σ [+ ∇·(f D_n n̂ n̂·∇σ)]
-    [+ T f ε̇_φ] [+ area constraint]
+    [+ f (σ(x₀) − σ)/τ_e] [+ T f ε̇_φ] [+ area constraint]
     (Eq. 12 with the options of :mod:`vesiclecore.model`), each term under its name in
     :data:`TENSION_BUDGET_TERMS` (absent options as zeros), ``total`` the model's own ∂σ/∂t and
     ``stretch`` ∇_s·v (1/τ_κ). Where σ is steady the source, and so the membrane's stretch
@@ -127,6 +127,8 @@ def tension_budget(phi: np.ndarray, sigma: np.ndarray, model: VesicleModel) -> d
                          lambda out: model._add_grid_damping(sigma, out)),
         "normal_relaxation": (p.tension_normal_relaxation_time is not None,
                               lambda out: model._add_normal_relaxation(sigma, out)),
+        "extension": (p.tension_extension_strain is not None,
+                      lambda out: model._add_extension_relaxation(phi, sigma, out)),
         "relaxation_stretch": (p.tension_source == "interface", model._add_relaxation_stretch),
         "area_constraint": (p.area_relaxation_time is not None, model._add_area_constraint),
     }

@@ -31,6 +31,9 @@ Options of the σ equation (docs/physics.md; all off by default, the paper's mod
 - ``tension_source_extension = "normal"``: the source's stretch read at each level set's foot
   point on φ = 0, x − √2 ε artanh(φ) n̂, so that every level set is driven by the membrane's
   stretch (:meth:`VesicleModel._add_foot_point_source`, :mod:`vesiclecore.source_extension`);
+- ``tension_extension_strain`` γ τ_e: + f (σ(x₀) − σ)/τ_e, which carries the membrane's σ to
+  every level set of the gate along the normals (:meth:`VesicleModel._add_extension_relaxation`,
+  "Extending the membrane's tension off φ = 0");
 - ``constraint_surface = "level_set"``: the area constraint (and ``conserve_volume``) hold the
   area and volume of the φ = 0 surface instead of the diffuse integrals, through targets reset
   at every step (:meth:`VesicleModel.follow_level_set`, "Area constraint");
@@ -68,7 +71,11 @@ from vesiclecore.limits import STOKES_HISTORY
 from vesiclecore.observers import UnhealthyState
 from vesiclecore.operators import divergence, grad_at, gradient, lap_at, laplacian, neighbour_tables
 from vesiclecore.shape_measures import membrane_mesh, mesh_area_volume
-from vesiclecore.source_extension import add_foot_point_source, stretch_at_foot_points
+from vesiclecore.source_extension import (
+    add_extension_relaxation,
+    add_foot_point_source,
+    at_foot_points,
+)
 from vesiclecore.stokes import StokesSolver
 
 __all__ = ["VesicleModel"]
@@ -234,6 +241,7 @@ class VesicleModel:
         self._laplacians = None
         self._normal_flux = self._normal_relaxation = None
         self._foot_stretch = None
+        self._foot_sigma = None
         self.evaluations = 0
         #: True while the tension's warm start holds φ fixed (``rates`` then gives ∂φ/∂t = 0)
         self.phase_field_frozen = False
@@ -430,6 +438,8 @@ class VesicleModel:
             self._add_normal_relaxation(sigma, dsigma)
         if p.tension_source_extension == "normal":
             self._add_foot_point_source(phi, dsigma)
+        if p.tension_extension_strain is not None:
+            self._add_extension_relaxation(phi, sigma, dsigma)
         if p.tension_source == "interface":
             self._add_relaxation_stretch(dsigma)
         if p.area_relaxation_time is not None:
@@ -442,10 +452,10 @@ class VesicleModel:
 
     def foot_point_stretch(self, phi: np.ndarray) -> np.ndarray:
         """∇_s·v at the foot point on φ = 0 of every point of the gate, from the last evaluation's
-        ``surface_divergence`` (:func:`vesiclecore.source_extension.stretch_at_foot_points`)."""
+        ``surface_divergence`` (:func:`vesiclecore.source_extension.at_foot_points`)."""
         if self._foot_stretch is None:
             self._foot_stretch = np.empty_like(phi)
-        stretch_at_foot_points(phi, self.gate, self.normal, self.surface_divergence,
+        at_foot_points(phi, self.gate, self.normal, self.surface_divergence,
                                self.parameters.interface_width, self.grid.spacing,
                                self._foot_stretch)
         return self._foot_stretch
@@ -457,6 +467,28 @@ class VesicleModel:
         add_foot_point_source(phi, self.gate, self.surface_divergence,
                               self.foot_point_stretch(phi), p.resolved_tension_stiffness,
                               1.0 if p.tension_source_weight == "profile" else 0.0, dsigma)
+
+    def _add_extension_relaxation(self, phi: np.ndarray, sigma: np.ndarray,
+                                  dsigma: np.ndarray) -> None:
+        """Add f (σ(x₀) − σ)/τ_e to ∂σ/∂t, τ_e = ``tension_extension_strain``/γ (docs/physics.md,
+        "Extending the membrane's tension off φ = 0").
+
+        Sharp-interface methods carry a surface field off its surface as a field constant along
+        the normals. Here every point of the gate relaxes towards σ at its foot point x₀ on
+        φ = 0 (trilinear interpolation, :func:`vesiclecore.source_extension.at_foot_points`) in
+        ≈ τ_e, so that the level sets of the shell carry the membrane's tension, while on φ = 0
+        itself x₀ = x and the term vanishes. Without it the tension varies across the shell:
+        the level sets are sheared past each other with the tank-treading flow, and under
+        strong shear that variation reaches the grid scale, where only the grid damping holds
+        it, at the cost of a stretch of the membrane.
+        """
+        if self._foot_sigma is None:
+            self._foot_sigma = np.empty_like(sigma)
+        p = self.parameters
+        at_foot_points(phi, self.gate, self.normal, sigma, p.interface_width, self.grid.spacing,
+                       self._foot_sigma)
+        add_extension_relaxation(self.gate, sigma, self._foot_sigma, p.tension_extension_rate,
+                                 dsigma)
 
     def _add_relaxation_stretch(self, dsigma: np.ndarray) -> None:
         """Add T f ε̇_φ to ∂σ/∂t: the areal strain rate of the membrane by the phase-field

@@ -138,7 +138,8 @@ class Simulation:
         self.adaptive_step = (AdaptiveTimeStep(
             self.time_step, parameters.output_interval, parameters.end_time,
             parameters.snapshot_interval, parameters.time_step_tolerance, self.grid.spacing,
-            parameters.shear_rate, self.grid.box_length, self.stepper.spectral_radius)
+            parameters.shear_rate, self.grid.box_length, self.stepper.spectral_radius,
+            parameters.extension_time_step_limit)
             if parameters.time_step_control == "adaptive" else None)
         if seed is not None:
             _dataset, phi, sigma, u = seed

@@ -36,6 +36,12 @@ DISTURBANCE_SPEED = 1.0
 LAPLACIAN_MAX_EIGENVALUE_FACTOR = 16.0 / 3.0
 #: real stability interval of damped RKC2 with s stages ≈ RKC_BETA s² (damping 2/13)
 RKC_BETA = 0.653
+#: RKC2's dt is held below this many τ_e of the tension's extension (``tension_extension_strain``):
+#: the extension's decay rates are complex (a disc of radius 1/τ_e about −1/τ_e), outside the
+#: thin band about the real axis that RKC2's stages make stable; measured at C_κ = 10, stable at
+#: dt/τ_e = 2.5 (48³) and 3 (32³), failing within 0.06 τ_κ at 5 (docs/physics.md, "Extending
+#: the membrane's tension off φ = 0")
+RKC_EXTENSION_STEP_RATIO = 2.0
 
 
 def rkc2_stages_for(time_step: float, spectral_radius: float) -> int:

@@ -107,13 +107,14 @@ class AdaptiveTimeStep:
 
     def __init__(self, first_time_step: float, output_interval: float, end_time: float,
                  snapshot_interval: float, tolerance: float, spacing: float, shear_rate: float,
-                 box_length: float, spectral_radius: float):
+                 box_length: float, spectral_radius: float, max_time_step: float = math.inf):
         self.first_time_step = float(first_time_step)
         self.output_interval = float(output_interval)
         self.end_time = float(end_time)
         self.tolerance = float(tolerance)
         self.spacing, self.shear_rate, self.box_length = spacing, shear_rate, box_length
-        self.largest_time_step = stage_limited_time_step(spectral_radius)
+        #: the dt of MAX_RKC_STAGES stages, and ``max_time_step`` (the tension's extension)
+        self.largest_time_step = min(stage_limited_time_step(spectral_radius), max_time_step)
         self.total_outputs = max(1, math.ceil(self.end_time / self.output_interval - 1e-9))
         self.outputs_per_snapshot = max(1, round(snapshot_interval / self.output_interval))
         self.time = 0.0

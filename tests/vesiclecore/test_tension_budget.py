@@ -18,7 +18,7 @@ SHEAR = dict(reduced_volume=0.9, capillary_number=1.0, interface_width=0.25, gri
              snapshot_interval=0.04, end_time=0.04, initial_inclination=0.4,
              tension_source_weight="profile", tension_grid_damping=200.0,
              tension_grid_damping_order=3, tension_normal_relaxation_time=0.05,
-             area_relaxation_time=0.02, conserve_volume=True)
+             tension_extension_strain=0.05, area_relaxation_time=0.02, conserve_volume=True)
 
 
 @pytest.fixture(scope="module")
@@ -48,7 +48,7 @@ def test_the_budget_terms_add_up_to_the_models_rate_on_the_membrane(shear_run):
     scale = np.abs(terms["source"]).max()
     np.testing.assert_allclose(total, terms["total"], atol=1e-9 * scale)
     for name in ("source", "advection", "diffusion", "grid_damping", "normal_relaxation",
-                 "area_constraint"):
+                 "extension", "area_constraint"):
         assert np.abs(terms[name]).max() > 1e-6 * scale, name
     assert not terms["relaxation_stretch"].any()  # tension_source "flow": no such term
 

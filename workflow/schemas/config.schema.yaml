@@ -324,6 +324,15 @@ $defs:
         - number
         - 'null'
         exclusiveMinimum: 0
+      tension_extension_strain:
+        description: 'γ τ_e of the extension of the membrane''s σ off φ = 0: σ at every point of the gate
+          relaxes towards σ at its foot point on φ = 0 along n̂, + f (σ(x₀) − σ)/τ_e with τ_e = strain/γ,
+          so that the shell carries the membrane''s tension instead of growing its own; needs capillary_number
+          > 0; null: off, the paper (docs/physics.md, "Extending the membrane''s tension off φ = 0")'
+        type:
+        - number
+        - 'null'
+        exclusiveMinimum: 0
       tension_source:
         description: 'what stretches the membrane in the σ equation: the flow (∇_s·v, Eq. 12) or the interface''s
           motion (the flow plus the phase-field relaxation; docs/physics.md, "Tension source")'
