@@ -104,3 +104,6 @@ parameters:
 
 simulate:
   threads: 1
+
+reports:
+  tension: docs/tension_extension

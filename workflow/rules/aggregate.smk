@@ -174,3 +174,28 @@ rule threshold_report:
         "../envs/vesicle.yaml"
     script:
         "../scripts/threshold_report.py"
+
+
+rule tension_report:
+    """Write docs/tension_extension.md (or reports.tension): whether the membrane's tension holds
+    in each shear run (area drift per unit strain, the stretch on φ = 0, τ_meas;
+    analysis.tension_hold), from the runs whose summaries exist, listing the others as not yet
+    run. Not part of `all`: ask for it by name (config/tension_extension.yaml)."""
+    input:
+        lambda wildcards: [path for path in shear_summaries() if os.path.exists(path)],
+    output:
+        report=config["reports"]["tension"] + ".md",
+    params:
+        run_files=shear_run_files(),
+        configfiles=[str(path) for path in workflow.configfiles],
+        parameters=config.get("parameters", {}),
+    threads: 1
+    resources:
+        mem_mb=2000,
+        runtime=30,
+    log:
+        "logs/tension_report.log",
+    conda:
+        "../envs/vesicle.yaml"
+    script:
+        "../scripts/tension_report.py"

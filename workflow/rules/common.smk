@@ -202,13 +202,26 @@ def warm_kernel_cache(log_path):
         print(f"kernel cache {'compiled' if compiled else 'already warm'}", file=log_file)
 
 
+def shear_run_files():
+    """run file -> sweep coordinates of every shear run (C_κ > 0) in the sweep dataset."""
+    return {
+        RUN_FILE.format(run_id=run_id): coordinates
+        for run_id, coordinates in zip(SWEEP_RUNS, _shear_coordinates(SWEEP_RUNS))
+        if coordinates is not None
+    }
+
+
+def _shear_coordinates(run_ids):
+    """Sweep coordinates of each run, None for a run without shear."""
+    axes = ("reduced_volume", "capillary_number", "viscosity_ratio", "interface_width")
+    return [{axis: float(_ROWS[run_id][axis]) for axis in axes}
+            if float(_ROWS[run_id]["capillary_number"]) > 0.0 else None for run_id in run_ids]
+
+
 def shear_summaries():
     """summary path -> sweep coordinates of every shear run (C_κ > 0) in the sweep dataset."""
     return {
-        SUMMARY.format(run_id=run_id): {
-            axis: float(_ROWS[run_id][axis])
-            for axis in ("reduced_volume", "capillary_number", "viscosity_ratio", "interface_width")
-        }
-        for run_id in SWEEP_RUNS
-        if float(_ROWS[run_id]["capillary_number"]) > 0.0
+        SUMMARY.format(run_id=run_id): coordinates
+        for run_id, coordinates in zip(SWEEP_RUNS, _shear_coordinates(SWEEP_RUNS))
+        if coordinates is not None
     }

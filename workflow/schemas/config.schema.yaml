@@ -55,6 +55,11 @@ properties:
         type: string
         pattern: "^[^ ]+$"
         default: docs/phase_diagram
+      tension:
+        description: The tension report (rule tension_report).
+        type: string
+        pattern: "^[^ ]+$"
+        default: docs/tension_extension
 
   simulate:
     description: How each simulation job runs.

@@ -1,0 +1,109 @@
+"""Does the membrane's tension hold? Area drift, local stretch and reduced volume of shear runs.
+
+The penalty tension σ = T ξ holds the membrane's area only as well as the model's tension
+equation lets it (docs/physics.md, "Tension regularisation at high C_κ"). For each shear run
+this module reads, from the run file's time series:
+
+- the area drift per unit strain over the second half of the run: the slope of A(t)/A(0) − 1
+  against the strain γt, fitted by least squares (:func:`analysis.timeseries.linear_drift`);
+- the area change over the whole run, A(end)/A(0) − 1;
+- the largest stretch |∇_s·v| on φ = 0 (``membrane_stretch``) over the second half, over γ,
+  and its median;
+- the range of the measured reduced volume τ_meas over the whole run.
+
+The second half leaves out the start-up, while σ builds up from the seed's rest state. The
+targets are those of the shear-regimes issue: a drift below :data:`AREA_DRIFT_TARGET` per unit
+strain and a stretch below :data:`STRETCH_TARGET` of γ.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import xarray as xr
+
+from analysis.runfile import open_run, run_parameter
+from analysis.timeseries import linear_drift
+
+__all__ = ["AREA_DRIFT_TARGET", "STRETCH_TARGET", "tension_hold_row", "tension_hold_markdown",
+           "write_tension_report"]
+
+#: largest steady area drift per unit strain (relative) for the tension to "hold"
+AREA_DRIFT_TARGET = 1e-3
+#: largest local stretch |∇_s·v| on φ = 0 over the shear rate γ
+STRETCH_TARGET = 0.01
+
+
+def tension_hold_row(ds: xr.Dataset) -> dict:
+    """The figures of one shear run (a dataset of :func:`analysis.runfile.open_run`)."""
+    shear_rate = float(run_parameter(ds, "capillary_number"))
+    if shear_rate <= 0.0:
+        raise ValueError(f"{ds.attrs.get('run_id', 'run')}: capillary_number = {shear_rate!r}: "
+                         "the tension's hold is measured under shear only (C_κ > 0)")
+    time = np.asarray(ds["time"].values, dtype=float)
+    area = np.asarray(ds["area"].values, dtype=float)
+    stretch = np.asarray(ds["membrane_stretch"].values, dtype=float) / shear_rate
+    tau = np.asarray(ds["reduced_volume_measured"].values, dtype=float)
+    late = time >= 0.5 * time[-1]
+    relative_area = area / area[0] - 1.0
+    _change, _error, drift = linear_drift(shear_rate * time[late], relative_area[late])
+    return {
+        "run_id": str(ds.attrs.get("run_id", "")),
+        "capillary_number": shear_rate,
+        "viscosity_ratio": float(run_parameter(ds, "viscosity_ratio")),
+        "interface_width": float(run_parameter(ds, "interface_width")),
+        "status": str(ds.attrs.get("status", "")),
+        "strain": shear_rate * float(time[-1]),
+        "area_drift_per_strain": float(drift),
+        "area_change": float(relative_area[-1]),
+        "stretch_max": float(np.nanmax(stretch[late])),
+        "stretch_median": float(np.nanmedian(stretch[late])),
+        "reduced_volume_range": (float(np.nanmin(tau)), float(np.nanmax(tau))),
+        "wall_seconds": float(ds.attrs.get("wall_time_seconds", np.nan)),
+        "holds": bool(abs(drift) < AREA_DRIFT_TARGET and np.nanmax(stretch[late]) < STRETCH_TARGET),
+    }
+
+
+def tension_hold_markdown(rows: list[dict]) -> str:
+    """The table of :func:`tension_hold_row` rows, ordered by C_κ and λ."""
+    lines = ["| C_κ | λ | strain | status | area drift per unit strain, 2nd half | area change, "
+             "whole run | stretch on φ = 0 / γ, 2nd half: max (median) | τ_meas over the run | "
+             "both targets | wall (s) |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
+    for row in sorted(rows, key=lambda r: (r["capillary_number"], r["viscosity_ratio"])):
+        low, high = row["reduced_volume_range"]
+        lines.append(
+            f"| {row['capillary_number']:g} | {row['viscosity_ratio']:g} | {row['strain']:.1f} | "
+            f"{row['status']} | {row['area_drift_per_strain']:+.1e} | "
+            f"{100 * row['area_change']:+.3f} % | {row['stretch_max']:.4f} "
+            f"({row['stretch_median']:.4f}) | {low:.4f}–{high:.4f} | "
+            f"{'yes' if row['holds'] else 'no'} | {row['wall_seconds']:.0f} |")
+    return "\n".join(lines) + "\n"
+
+
+def write_tension_report(run_paths: dict[str, dict], report_path, title: str,
+                         preamble: str = "") -> Path:
+    """Write the report for the runs of ``run_paths`` (run file → sweep coordinates) whose file
+    exists and is completed; the others are listed as not yet run."""
+    report_path = Path(report_path)
+    rows, missing = [], []
+    for path, coords in run_paths.items():
+        ds = open_run(path) if Path(path).exists() else None
+        if ds is None or ds.attrs.get("status") != "completed":
+            missing.append(coords)
+            continue
+        with ds:
+            rows.append(tension_hold_row(ds))
+    sections = [f"# {title}\n", preamble.strip() + "\n" if preamble else ""]
+    sections += [f"Targets: drift below {AREA_DRIFT_TARGET:g} per unit strain, stretch below "
+                 f"{STRETCH_TARGET:g} γ.\n", tension_hold_markdown(rows) if rows else "No run "
+                 "has finished yet.\n"]
+    if missing:
+        sections.append("Not yet run: " + ", ".join(
+            f"C_κ = {c['capillary_number']:g}, λ = {c['viscosity_ratio']:g}"
+            for c in sorted(missing, key=lambda c: (c["capillary_number"],
+                                                    c["viscosity_ratio"]))) + ".\n")
+    report_path.parent.mkdir(parents=True, exist_ok=True)
+    report_path.write_text("\n".join(section for section in sections if section))
+    return report_path
