@@ -18,6 +18,7 @@ strain and a stretch below :data:`STRETCH_TARGET` of γ.
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 
 import numpy as np
@@ -54,6 +55,7 @@ def tension_hold_row(ds: xr.Dataset) -> dict:
         "viscosity_ratio": float(run_parameter(ds, "viscosity_ratio")),
         "interface_width": float(run_parameter(ds, "interface_width")),
         "status": str(ds.attrs.get("status", "")),
+        "extension_strain": run_parameter(ds, "tension_extension_strain"),
         "strain": shear_rate * float(time[-1]),
         "area_drift_per_strain": float(drift),
         "area_change": float(relative_area[-1]),
@@ -67,14 +69,21 @@ def tension_hold_row(ds: xr.Dataset) -> dict:
 
 def tension_hold_markdown(rows: list[dict]) -> str:
     """The table of :func:`tension_hold_row` rows, ordered by C_κ and λ."""
-    lines = ["| C_κ | λ | strain | status | area drift per unit strain, 2nd half | area change, "
+    lines = ["| C_κ | λ | γ τ_e | strain | status | area drift per unit strain, 2nd half | area change, "
              "whole run | stretch on φ = 0 / γ, 2nd half: max (median) | τ_meas over the run | "
              "both targets | wall (s) |",
-             "|---|---|---|---|---|---|---|---|---|---|"]
-    for row in sorted(rows, key=lambda r: (r["capillary_number"], r["viscosity_ratio"])):
+             "|---|---|---|---|---|---|---|---|---|---|---|"]
+    def extension(row):
+        value = row.get("extension_strain")
+        return math.inf if value is None or not np.isfinite(float(value)) else float(value)
+
+    for row in sorted(rows, key=lambda r: (r["capillary_number"], r["viscosity_ratio"],
+                                           extension(r))):
         low, high = row["reduced_volume_range"]
+        strain = extension(row)
         lines.append(
-            f"| {row['capillary_number']:g} | {row['viscosity_ratio']:g} | {row['strain']:.1f} | "
+            f"| {row['capillary_number']:g} | {row['viscosity_ratio']:g} | "
+            f"{'–' if math.isinf(strain) else f'{strain:g}'} | {row['strain']:.1f} | "
             f"{row['status']} | {row['area_drift_per_strain']:+.1e} | "
             f"{100 * row['area_change']:+.3f} % | {row['stretch_max']:.4f} "
             f"({row['stretch_median']:.4f}) | {low:.4f}–{high:.4f} | "

@@ -93,6 +93,22 @@ sweeps:
     seed_from: equilibrium
     seed_match: [reduced_volume, interface_width]
 
+  hold_c10_slower:
+    # at C_κ = 10, γ τ_e = 0.005 drifts from a stretch of 0.05 γ at strain 6 to 0.26 γ at strain
+    # 15–20; γ τ_e = 0.02 held 0.10 γ steadily to strain 20 (docs/physics.md)
+    description: C_kappa = 10 to strain 20 with the extension at gamma tau_e = 0.02.
+    grid: *viscosity_ratios
+    parameters:
+      <<: *hold
+      capillary_number: 10.0
+      end_time: 2.0
+      output_interval: 0.0025
+      snapshot_interval: 0.1
+      tension_extension_strain: 0.02
+    seed_from: equilibrium
+    seed_match: [reduced_volume, interface_width]
+    in_sweep_dataset: false     # the points of hold_c10; the tension report lists both
+
 parameters:
   interface_width: 0.15
   width_to_spacing: 1.2

@@ -203,10 +203,12 @@ def warm_kernel_cache(log_path):
 
 
 def shear_run_files():
-    """run file -> sweep coordinates of every shear run (C_κ > 0) in the sweep dataset."""
+    """run file -> sweep coordinates of every shear run (C_κ > 0) of the config, in the sweep
+    dataset or not."""
+    run_ids = RUNS.index.tolist()
     return {
         RUN_FILE.format(run_id=run_id): coordinates
-        for run_id, coordinates in zip(SWEEP_RUNS, _shear_coordinates(SWEEP_RUNS))
+        for run_id, coordinates in zip(run_ids, _shear_coordinates(run_ids))
         if coordinates is not None
     }
 
