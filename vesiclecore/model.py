@@ -456,8 +456,7 @@ class VesicleModel:
         if self._foot_stretch is None:
             self._foot_stretch = np.empty_like(phi)
         at_foot_points(phi, self.gate, self.normal, self.surface_divergence,
-                               self.parameters.interface_width, self.grid.spacing,
-                               self._foot_stretch)
+                       self.parameters.interface_width, self.grid.spacing, self._foot_stretch)
         return self._foot_stretch
 
     def _add_foot_point_source(self, phi: np.ndarray, dsigma: np.ndarray) -> None:
