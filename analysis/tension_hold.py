@@ -109,7 +109,7 @@ def write_tension_report(run_paths: dict[str, dict], report_path, title: str,
                  f"{STRETCH_TARGET:g} γ.\n", tension_hold_markdown(rows) if rows else "No run "
                  "has finished yet.\n"]
     if missing:
-        sections.append("Not yet run: " + ", ".join(
+        sections.append("Not yet run: " + "; ".join(
             f"C_κ = {c['capillary_number']:g}, λ = {c['viscosity_ratio']:g}"
             for c in sorted(missing, key=lambda c: (c["capillary_number"],
                                                     c["viscosity_ratio"]))) + ".\n")

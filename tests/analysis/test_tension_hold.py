@@ -62,4 +62,4 @@ def test_the_report_lists_the_finished_runs_and_the_missing_ones(tmp_path):
     text = report.read_text()
     assert "| 2 | 1 | – | 20.0 | completed | +1.0e-05 |" in text
     assert "| yes |" in text
-    assert "Not yet run: C_κ = 10, λ = 5." in text
+    assert "Not yet run: C_κ = 10, λ = 5." in text  # one run; several are joined by "; "

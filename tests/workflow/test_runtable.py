@@ -269,7 +269,8 @@ def test_the_order4_threshold_study_reuses_the_seeds_and_has_its_own_report():
     shapes are those of config/threshold.yaml (same ids), its shear runs are new, and its report
     goes to docs/threshold_order4 while the others keep the default paths."""
     assert repo_config("threshold.yaml")["reports"] == {"threshold": "docs/threshold",
-                                                        "phase_diagram": "docs/phase_diagram"}
+                                                        "phase_diagram": "docs/phase_diagram",
+                                                        "tension": "docs/tension_extension"}
     shear = threshold_variant_shear_runs("threshold_order4.yaml", "docs/threshold_order4")
     assert len(shear) == 9
 
@@ -417,3 +418,20 @@ def test_planning_does_not_load_the_compiler():
     )
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert done.stdout.strip() == "False"
+
+
+def test_the_tension_study_seeds_from_the_regime_maps_shape_and_holds_each_run_to_strain_20():
+    """config/tension_extension.yaml: its relaxed shape is the regime map's (same id), every
+    shear run carries the membrane's tension off φ = 0 and runs to a strain of 20 without a
+    settle stop, and its report goes to docs/tension_extension."""
+    runs, map_runs = (runtable.build_run_table(repo_config(name), check=False)
+                      for name in ("tension_extension.yaml", "phase_diagram.yaml"))
+    shear = runs[runs["capillary_number"] > 0]
+    assert set(shear["seed_run_id"]) <= set(map_runs.index)
+    parameters = list(shear["parameters"])
+    assert len(parameters) == 12
+    assert {p["tension_source_extension"] for p in parameters} == {"normal"}
+    assert {p["tension_extension_strain"] for p in parameters} == {0.005, 0.02}
+    assert {round(p["capillary_number"] * p["end_time"], 9) for p in parameters} == {20.0}
+    assert not any(p["stop_when_settled"] for p in parameters)
+    assert repo_config("tension_extension.yaml")["reports"]["tension"] == "docs/tension_extension"
