@@ -109,6 +109,32 @@ sweeps:
     seed_match: [reduced_volume, interface_width]
     in_sweep_dataset: false     # the points of hold_c10; the tension report lists both
 
+  hold_c05_slower:
+    description: C_kappa = 0.5 to strain 20 with the extension at gamma tau_e = 0.02.
+    grid:
+      viscosity_ratio: 1.0
+    parameters:
+      <<: *hold
+      tension_extension_strain: 0.02
+    seed_from: equilibrium
+    seed_match: [reduced_volume, interface_width]
+    in_sweep_dataset: false     # a point of hold_c05
+
+  hold_c2_slower:
+    description: C_kappa = 2 to strain 20 with the extension at gamma tau_e = 0.02.
+    grid:
+      viscosity_ratio: 1.0
+    parameters:
+      <<: *hold
+      capillary_number: 2.0
+      end_time: 10.0
+      output_interval: 0.0125
+      snapshot_interval: 0.5
+      tension_extension_strain: 0.02
+    seed_from: equilibrium
+    seed_match: [reduced_volume, interface_width]
+    in_sweep_dataset: false     # a point of hold_c2
+
 parameters:
   interface_width: 0.15
   width_to_spacing: 1.2
