@@ -34,6 +34,8 @@ __all__ = ["AREA_DRIFT_TARGET", "STRETCH_TARGET", "tension_hold_row", "tension_h
 AREA_DRIFT_TARGET = 1e-3
 #: largest local stretch |∇_s·v| on φ = 0 over the shear rate γ
 STRETCH_TARGET = 0.01
+#: run-file statuses of a finished run
+FINISHED_STATUSES = ("completed", "failed")
 
 
 def tension_hold_row(ds: xr.Dataset) -> dict:
@@ -63,7 +65,8 @@ def tension_hold_row(ds: xr.Dataset) -> dict:
         "stretch_median": float(np.nanmedian(stretch[late])),
         "reduced_volume_range": (float(np.nanmin(tau)), float(np.nanmax(tau))),
         "wall_seconds": float(ds.attrs.get("wall_time_seconds", np.nan)),
-        "holds": bool(abs(drift) < AREA_DRIFT_TARGET and np.nanmax(stretch[late]) < STRETCH_TARGET),
+        "holds": bool(ds.attrs.get("status") == "completed" and abs(drift) < AREA_DRIFT_TARGET
+                      and np.nanmax(stretch[late]) < STRETCH_TARGET),
     }
 
 
@@ -93,26 +96,30 @@ def tension_hold_markdown(rows: list[dict]) -> str:
 
 def write_tension_report(run_paths: dict[str, dict], report_path, title: str,
                          preamble: str = "") -> Path:
-    """Write the report for the runs of ``run_paths`` (run file → sweep coordinates) whose file
-    exists and is completed; the others are listed as not yet run."""
+    """Write the report for the runs of ``run_paths`` (run file → sweep coordinates) that have
+    finished, completed or failed (a failed run's row shows how far its tension held); the
+    others are listed as not yet run."""
     report_path = Path(report_path)
     rows, missing = [], []
     for path, coords in run_paths.items():
-        ds = open_run(path) if Path(path).exists() else None
-        if ds is None or ds.attrs.get("status") != "completed":
-            missing.append(coords)
+        if not Path(path).exists():
+            missing.append((path, coords))
             continue
-        with ds:
-            rows.append(tension_hold_row(ds))
+        with open_run(path) as ds:
+            if ds.attrs.get("status") in FINISHED_STATUSES:
+                rows.append(tension_hold_row(ds))
+            else:  # still running
+                missing.append((path, coords))
     sections = [f"# {title}\n", preamble.strip() + "\n" if preamble else ""]
     sections += [f"Targets: drift below {AREA_DRIFT_TARGET:g} per unit strain, stretch below "
                  f"{STRETCH_TARGET:g} γ.\n", tension_hold_markdown(rows) if rows else "No run "
                  "has finished yet.\n"]
     if missing:
         sections.append("Not yet run: " + "; ".join(
-            f"C_κ = {c['capillary_number']:g}, λ = {c['viscosity_ratio']:g}"
-            for c in sorted(missing, key=lambda c: (c["capillary_number"],
-                                                    c["viscosity_ratio"]))) + ".\n")
+            f"C_κ = {c['capillary_number']:g}, λ = {c['viscosity_ratio']:g} (`{Path(path).stem}`)"
+            for path, c in sorted(missing, key=lambda item: (item[1]["capillary_number"],
+                                                             item[1]["viscosity_ratio"],
+                                                             item[0]))) + ".\n")
     report_path.parent.mkdir(parents=True, exist_ok=True)
     report_path.write_text("\n".join(section for section in sections if section))
     return report_path

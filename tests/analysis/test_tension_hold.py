@@ -44,6 +44,13 @@ def test_a_run_within_both_targets_holds_and_one_over_the_stretch_target_does_no
     assert tension_hold_row(_shear_run(1e-5, 0.02))["holds"] is False
 
 
+def test_a_failed_run_is_a_row_that_does_not_hold():
+    ds = _shear_run(1e-5, 0.005)
+    ds.attrs["status"] = "failed"
+    row = tension_hold_row(ds)
+    assert row["status"] == "failed" and row["holds"] is False
+
+
 def test_a_run_without_shear_is_refused_by_name():
     with pytest.raises(ValueError, match="capillary_number = 0.0"):
         tension_hold_row(make_run_dataset(capillary_number=0.0))
@@ -62,4 +69,4 @@ def test_the_report_lists_the_finished_runs_and_the_missing_ones(tmp_path):
     text = report.read_text()
     assert "| 2 | 1 | – | 20.0 | completed | +1.0e-05 |" in text
     assert "| yes |" in text
-    assert "Not yet run: C_κ = 10, λ = 5." in text  # one run; several are joined by "; "
+    assert "Not yet run: C_κ = 10, λ = 5 (`absent`)." in text  # several are joined by "; "
