@@ -3,7 +3,9 @@
 # and the membrane's tension carried off φ = 0: the source read at the foot points
 # (tension_source_extension: normal) and σ of every level set relaxed towards σ at its foot
 # point in τ_e = 0.005/γ (tension_extension_strain; docs/physics.md, "Extending the membrane's
-# tension off φ = 0"). One setting for every C_κ: no per-run tuning.
+# tension off φ = 0"), and at every point again with τ_e = 0.02/γ (the sweeps *_slower), which
+# held the membrane as tight or tighter wherever both ran. One setting per sweep for every C_κ:
+# no per-run tuning.
 #
 #   snakemake --cores all --configfile config/tension_extension.yaml
 #   snakemake --cores all --configfile config/tension_extension.yaml tension_report
@@ -111,19 +113,31 @@ sweeps:
 
   hold_c05_slower:
     description: C_kappa = 0.5 to strain 20 with the extension at gamma tau_e = 0.02.
-    grid:
-      viscosity_ratio: 1.0
+    grid: *viscosity_ratios
     parameters:
       <<: *hold
       tension_extension_strain: 0.02
     seed_from: equilibrium
     seed_match: [reduced_volume, interface_width]
-    in_sweep_dataset: false     # a point of hold_c05
+    in_sweep_dataset: false     # the points of hold_c05
+
+  hold_c1_slower:
+    description: C_kappa = 1 to strain 20 with the extension at gamma tau_e = 0.02.
+    grid: *viscosity_ratios
+    parameters:
+      <<: *hold
+      capillary_number: 1.0
+      end_time: 20.0
+      output_interval: 0.025
+      snapshot_interval: 1.0
+      tension_extension_strain: 0.02
+    seed_from: equilibrium
+    seed_match: [reduced_volume, interface_width]
+    in_sweep_dataset: false     # the points of hold_c1
 
   hold_c2_slower:
     description: C_kappa = 2 to strain 20 with the extension at gamma tau_e = 0.02.
-    grid:
-      viscosity_ratio: 1.0
+    grid: *viscosity_ratios
     parameters:
       <<: *hold
       capillary_number: 2.0
@@ -133,7 +147,21 @@ sweeps:
       tension_extension_strain: 0.02
     seed_from: equilibrium
     seed_match: [reduced_volume, interface_width]
-    in_sweep_dataset: false     # a point of hold_c2
+    in_sweep_dataset: false     # the points of hold_c2
+
+  hold_c5_slower:
+    description: C_kappa = 5 to strain 20 with the extension at gamma tau_e = 0.02.
+    grid: *viscosity_ratios
+    parameters:
+      <<: *hold
+      capillary_number: 5.0
+      end_time: 4.0
+      output_interval: 0.005
+      snapshot_interval: 0.2
+      tension_extension_strain: 0.02
+    seed_from: equilibrium
+    seed_match: [reduced_volume, interface_width]
+    in_sweep_dataset: false     # the points of hold_c5
 
 parameters:
   interface_width: 0.15
