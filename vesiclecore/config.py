@@ -17,9 +17,10 @@ from dataclasses import dataclass
 from typing import Any
 
 from vesiclecore import limits
-from vesiclecore.contract import check_field, contract_main, is_number, parameter
+from vesiclecore.contract import check_field, contract_main, parameter
 from vesiclecore.grid import Grid, fft_friendly_size
 from vesiclecore.limits import MAX_GRID_POINTS
+from vesiclecore.parameter_rules import check_parameter_combinations
 from vesiclecore.shapes import (
     DEFAULT_DIMPLE_DEPTH,
     INITIAL_SHAPES,
@@ -61,11 +62,6 @@ def interface_half_width(interface_width: float) -> float:
     its maximum): a box must hold the shape plus this zone on both sides, or the periodic images
     of the membrane interact."""
     return 3.5 * math.sqrt(2.0) * interface_width
-
-
-def _shown(value) -> str:
-    """A parameter value as a message shows it: lists as lists, everything else by repr."""
-    return repr(list(value)) if isinstance(value, tuple) else repr(value)
 
 
 @dataclass(frozen=True)
@@ -267,59 +263,11 @@ class SimulationParameters:
     # ------------------------------------------------------------------ validation
     def __post_init__(self):
         """Check every field against its declaration (:mod:`vesiclecore.contract`), then the
-        rules that join several fields and the grid the parameters derive."""
+        rules that join several fields (:mod:`vesiclecore.parameter_rules`) and the grid the
+        parameters derive."""
         for field in dataclasses.fields(self):
             check_field(field, getattr(self, field.name))
-        if self.stokes_solver == "direct" and self.viscosity_ratio != 1.0:
-            raise ValueError(
-                f"stokes_solver = 'direct' with viscosity_ratio = {self.viscosity_ratio!r}: the "
-                "direct solve needs viscosity_ratio = 1; use 'relaxation' or 'auto'"
-            )
-        ratios = self.initial_axis_ratios
-        if ratios is not None and not (isinstance(ratios, tuple | list) and len(ratios) == 2
-                                       and all(is_number(r) for r in ratios)):
-            raise ValueError(
-                f"initial_axis_ratios = {_shown(ratios)}: must be a pair of numbers [b/a, c/a]"
-            )
-        if self.initial_shape == "ellipsoid":
-            if ratios is None:
-                raise ValueError(
-                    "initial_axis_ratios = None: initial_shape = 'ellipsoid' needs [b/a, c/a]"
-                )
-            b_a, c_a = ratios
-            if not (0.0 < c_a <= b_a <= 1.0) or c_a == 1.0:
-                raise ValueError(
-                    f"initial_axis_ratios = {list(ratios)!r}: need 0 < c/a <= b/a <= 1, not both 1"
-                )
-        if self.initial_shape == "discocyte" and self.reduced_volume >= 1.0:
-            raise ValueError(
-                f"reduced_volume = {self.reduced_volume!r}: initial_shape = 'discocyte' needs a "
-                "reduced volume below 1"
-            )
-        if self.constraint_surface == "level_set" and self.area_relaxation_time is None:
-            raise ValueError(
-                "constraint_surface = 'level_set' with area_relaxation_time = None: holding the "
-                "φ = 0 surface's area needs the area constraint; set area_relaxation_time "
-                "(e.g. 0.02) or use constraint_surface = 'diffuse'"
-            )
-        if self.tension_extension_strain is not None and self.capillary_number <= 0.0:
-            raise ValueError(
-                f"tension_extension_strain = {self.tension_extension_strain!r} with "
-                f"capillary_number = {self.capillary_number!r}: the extension's time is a strain "
-                "over the shear rate, so it needs capillary_number > 0; set "
-                "tension_extension_strain = null for runs without shear"
-            )
-        if self.time_step_control == "adaptive" and self.time_integrator != "rkc2":
-            raise ValueError(
-                f"time_step_control = 'adaptive' with time_integrator = {self.time_integrator!r}: "
-                "the adaptive step uses RKC2's error estimate; set time_integrator = 'rkc2' or "
-                "time_step_control = 'fixed'"
-            )
-        if self.time_step is not None:
-            if self.time_step > self.end_time:
-                raise ValueError(
-                    f"time_step = {self.time_step!r}: must not exceed end_time = {self.end_time!r}"
-                )
+        check_parameter_combinations(self)
         if self.seed_run is None:
             self._check_grid()
 
