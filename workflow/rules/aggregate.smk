@@ -182,9 +182,7 @@ rule tension_report:
     analysis.tension_hold), from the runs whose summaries exist, listing the others as not yet
     run. Not part of `all`: ask for it by name (config/tension_extension.yaml)."""
     input:
-        lambda wildcards: [SUMMARY.format(run_id=os.path.basename(path)[:-3])
-                           for path in shear_run_files()
-                           if os.path.exists(SUMMARY.format(run_id=os.path.basename(path)[:-3]))],
+        lambda wildcards: finished_shear_summaries(),
     output:
         report=config["reports"]["tension"] + ".md",
     params:

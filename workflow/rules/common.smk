@@ -202,28 +202,31 @@ def warm_kernel_cache(log_path):
         print(f"kernel cache {'compiled' if compiled else 'already warm'}", file=log_file)
 
 
+def _coordinates(run_id):
+    """The four sweep coordinates of a run."""
+    return {axis: float(_ROWS[run_id][axis])
+            for axis in ("reduced_volume", "capillary_number", "viscosity_ratio", "interface_width")}
+
+
+def shear_run_ids(run_ids=None):
+    """The shear runs (C_κ > 0) among ``run_ids`` (default: every run of the config, in the
+    sweep dataset or not)."""
+    run_ids = RUNS.index.tolist() if run_ids is None else run_ids
+    return [run_id for run_id in run_ids if float(_ROWS[run_id]["capillary_number"]) > 0.0]
+
+
 def shear_run_files():
-    """run file -> sweep coordinates of every shear run (C_κ > 0) of the config, in the sweep
-    dataset or not."""
-    run_ids = RUNS.index.tolist()
-    return {
-        RUN_FILE.format(run_id=run_id): coordinates
-        for run_id, coordinates in zip(run_ids, _shear_coordinates(run_ids))
-        if coordinates is not None
-    }
+    """run file -> sweep coordinates of every shear run of the config."""
+    return {RUN_FILE.format(run_id=run_id): _coordinates(run_id) for run_id in shear_run_ids()}
 
 
-def _shear_coordinates(run_ids):
-    """Sweep coordinates of each run, None for a run without shear."""
-    axes = ("reduced_volume", "capillary_number", "viscosity_ratio", "interface_width")
-    return [{axis: float(_ROWS[run_id][axis]) for axis in axes}
-            if float(_ROWS[run_id]["capillary_number"]) > 0.0 else None for run_id in run_ids]
+def finished_shear_summaries():
+    """The summaries that exist of every shear run of the config (a report's input trigger)."""
+    paths = (SUMMARY.format(run_id=run_id) for run_id in shear_run_ids())
+    return [path for path in paths if os.path.exists(path)]
 
 
 def shear_summaries():
     """summary path -> sweep coordinates of every shear run (C_κ > 0) in the sweep dataset."""
-    return {
-        SUMMARY.format(run_id=run_id): coordinates
-        for run_id, coordinates in zip(SWEEP_RUNS, _shear_coordinates(SWEEP_RUNS))
-        if coordinates is not None
-    }
+    return {SUMMARY.format(run_id=run_id): _coordinates(run_id)
+            for run_id in shear_run_ids(SWEEP_RUNS)}
