@@ -24,7 +24,7 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
-from analysis.runfile import open_run, run_parameter
+from analysis.runfile import RUN_STATUSES, open_run, run_parameter
 from analysis.timeseries import linear_drift
 
 __all__ = ["AREA_DRIFT_TARGET", "STRETCH_TARGET", "tension_hold_row", "tension_hold_markdown",
@@ -34,8 +34,8 @@ __all__ = ["AREA_DRIFT_TARGET", "STRETCH_TARGET", "tension_hold_row", "tension_h
 AREA_DRIFT_TARGET = 1e-3
 #: largest local stretch |∇_s·v| on φ = 0 over the shear rate γ
 STRETCH_TARGET = 0.01
-#: run-file statuses of a finished run
-FINISHED_STATUSES = ("completed", "failed")
+#: run-file statuses of a finished run (every status but the running one's)
+FINISHED_STATUSES = tuple(status for status in RUN_STATUSES if status != "running")
 
 
 def tension_hold_row(ds: xr.Dataset) -> dict:
@@ -51,6 +51,7 @@ def tension_hold_row(ds: xr.Dataset) -> dict:
     late = time >= 0.5 * time[-1]
     relative_area = area / area[0] - 1.0
     _change, _error, drift = linear_drift(shear_rate * time[late], relative_area[late])
+    stretch_max = float(np.nanmax(stretch[late]))
     return {
         "run_id": str(ds.attrs.get("run_id", "")),
         "capillary_number": shear_rate,
@@ -61,13 +62,19 @@ def tension_hold_row(ds: xr.Dataset) -> dict:
         "strain": shear_rate * float(time[-1]),
         "area_drift_per_strain": float(drift),
         "area_change": float(relative_area[-1]),
-        "stretch_max": float(np.nanmax(stretch[late])),
+        "stretch_max": stretch_max,
         "stretch_median": float(np.nanmedian(stretch[late])),
         "reduced_volume_range": (float(np.nanmin(tau)), float(np.nanmax(tau))),
         "wall_seconds": float(ds.attrs.get("wall_time_seconds", np.nan)),
         "holds": bool(ds.attrs.get("status") == "completed" and abs(drift) < AREA_DRIFT_TARGET
-                      and np.nanmax(stretch[late]) < STRETCH_TARGET),
+                      and stretch_max < STRETCH_TARGET),
     }
+
+
+def _extension_strain(row: dict) -> float:
+    """γ τ_e of a row's run; inf for a run without the extension (sorted after the others)."""
+    value = row.get("extension_strain")
+    return math.inf if value is None or not np.isfinite(float(value)) else float(value)
 
 
 def tension_hold_markdown(rows: list[dict]) -> str:
@@ -76,14 +83,10 @@ def tension_hold_markdown(rows: list[dict]) -> str:
              "whole run | stretch on φ = 0 / γ, 2nd half: max (median) | τ_meas over the run | "
              "both targets | wall (s) |",
              "|---|---|---|---|---|---|---|---|---|---|---|"]
-    def extension(row):
-        value = row.get("extension_strain")
-        return math.inf if value is None or not np.isfinite(float(value)) else float(value)
-
     for row in sorted(rows, key=lambda r: (r["capillary_number"], r["viscosity_ratio"],
-                                           extension(r))):
+                                           _extension_strain(r))):
         low, high = row["reduced_volume_range"]
-        strain = extension(row)
+        strain = _extension_strain(row)
         lines.append(
             f"| {row['capillary_number']:g} | {row['viscosity_ratio']:g} | "
             f"{'–' if math.isinf(strain) else f'{strain:g}'} | {row['strain']:.1f} | "
