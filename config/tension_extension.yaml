@@ -2,10 +2,10 @@
 # strain of 20 without a settle stop, with the regime map's numerics (config/phase_diagram.yaml)
 # and the membrane's tension carried off φ = 0: the source read at the foot points
 # (tension_source_extension: normal) and σ of every level set relaxed towards σ at its foot
-# point in τ_e = 0.005/γ (tension_extension_strain; docs/physics.md, "Extending the membrane's
-# tension off φ = 0"), and at every point again with τ_e = 0.02/γ (the sweeps *_slower), which
-# held the membrane as tight or tighter wherever both ran. One setting per sweep for every C_κ:
-# no per-run tuning.
+# point in τ_e = 0.02/γ (tension_extension_strain; docs/physics.md, "Extending the membrane's
+# tension off φ = 0"). One setting for every C_κ: no per-run tuning. The sweeps *_faster run
+# every point again at τ_e = 0.005/γ, which held the membrane less tight wherever both ran (as
+# tight at C_κ = 10, λ = 5) and drifts at C_κ = 10, λ = 1; they stay out of the sweep dataset.
 #
 #   snakemake --cores all --configfile config/tension_extension.yaml
 #   snakemake --cores all --configfile config/tension_extension.yaml tension_report
@@ -43,7 +43,7 @@ sweeps:
       output_interval: 0.05
       snapshot_interval: 2.0
       tension_source_extension: normal
-      tension_extension_strain: 0.005
+      tension_extension_strain: 0.02
     seed_from: equilibrium
     seed_match: [reduced_volume, interface_width]
 
@@ -95,10 +95,10 @@ sweeps:
     seed_from: equilibrium
     seed_match: [reduced_volume, interface_width]
 
-  hold_c10_slower:
-    # at C_κ = 10, γ τ_e = 0.005 drifts from a stretch of 0.05 γ at strain 6 to 0.26 γ at strain
-    # 15–20; γ τ_e = 0.02 held 0.10 γ steadily to strain 20 (docs/physics.md)
-    description: C_kappa = 10 to strain 20 with the extension at gamma tau_e = 0.02.
+  hold_c10_faster:
+    # at C_κ = 10, λ = 1 γ τ_e = 0.005 drifts from a stretch of 0.05 γ at strain 6 to 0.26 γ at
+    # strain 15–20, where γ τ_e = 0.02 holds 0.10 γ steadily (docs/physics.md)
+    description: C_kappa = 10 to strain 20 with the extension at gamma tau_e = 0.005.
     grid: *viscosity_ratios
     parameters:
       <<: *hold
@@ -106,23 +106,23 @@ sweeps:
       end_time: 2.0
       output_interval: 0.0025
       snapshot_interval: 0.1
-      tension_extension_strain: 0.02
+      tension_extension_strain: 0.005
     seed_from: equilibrium
     seed_match: [reduced_volume, interface_width]
-    in_sweep_dataset: false     # the points of hold_c10; the tension report lists both
+    in_sweep_dataset: false     # the points of hold_c10
 
-  hold_c05_slower:
-    description: C_kappa = 0.5 to strain 20 with the extension at gamma tau_e = 0.02.
+  hold_c05_faster:
+    description: C_kappa = 0.5 to strain 20 with the extension at gamma tau_e = 0.005.
     grid: *viscosity_ratios
     parameters:
       <<: *hold
-      tension_extension_strain: 0.02
+      tension_extension_strain: 0.005
     seed_from: equilibrium
     seed_match: [reduced_volume, interface_width]
     in_sweep_dataset: false     # the points of hold_c05
 
-  hold_c1_slower:
-    description: C_kappa = 1 to strain 20 with the extension at gamma tau_e = 0.02.
+  hold_c1_faster:
+    description: C_kappa = 1 to strain 20 with the extension at gamma tau_e = 0.005.
     grid: *viscosity_ratios
     parameters:
       <<: *hold
@@ -130,13 +130,13 @@ sweeps:
       end_time: 20.0
       output_interval: 0.025
       snapshot_interval: 1.0
-      tension_extension_strain: 0.02
+      tension_extension_strain: 0.005
     seed_from: equilibrium
     seed_match: [reduced_volume, interface_width]
     in_sweep_dataset: false     # the points of hold_c1
 
-  hold_c2_slower:
-    description: C_kappa = 2 to strain 20 with the extension at gamma tau_e = 0.02.
+  hold_c2_faster:
+    description: C_kappa = 2 to strain 20 with the extension at gamma tau_e = 0.005.
     grid: *viscosity_ratios
     parameters:
       <<: *hold
@@ -144,13 +144,13 @@ sweeps:
       end_time: 10.0
       output_interval: 0.0125
       snapshot_interval: 0.5
-      tension_extension_strain: 0.02
+      tension_extension_strain: 0.005
     seed_from: equilibrium
     seed_match: [reduced_volume, interface_width]
     in_sweep_dataset: false     # the points of hold_c2
 
-  hold_c5_slower:
-    description: C_kappa = 5 to strain 20 with the extension at gamma tau_e = 0.02.
+  hold_c5_faster:
+    description: C_kappa = 5 to strain 20 with the extension at gamma tau_e = 0.005.
     grid: *viscosity_ratios
     parameters:
       <<: *hold
@@ -158,7 +158,7 @@ sweeps:
       end_time: 4.0
       output_interval: 0.005
       snapshot_interval: 0.2
-      tension_extension_strain: 0.02
+      tension_extension_strain: 0.005
     seed_from: equilibrium
     seed_match: [reduced_volume, interface_width]
     in_sweep_dataset: false     # the points of hold_c5

@@ -65,13 +65,15 @@ sweeps:
     seed_match: [reduced_volume, interface_width]
 
   threshold_c05_extension_bound:
-    description: C_kappa = 0.5 at lambda = 10, strain 32 without a settle stop, the upper bound.
+    # strain 50: at ε = 0.15 a half-turn takes ≈ 32 τ_κ (16 strain units), so the second half of
+    # the run, which the classifier reads, holds a complete one (docs/physics.md)
+    description: C_kappa = 0.5 at lambda = 10, strain 50 without a settle stop, the upper bound.
     grid:
       viscosity_ratio: 10.0
       interface_width: [0.2, 0.15]
     parameters:
       capillary_number: 0.5
-      end_time: 64.0
+      end_time: 100.0
       stop_when_settled: false    # as config/threshold.yaml: θ ≈ 0 for 4 τ_κ can be a marginal state
       output_interval: 0.05
       snapshot_interval: 2.0
