@@ -81,6 +81,22 @@ sweeps:
     seed_from: equilibrium
     seed_match: [reduced_volume, interface_width]
 
+  threshold_c2_extension_bound:
+    description: C_kappa = 2 at lambda = 10, strain 50 without a settle stop, the upper bound.
+    grid:
+      viscosity_ratio: 10.0
+      interface_width: [0.2, 0.15]
+    parameters:
+      capillary_number: 2.0
+      end_time: 25.0
+      stop_when_settled: false
+      output_interval: 0.0125
+      snapshot_interval: 0.5
+      tension_source_extension: normal
+      tension_normal_relaxation_time: 0.05
+    seed_from: equilibrium
+    seed_match: [reduced_volume, interface_width]
+
 parameters:
   interface_width: 0.15
   width_to_spacing: 1.2
