@@ -280,11 +280,19 @@ def test_the_foot_point_threshold_study_reuses_the_seeds_and_has_its_own_report(
     relaxed shapes are those of config/threshold.yaml, every shear run reads the source at the
     foot points, and its report goes to docs/threshold_extension."""
     shear = threshold_variant_shear_runs("threshold_extension.yaml", "docs/threshold_extension")
-    assert len(shear) == 20
+    assert len(shear) == 22
     assert {p["tension_source_extension"] for p in shear["parameters"]} == {"normal"}
     # at C_κ = 2 with the normal relaxation of σ at γ τ_n = 0.1, which holds it there
     strong = shear[shear["capillary_number"] == 2.0]
-    assert len(strong) == 9
+    assert len(strong) == 11
+    # the upper bounds: λ = 10 at ε = 0.2 and 0.15 at both C_κ, to a strain of 50 (a complete
+    # half-turn in the second half of the run, which the classifier reads)
+    bound = shear[shear["viscosity_ratio"] == 10.0]
+    assert sorted(zip(bound["capillary_number"], bound["interface_width"])) == [
+        (0.5, 0.15), (0.5, 0.2), (2.0, 0.15), (2.0, 0.2)]
+    for _, row in bound.iterrows():
+        assert row["capillary_number"] * row["parameters"]["end_time"] == 50.0
+        assert row["parameters"]["stop_when_settled"] is False
     assert {p["tension_normal_relaxation_time"] for p in strong["parameters"]} == {0.05}
 
 
