@@ -366,7 +366,7 @@ def _tension_budget(args) -> int:
 
     import numpy as np
 
-    from vesiclecore.diagnostics import tension_budget
+    from vesiclecore.diagnostics import TENSION_BUDGET_STRETCHES, tension_budget
     from vesiclecore.inextensible_tension import INNER_TOLERANCE
     from vesiclecore.io import RunFileError, load_state, parameters_from_attributes
     from vesiclecore.model import VesicleModel
@@ -391,7 +391,7 @@ def _tension_budget(args) -> int:
               "unit": "T*shear_rate" if parameters.shear_rate > 0.0 else "T",
               "vertices": int(terms["total"].size), "terms": {}}
     for name, values in terms.items():
-        scaled = np.abs(values) / (rate if name == "stretch" else scale)
+        scaled = np.abs(values) / (rate if name in TENSION_BUDGET_STRETCHES else scale)
         report["terms"][name] = {"max": float(scaled.max()),
                                  "rms": float(np.sqrt(np.mean(scaled**2)))}
     if args.inextensible:
@@ -400,8 +400,9 @@ def _tension_budget(args) -> int:
         print(json.dumps(report, indent=2))
         return 0
     print(f"{args.run_file} at t = {report['time']:g}: ∂σ/∂t on the φ = 0 surface "
-          f"({report['vertices']} vertices), in units of {report['unit']}; stretch ∇_s·v in "
-          f"units of {'the shear rate' if parameters.shear_rate > 0.0 else '1/τ_κ'}")
+          f"({report['vertices']} vertices), in units of {report['unit']}; the stretches ∇_s·v "
+          f"(the model's stencil gradient; the flow's exact, spectral one) in units of "
+          f"{'the shear rate' if parameters.shear_rate > 0.0 else '1/τ_κ'}")
     for name, values in report["terms"].items():
         print(f"  {name:<20} max {values['max']:.4f}  rms {values['rms']:.4f}")
     if args.inextensible:

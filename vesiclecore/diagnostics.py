@@ -24,7 +24,8 @@ from vesiclecore.shape_measures import (
 )
 from vesiclecore.step_control import max_flow_speed
 
-__all__ = ["Sample", "measure", "MEMBRANE_PHI", "tension_budget", "TENSION_BUDGET_TERMS"]
+__all__ = ["Sample", "measure", "MEMBRANE_PHI", "tension_budget", "TENSION_BUDGET_TERMS",
+           "TENSION_BUDGET_STRETCHES", "spectral_surface_divergence"]
 
 #: points with |φ| below this value (|r| ≲ 0.8 ε) count as "on the membrane" for the local stretch
 MEMBRANE_PHI = 0.5
@@ -94,6 +95,11 @@ TENSION_BUDGET_TERMS = ("source", "advection", "diffusion", "grid_damping",
                         "normal_relaxation", "extension", "relaxation_stretch", "area_constraint")
 
 
+#: the stretches ∇_s·v (1/τ_κ) that :func:`tension_budget` returns beside the terms: the model's own
+#: (stencil gradient, what the source reads) and that of the flow's exact gradient
+TENSION_BUDGET_STRETCHES = ("stretch", "stretch_spectral")
+
+
 def tension_budget(phi: np.ndarray, sigma: np.ndarray, model: VesicleModel) -> dict[str, np.ndarray]:
     """Return the terms of ∂σ/∂t (κ/R²/τ_κ) on the φ = 0 surface, one value per mesh vertex.
 
@@ -101,8 +107,11 @@ def tension_budget(phi: np.ndarray, sigma: np.ndarray, model: VesicleModel) -> d
     [+ f (σ(x₀) − σ)/τ_e] [+ T f ε̇_φ] [+ area constraint]
     (Eq. 12 with the options of :mod:`vesiclecore.model`), each term under its name in
     :data:`TENSION_BUDGET_TERMS` (absent options as zeros), ``total`` the model's own ∂σ/∂t and
-    ``stretch`` ∇_s·v (1/τ_κ). Where σ is steady the source, and so the membrane's stretch
-    ∇_s·v, balances the others: the budget says which one sets the residual stretch.
+    ``stretch`` ∇_s·v (1/τ_κ) as the model computes it (the stencil gradient of Appendix C,
+    what the source reads), ``stretch_spectral`` the same with the exact gradient of the computed
+    flow (:func:`spectral_surface_divergence`). Where σ is steady the source, and so the
+    membrane's stretch ∇_s·v, balances the others: the budget says which one sets the residual
+    stretch.
     Evaluates the rates of (φ, σ) once (the model then holds that state's geometry and flow).
     """
     p = model.parameters
@@ -139,5 +148,38 @@ def tension_budget(phi: np.ndarray, sigma: np.ndarray, model: VesicleModel) -> d
         terms[name] = term
     terms["total"] = total
     terms["stretch"] = model.surface_divergence
+    terms["stretch_spectral"] = spectral_surface_divergence(u, model.normal, p.shear_rate, grid)
     vertices, _faces = membrane_mesh(phi, h)
     return {name: values_on_membrane(field, vertices, h) for name, field in terms.items()}
+
+
+def spectral_surface_divergence(velocity: np.ndarray, normal: np.ndarray, shear_rate: float,
+                                grid) -> np.ndarray:
+    """Return ∇_s·v = (1 − n̂n̂):∇v (1/τ_κ) with ∇v the exact derivative of the flow's Fourier
+    series, v = u + γ y x̂ (``velocity`` the disturbance u, (3, z, y, x), components (x, y, z)).
+
+    The model's ∇_s·v (:func:`vesiclecore.geometry.projected_divergence`) differentiates u with
+    the isotropic stencil of Appendix C, whose response to a mode of wavenumber q falls as
+    1 − (qh)²/6 and vanishes at the grid scale; this one sees the flow's grid-scale part too.
+    With E = (∇v + ∇vᵀ)/2 from six inverse transforms, ∇_s·v = tr E − n̂·E·n̂; the Nyquist
+    modes, whose derivative is not real, are left out.
+    """
+    k_z, k_y, k_x = (k.copy() for k in grid.wavenumbers)
+    nyquist = grid.points // 2
+    k_z[nyquist] = k_y[nyquist] = k_x[nyquist] = 0.0  # the half axis ends at its Nyquist mode
+    wavevector = (k_x[None, None, :], k_y[None, :, None], k_z[:, None, None])  # (x, y, z)
+    spectra = [np.fft.rfftn(velocity[c]) for c in range(3)]
+    divergence = np.zeros(grid.shape)
+    normal_strain = np.zeros(grid.shape)
+    for a in range(3):
+        for b in range(a, 3):
+            strain = np.fft.irfftn(0.5j * (wavevector[b] * spectra[a] + wavevector[a] * spectra[b]),
+                                   s=grid.shape)
+            if (a, b) == (0, 1):
+                strain += 0.5 * shear_rate  # the imposed shear γ y x̂: E_xy = γ/2
+            if a == b:
+                divergence += strain
+                normal_strain += normal[a] * normal[a] * strain
+            else:
+                normal_strain += 2.0 * normal[a] * normal[b] * strain
+    return divergence - normal_strain

@@ -7,7 +7,14 @@ import pytest
 
 from vesiclecore import cli
 from vesiclecore.config import SimulationParameters
-from vesiclecore.diagnostics import TENSION_BUDGET_TERMS, tension_budget
+from vesiclecore.diagnostics import (
+    TENSION_BUDGET_STRETCHES,
+    TENSION_BUDGET_TERMS,
+    spectral_surface_divergence,
+    tension_budget,
+)
+from vesiclecore.geometry import projected_divergence
+from vesiclecore.grid import Grid
 from vesiclecore.io import load_state, mismatched_parameters, parameters_from_attributes
 from vesiclecore.model import VesicleModel
 from vesiclecore.simulation import Simulation
@@ -71,8 +78,44 @@ def test_the_budget_command_reports_every_term(shear_run, capsys):
     assert cli.main(["tension-budget", str(shear_run), "--json"]) == 0
     report = json.loads(capsys.readouterr().out)
     assert report["unit"] == "T*shear_rate"
-    assert set(report["terms"]) == set(TENSION_BUDGET_TERMS) | {"total", "stretch"}
-    assert report["terms"]["stretch"]["max"] >= report["terms"]["stretch"]["rms"] > 0.0
+    assert set(report["terms"]) == set(TENSION_BUDGET_TERMS) | {"total"} | set(TENSION_BUDGET_STRETCHES)
+    for name in TENSION_BUDGET_STRETCHES:  # in units of the shear rate, not of T γ
+        assert 1e-3 < report["terms"][name]["max"] < 10.0, name
+        assert report["terms"][name]["max"] >= report["terms"][name]["rms"] > 0.0
+
+
+def _cellular_flow(grid, wavenumber):
+    """A divergence-free flow in the x–y plane, u = (sin qx cos qy, −cos qx sin qy, 0), and the
+    normals of the planes x = const, on which ∇_s·u = ∂_y u_y + ∂_z u_z = −q cos qx cos qy."""
+    z, y, x = grid.mesh()
+    q = wavenumber
+    velocity = np.zeros((3,) + grid.shape)
+    velocity[0] = np.sin(q * x) * np.cos(q * y) + 0.0 * z
+    velocity[1] = -np.cos(q * x) * np.sin(q * y) + 0.0 * z
+    normal = np.zeros((3,) + grid.shape)
+    normal[0] = 1.0
+    exact = -q * np.cos(q * x) * np.cos(q * y) + 0.0 * z
+    return velocity, normal, exact
+
+
+def test_the_spectral_stretch_is_exact_where_the_stencil_loses_the_grid_scale():
+    """On a 2π box of 16 points the stencil of Appendix C sees 95 % of a cellular flow's stretch
+    at wavenumber 1 (q h = 0.39) and 13 % at wavenumber 6 (q h = 2.4); the spectral derivative
+    gives the exact value at both. The imposed shear adds −γ n_x n_y."""
+    grid = Grid(points=16, box_length=2.0 * np.pi)
+    h = grid.spacing
+    for wavenumber, stencil_low in ((1, False), (6, True)):
+        velocity, normal, exact = _cellular_flow(grid, wavenumber)
+        spectral = spectral_surface_divergence(velocity, normal, 0.0, grid)
+        np.testing.assert_allclose(spectral, exact, atol=1e-10 * wavenumber)
+        stencil = np.zeros(grid.shape)
+        projected_divergence(velocity, normal, h, stencil)
+        ratio = np.abs(stencil).max() / np.abs(exact).max()
+        assert (ratio < 0.5) if stencil_low else (ratio > 0.9), (wavenumber, ratio)
+    tilted = np.zeros((3,) + grid.shape)
+    tilted[0] = tilted[1] = np.sqrt(0.5)
+    shear = spectral_surface_divergence(np.zeros((3,) + grid.shape), tilted, 2.0, grid)
+    np.testing.assert_allclose(shear, -1.0, atol=1e-12)
 
 
 def test_the_budget_command_refuses_a_file_that_is_not_a_run_file(tmp_path, capsys):

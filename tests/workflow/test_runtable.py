@@ -288,7 +288,7 @@ def test_the_foot_point_threshold_study_reuses_the_seeds_and_has_its_own_report(
     # the upper bounds: λ = 10 at ε = 0.2 and 0.15 at both C_κ, to a strain of 50 (a complete
     # half-turn in the second half of the run, which the classifier reads)
     bound = shear[shear["viscosity_ratio"] == 10.0]
-    assert sorted(zip(bound["capillary_number"], bound["interface_width"])) == [
+    assert sorted(zip(bound["capillary_number"], bound["interface_width"], strict=True)) == [
         (0.5, 0.15), (0.5, 0.2), (2.0, 0.15), (2.0, 0.2)]
     for _, row in bound.iterrows():
         assert row["capillary_number"] * row["parameters"]["end_time"] == 50.0
