@@ -70,14 +70,27 @@ sweeps:
     description: C_kappa = 0.5 at lambda = 10, strain 50 without a settle stop, the upper bound.
     grid:
       viscosity_ratio: 10.0
-      interface_width: [0.2, 0.15]
-    parameters:
+      interface_width: 0.15
+    parameters: &bound_c05
       capillary_number: 0.5
       end_time: 100.0
       stop_when_settled: false    # as config/threshold.yaml: θ ≈ 0 for 4 τ_κ can be a marginal state
       output_interval: 0.05
       snapshot_interval: 2.0
       tension_source_extension: normal
+    seed_from: equilibrium
+    seed_match: [reduced_volume, interface_width]
+
+  threshold_c05_extension_bound_wide:
+    # strain 100: at ε = 0.2 θ swings between +23° and −27° with a period of ≈ 47 τ_κ while the
+    # long semi-axis breathes (docs/physics.md); the classifier wants two periods in the second half
+    description: C_kappa = 0.5 at lambda = 10 and eps = 0.2, strain 100 without a settle stop.
+    grid:
+      viscosity_ratio: 10.0
+      interface_width: 0.2
+    parameters:
+      <<: *bound_c05
+      end_time: 200.0
     seed_from: equilibrium
     seed_match: [reduced_volume, interface_width]
 
