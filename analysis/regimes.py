@@ -27,8 +27,10 @@ Regimes and how each is decided (docs/analysis.md, "Conventions"), in this order
     fundamental harmonic; the shape oscillation is fitted the same way on the longest semi-axis.
 ``tank_treading``
     θ stays bounded, shows no coherent oscillation and has a settled window
-    (:func:`analysis.timeseries.find_settled_window`): the steady θ is the window mean,
-    with the window standard deviation.
+    (:func:`analysis.timeseries.find_settled_window`) over which its slow variation (the
+    standard deviation beyond the sample-to-sample noise) stays within the wobble
+    ``amplitude_tolerance``: the steady θ is the window mean, with the window standard
+    deviation. A window without a trend whose θ varies slowly by more is ``undetermined``.
 
 All angle tolerances are in rad, times in τ_κ. In code units the shear rate is γ = C_κ, so the
 dimensionless tumbling period of docs/references.md is γT = C_κ · T.
@@ -298,6 +300,21 @@ def classify_series(
     sample = u[window.start_index:]
     mean = float(wrap_angle(sample.mean()))
     std = float(sample.std(ddof=1))
+    # the spread beyond sample-to-sample noise (white noise of variance s² adds 2s² to the
+    # mean squared difference of successive samples; a slow swing adds almost nothing)
+    noise_variance = 0.5 * float(np.mean(np.diff(sample) ** 2))
+    systematic = math.sqrt(max(0.0, std * std - noise_variance))
+    if systematic > settings.amplitude_tolerance:
+        # no trend, but no steady angle either: an oscillation too irregular (or too few
+        # periods) for the sinusoid fit, e.g. a slow swing with a quick return
+        return RegimeResult(
+            "undetermined",
+            f"theta has no trend over t >= {window.start_time:.4g} but varies slowly by "
+            f"{math.degrees(systematic):.2g} deg (std beyond the noise), more than a steady angle's wobble "
+            f"({math.degrees(settings.amplitude_tolerance):.2g} deg) and not a coherent "
+            f"oscillation; run longer",
+            settled_start_time=window.start_time,
+        )
     return RegimeResult(
         "tank_treading",
         f"theta settled at {math.degrees(mean):.4g} deg (std {math.degrees(std):.2g} deg) over "

@@ -131,6 +131,24 @@ def test_a_swing_whose_extremes_grow_is_undetermined_even_if_its_fundamental_doe
     assert classify_series(T, steady, capillary_number=1.0).regime == "vacillating_breathing"
 
 
+def test_an_irregular_swing_without_a_trend_is_not_a_steady_angle():
+    """θ that swings by degrees without one dominant period (three incommensurate ones here; the
+    λ = 10, ε = 0.2 run of docs/physics.md, a slow fall and a quick return with 0.92 periods in
+    its window, is another such series) is no oscillation to the sinusoid fit and has no trend,
+    but its slow spread is no steady angle's: undetermined, never tank-treading."""
+    t = np.arange(0.0, 60.0, 0.02)
+    theta = 10 * DEG + 3 * DEG * (np.sin(2 * np.pi * t / 7.3) + np.sin(2 * np.pi * t / 11.1 + 1.0)
+                                  + np.sin(2 * np.pi * t / 4.7 + 2.0))
+    result = classify_series(t, theta, capillary_number=0.5)
+    assert result.regime == "undetermined", result.reason
+    assert "steady angle's wobble" in result.reason
+    # a settled run's small wobble and its sample noise on the same window stay tank-treading
+    rng = np.random.default_rng(3)
+    wobble = (10 * DEG + 0.2 * DEG * np.sin(2 * np.pi * t / 3.0)
+              + 1.0 * DEG * rng.normal(size=t.size))
+    assert classify_series(t, wobble, capillary_number=0.5).regime == "tank_treading"
+
+
 def test_less_than_a_half_turn_is_not_called_tumbling():
     t = np.arange(0.0, 10.0, 0.01)
     theta = -0.25 * t  # only 1.25 rad in the last half
