@@ -45,6 +45,8 @@ BENDING_FORCES = ("helfrich", "variational")
 TENSION_SOURCES = ("flow", "interface")
 TENSION_SOURCE_WEIGHTS = ("gate", "profile")
 TENSION_SOURCE_EXTENSIONS = ("none", "normal")
+#: How the σ source differentiates the flow for its stretch ∇_s·v (:mod:`vesiclecore.spectral_stretch`).
+TENSION_STRETCH_GRADIENTS = ("stencil", "spectral")
 #: Which surface's area and volume the global constraints hold (:meth:`VesicleModel.follow_level_set`).
 CONSTRAINT_SURFACES = ("diffuse", "level_set")
 #: How a relaxation run (C_κ = 0) decides that E_b has settled (:class:`vesiclecore.observers.SettleTest`).
@@ -138,6 +140,12 @@ class SimulationParameters:
         "normal, the membrane's, read at each level set's foot point on φ = 0 along n̂ "
         "(docs/physics.md, \"Tension regularisation at high C_κ\")",
         choices=TENSION_SOURCE_EXTENSIONS)
+    tension_stretch_gradient: str = parameter(
+        "stencil", "", "membrane", "the gradient of the flow in the source's stretch ∇_s·v: "
+        "stencil, the isotropic stencil of Appendix C; spectral, the exact gradient of the flow's "
+        "Fourier series, which also sees its grid-scale part (nine more transforms per rate "
+        "evaluation; docs/physics.md, \"The stretch that the stencil does not see\")",
+        choices=TENSION_STRETCH_GRADIENTS)
     area_relaxation_time: float | None = parameter(
         None, "τ_κ", "membrane", "τ_A of the global area constraint in the σ source, T f (A_d − "
         "A_d⁰)/(A_d⁰ τ_A), which returns the diffuse area to that of the initial shape at the "

@@ -22,6 +22,7 @@ from vesiclecore.shape_measures import (
     reduced_volume,
     values_on_membrane,
 )
+from vesiclecore.spectral_stretch import SpectralStretch
 from vesiclecore.step_control import max_flow_speed
 
 __all__ = ["Sample", "measure", "MEMBRANE_PHI", "tension_budget", "TENSION_BUDGET_TERMS",
@@ -156,30 +157,10 @@ def tension_budget(phi: np.ndarray, sigma: np.ndarray, model: VesicleModel) -> d
 def spectral_surface_divergence(velocity: np.ndarray, normal: np.ndarray, shear_rate: float,
                                 grid) -> np.ndarray:
     """Return ∇_s·v = (1 − n̂n̂):∇v (1/τ_κ) with ∇v the exact derivative of the flow's Fourier
-    series, v = u + γ y x̂ (``velocity`` the disturbance u, (3, z, y, x), components (x, y, z)).
-
-    The model's ∇_s·v (:func:`vesiclecore.geometry.projected_divergence`) differentiates u with
-    the isotropic stencil of Appendix C, whose response to a mode of wavenumber q falls as
-    1 − (qh)²/6 and vanishes at the grid scale; this one sees the flow's grid-scale part too.
-    With E = (∇v + ∇vᵀ)/2 from six inverse transforms, ∇_s·v = tr E − n̂·E·n̂; the Nyquist
-    modes, whose derivative is not real, are left out.
+    series, v = u + γ y x̂ (``velocity`` the disturbance u, (3, z, y, x), components (x, y, z)):
+    :class:`vesiclecore.spectral_stretch.SpectralStretch` plus the imposed shear's −γ n_x n_y.
+    Unlike the model's stencil (Appendix C), which sees a grid-scale mode hardly at all, it sees
+    the flow's grid-scale part too.
     """
-    k_z, k_y, k_x = (k.copy() for k in grid.wavenumbers)
-    nyquist = grid.points // 2
-    k_z[nyquist] = k_y[nyquist] = k_x[nyquist] = 0.0  # the half axis ends at its Nyquist mode
-    wavevector = (k_x[None, None, :], k_y[None, :, None], k_z[:, None, None])  # (x, y, z)
-    spectra = [np.fft.rfftn(velocity[c]) for c in range(3)]
-    divergence = np.zeros(grid.shape)
-    normal_strain = np.zeros(grid.shape)
-    for a in range(3):
-        for b in range(a, 3):
-            strain = np.fft.irfftn(0.5j * (wavevector[b] * spectra[a] + wavevector[a] * spectra[b]),
-                                   s=grid.shape)
-            if (a, b) == (0, 1):
-                strain += 0.5 * shear_rate  # the imposed shear γ y x̂: E_xy = γ/2
-            if a == b:
-                divergence += strain
-                normal_strain += normal[a] * normal[a] * strain
-            else:
-                normal_strain += 2.0 * normal[a] * normal[b] * strain
-    return divergence - normal_strain
+    stretch = SpectralStretch(grid, planning="estimate").fill(velocity, normal, np.empty(grid.shape))
+    return stretch - shear_rate * normal[0] * normal[1]

@@ -34,6 +34,8 @@ Options of the σ equation (docs/physics.md; all off by default, the paper's mod
 - ``tension_extension_strain`` γ τ_e: + f (σ(x₀) − σ)/τ_e, which carries the membrane's σ to
   every level set of the gate along the normals (:meth:`VesicleModel._add_extension_relaxation`,
   "Extending the membrane's tension off φ = 0");
+- ``tension_stretch_gradient = "spectral"``: the source's stretch from the exact gradient of the
+  flow's Fourier series instead of the stencil (:mod:`vesiclecore.spectral_stretch`);
 - ``constraint_surface = "level_set"``: the area constraint (and ``conserve_volume``) hold the
   area and volume of the φ = 0 surface instead of the diffuse integrals, through targets reset
   at every step (:meth:`VesicleModel.follow_level_set`, "Area constraint");
@@ -76,6 +78,7 @@ from vesiclecore.source_extension import (
     add_foot_point_source,
     at_foot_points,
 )
+from vesiclecore.spectral_stretch import SpectralStretch
 from vesiclecore.stokes import StokesSolver
 
 __all__ = ["VesicleModel"]
@@ -237,6 +240,8 @@ class VesicleModel:
             history=0 if parameters.uses_direct_stokes else STOKES_HISTORY,
         )
         self._direct = parameters.uses_direct_stokes
+        self._spectral_stretch = (SpectralStretch(grid, parameters.threads, parameters.fftw_planning)
+                                  if parameters.tension_stretch_gradient == "spectral" else None)
         self._viscosity_profile = self._viscosity_gradient = None
         self._laplacians = None
         self._normal_flux = self._normal_relaxation = None
@@ -407,30 +412,17 @@ class VesicleModel:
                 self.follow_level_set(phi)
         self.forces(sigma)
         u = self.solve_flow(phi)
-        projected_divergence(u, self.normal, self.grid.spacing, self.surface_divergence)
+        if self._spectral_stretch is None:
+            projected_divergence(u, self.normal, self.grid.spacing, self.surface_divergence)
+        else:  # tension_stretch_gradient: spectral (the kernel adds the shear's −γ n_x n_y)
+            self._spectral_stretch.fill(u, self.normal, self.surface_divergence)
         _rates_kernel(
-            phi,
-            sigma,
-            self.grad_phi,
-            self.normal,
-            self.absgrad,
-            self.gate,
-            self.mean_curvature,
-            u,
-            self._y,
-            p.shear_rate,
-            1.0 / p.phase_field_relaxation_time,
-            p.interface_width**2,
-            p.resolved_tension_stiffness,
-            p.tension_diffusivity,
+            phi, sigma, self.grad_phi, self.normal, self.absgrad, self.gate, self.mean_curvature,
+            u, self._y, p.shear_rate, 1.0 / p.phase_field_relaxation_time, p.interface_width**2,
+            p.resolved_tension_stiffness, p.tension_diffusivity,
             1.0 if p.tension_source_weight == "profile" else 0.0,
-            self.grid.spacing,
-            self._plus,
-            self._minus,
-            self.surface_divergence,
-            dphi,
-            dsigma,
-            self._relaxation_stretch,
+            self.grid.spacing, self._plus, self._minus,
+            self.surface_divergence, dphi, dsigma, self._relaxation_stretch,
         )
         if p.tension_grid_damping > 0.0:
             self._add_grid_damping(sigma, dsigma)

@@ -357,6 +357,14 @@ $defs:
         enum:
         - none
         - normal
+      tension_stretch_gradient:
+        description: 'the gradient of the flow in the source''s stretch ∇_s·v: stencil, the isotropic stencil
+          of Appendix C; spectral, the exact gradient of the flow''s Fourier series, which also sees its
+          grid-scale part (nine more transforms per rate evaluation; docs/physics.md, "The stretch that
+          the stencil does not see")'
+        enum:
+        - stencil
+        - spectral
       area_relaxation_time:
         description: 'τ_A of the global area constraint in the σ source, T f (A_d − A_d⁰)/(A_d⁰ τ_A), which
           returns the diffuse area to that of the initial shape at the target τ; null: off, the paper''s
