@@ -6,6 +6,9 @@
 # tension off φ = 0"). One setting for every C_κ: no per-run tuning. The sweeps *_faster run
 # every point again at τ_e = 0.005/γ, which held the membrane less tight wherever both ran (as
 # tight at C_κ = 10, λ = 5) and drifts at C_κ = 10, λ = 1; they stay out of the sweep dataset.
+# The sweeps *_spectral run every point with the source's stretch taken from the exact gradient of
+# the flow (tension_stretch_gradient: spectral; docs/physics.md, "The stretch that the stencil
+# does not see"), also out of the sweep dataset.
 #
 #   snakemake --cores all --configfile config/tension_extension.yaml
 #   snakemake --cores all --configfile config/tension_extension.yaml tension_report
@@ -162,6 +165,76 @@ sweeps:
     seed_from: equilibrium
     seed_match: [reduced_volume, interface_width]
     in_sweep_dataset: false     # the points of hold_c5
+
+  hold_c05_spectral:
+    description: C_kappa = 0.5 to strain 20, the source's stretch from the flow's exact gradient.
+    grid: *viscosity_ratios
+    parameters:
+      <<: *hold
+      capillary_number: 0.5
+      end_time: 40.0
+      output_interval: 0.05
+      snapshot_interval: 2.0
+      tension_stretch_gradient: spectral
+    seed_from: equilibrium
+    seed_match: [reduced_volume, interface_width]
+    in_sweep_dataset: false     # the points of hold_c05
+
+  hold_c1_spectral:
+    description: C_kappa = 1 to strain 20, the source's stretch from the flow's exact gradient.
+    grid: *viscosity_ratios
+    parameters:
+      <<: *hold
+      capillary_number: 1.0
+      end_time: 20.0
+      output_interval: 0.025
+      snapshot_interval: 1.0
+      tension_stretch_gradient: spectral
+    seed_from: equilibrium
+    seed_match: [reduced_volume, interface_width]
+    in_sweep_dataset: false     # the points of hold_c1
+
+  hold_c2_spectral:
+    description: C_kappa = 2 to strain 20, the source's stretch from the flow's exact gradient.
+    grid: *viscosity_ratios
+    parameters:
+      <<: *hold
+      capillary_number: 2.0
+      end_time: 10.0
+      output_interval: 0.0125
+      snapshot_interval: 0.5
+      tension_stretch_gradient: spectral
+    seed_from: equilibrium
+    seed_match: [reduced_volume, interface_width]
+    in_sweep_dataset: false     # the points of hold_c2
+
+  hold_c5_spectral:
+    description: C_kappa = 5 to strain 20, the source's stretch from the flow's exact gradient.
+    grid: *viscosity_ratios
+    parameters:
+      <<: *hold
+      capillary_number: 5.0
+      end_time: 4.0
+      output_interval: 0.005
+      snapshot_interval: 0.2
+      tension_stretch_gradient: spectral
+    seed_from: equilibrium
+    seed_match: [reduced_volume, interface_width]
+    in_sweep_dataset: false     # the points of hold_c5
+
+  hold_c10_spectral:
+    description: C_kappa = 10 to strain 20, the source's stretch from the flow's exact gradient.
+    grid: *viscosity_ratios
+    parameters:
+      <<: *hold
+      capillary_number: 10.0
+      end_time: 2.0
+      output_interval: 0.0025
+      snapshot_interval: 0.1
+      tension_stretch_gradient: spectral
+    seed_from: equilibrium
+    seed_match: [reduced_volume, interface_width]
+    in_sweep_dataset: false     # the points of hold_c10
 
 parameters:
   interface_width: 0.15
