@@ -439,9 +439,12 @@ def test_the_tension_study_seeds_from_the_regime_maps_shape_and_holds_each_run_t
     shear = runs[runs["capillary_number"] > 0]
     assert set(shear["seed_run_id"]) <= set(map_runs.index)
     parameters = list(shear["parameters"])
-    assert len(parameters) == 20
+    assert len(parameters) == 30
     assert {p["tension_source_extension"] for p in parameters} == {"normal"}
     assert {p["tension_extension_strain"] for p in parameters} == {0.005, 0.02}
+    # ten points with the source's stretch from the flow's exact gradient, at γ τ_e = 0.02
+    spectral = [p for p in parameters if p.get("tension_stretch_gradient") == "spectral"]
+    assert len(spectral) == 10 and {p["tension_extension_strain"] for p in spectral} == {0.02}
     assert {round(p["capillary_number"] * p["end_time"], 9) for p in parameters} == {20.0}
     assert not any(p["stop_when_settled"] for p in parameters)
     assert repo_config("tension_extension.yaml")["reports"]["tension"] == "docs/tension_extension"
