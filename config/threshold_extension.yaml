@@ -95,11 +95,11 @@ sweeps:
     seed_match: [reduced_volume, interface_width]
 
   threshold_c2_extension_bound:
-    description: C_kappa = 2 at lambda = 10, strain 50 without a settle stop, the upper bound.
+    description: C_kappa = 2 at lambda = 10 and eps = 0.2, strain 50 without a settle stop, the upper bound.
     grid:
       viscosity_ratio: 10.0
-      interface_width: [0.2, 0.15]
-    parameters:
+      interface_width: 0.2
+    parameters: &bound_c2
       capillary_number: 2.0
       end_time: 25.0
       stop_when_settled: false
@@ -107,6 +107,19 @@ sweeps:
       snapshot_interval: 0.5
       tension_source_extension: normal
       tension_normal_relaxation_time: 0.05
+    seed_from: equilibrium
+    seed_match: [reduced_volume, interface_width]
+
+  threshold_c2_extension_bound_narrow:
+    # strain 80: at ε = 0.15 θ swings by ±13.5° with a period of ≈ 8.9 τ_κ while the long
+    # semi-axis breathes (docs/physics.md); the classifier wants two periods in the second half
+    description: C_kappa = 2 at lambda = 10 and eps = 0.15, strain 80 without a settle stop.
+    grid:
+      viscosity_ratio: 10.0
+      interface_width: 0.15
+    parameters:
+      <<: *bound_c2
+      end_time: 40.0
     seed_from: equilibrium
     seed_match: [reduced_volume, interface_width]
 

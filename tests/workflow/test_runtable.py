@@ -286,14 +286,15 @@ def test_the_foot_point_threshold_study_reuses_the_seeds_and_has_its_own_report(
     strong = shear[shear["capillary_number"] == 2.0]
     assert len(strong) == 11
     # the upper bounds: λ = 10 at ε = 0.2 and 0.15 at both C_κ, to a strain of 50 (a complete
-    # half-turn in the second half of the run, which the classifier reads), 100 where θ swings
-    # with a period of ≈ 24 strain units (C_κ = 0.5, ε = 0.2)
+    # half-turn in the second half of the run, which the classifier reads), more where θ swings:
+    # 100 at C_κ = 0.5, ε = 0.2 (a period of ≈ 24 strain units), 80 at C_κ = 2, ε = 0.15 (≈ 18)
     bound = shear[shear["viscosity_ratio"] == 10.0]
     assert sorted(zip(bound["capillary_number"], bound["interface_width"], strict=True)) == [
         (0.5, 0.15), (0.5, 0.2), (2.0, 0.15), (2.0, 0.2)]
     for _, row in bound.iterrows():
-        swinging = (row["capillary_number"], row["interface_width"]) == (0.5, 0.2)
-        assert row["capillary_number"] * row["parameters"]["end_time"] == (100.0 if swinging else 50.0)
+        strain = {(0.5, 0.2): 100.0, (2.0, 0.15): 80.0}.get(
+            (row["capillary_number"], row["interface_width"]), 50.0)
+        assert row["capillary_number"] * row["parameters"]["end_time"] == strain
         assert row["parameters"]["stop_when_settled"] is False
     assert {p["tension_normal_relaxation_time"] for p in strong["parameters"]} == {0.05}
 
