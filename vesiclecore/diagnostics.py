@@ -11,6 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from vesiclecore.geometry import projected_divergence
 from vesiclecore.model import VesicleModel
 from vesiclecore.operators import gradient, laplacian
 from vesiclecore.shape_measures import (
@@ -26,7 +27,7 @@ from vesiclecore.spectral_stretch import SpectralStretch
 from vesiclecore.step_control import max_flow_speed
 
 __all__ = ["Sample", "measure", "MEMBRANE_PHI", "tension_budget", "TENSION_BUDGET_TERMS",
-           "TENSION_BUDGET_STRETCHES", "spectral_surface_divergence"]
+           "TENSION_BUDGET_STRETCHES", "spectral_surface_divergence", "membrane_stretches"]
 
 #: points with |φ| below this value (|r| ≲ 0.8 ε) count as "on the membrane" for the local stretch
 MEMBRANE_PHI = 0.5
@@ -164,3 +165,20 @@ def spectral_surface_divergence(velocity: np.ndarray, normal: np.ndarray, shear_
     """
     stretch = SpectralStretch(grid, planning="estimate").fill(velocity, normal, np.empty(grid.shape))
     return stretch - shear_rate * normal[0] * normal[1]
+
+
+def membrane_stretches(phi: np.ndarray, sigma: np.ndarray, model: VesicleModel) -> dict[str, np.ndarray]:
+    """Return ∇_s·v (1/τ_κ) on the φ = 0 vertices at the state (φ, σ), read two ways: ``stencil``,
+    with the isotropic stencil of Appendix C (what the source reads by default), and
+    ``spectral``, with the exact gradient of the flow (:func:`spectral_surface_divergence`),
+    whatever ``tension_stretch_gradient`` the model has. Evaluates the rates once."""
+    model.rates(phi, sigma, np.zeros_like(phi), np.zeros_like(sigma))
+    p, grid = model.parameters, model.grid
+    applied = p.shear_rate * model.normal[0] * model.normal[1]
+    stencil = np.empty(grid.shape)
+    projected_divergence(model.velocity, model.normal, grid.spacing, stencil)
+    vertices, _faces = membrane_mesh(phi, grid.spacing)
+    fields = {"stencil": stencil - applied,
+              "spectral": spectral_surface_divergence(model.velocity, model.normal, p.shear_rate,
+                                                      grid)}
+    return {name: values_on_membrane(field, vertices, grid.spacing) for name, field in fields.items()}

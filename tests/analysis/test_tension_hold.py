@@ -67,6 +67,19 @@ def test_the_report_lists_the_finished_runs_and_the_missing_ones(tmp_path):
          str(tmp_path / "absent.nc"): dict(coords, capillary_number=10.0, viscosity_ratio=5.0)},
         tmp_path / "report.md", title="Tension")
     text = report.read_text()
-    assert "| 2 | 1 | – | 20.0 | completed | +1.0e-05 |" in text
+    assert "| 2 | 1 | – | stencil | 20.0 | completed | +1.0e-05 |" in text
+    assert "| 0.0050 (0.0050) | – |" in text  # no final state in the file: no exact stretch
     assert "| yes |" in text
     assert "Not yet run: C_κ = 10, λ = 5 (`absent`)." in text  # several are joined by "; "
+
+
+def test_the_flows_exact_stretch_at_the_end_is_held_against_the_target_too():
+    """A run whose stretch as the source reads it meets the target does not hold if the flow's
+    exact stretch at its final state does not (docs/physics.md, "The stretch that the stencil
+    does not see"); an unknown exact stretch is not held against it."""
+    ds = _shear_run(1e-5, 0.005)
+    assert tension_hold_row(ds)["holds"]
+    assert tension_hold_row(ds, (0.008, 0.002))["holds"]
+    row = tension_hold_row(ds, (0.05, 0.01))
+    assert not row["holds"] and row["exact_stretch_max"] == 0.05
+    assert row["stretch_gradient"] == "stencil"  # a run file without the parameter: the default
