@@ -326,12 +326,14 @@ class SimulationParameters:
         """Scalar fields the model's options add (vesiclecore.model): ψ and ∇ψ of a sharpened
         viscosity profile (λ ≠ 1 only), the two Laplacians of the grid damping of σ, the flux and
         its divergence of the normal relaxation of σ, the stretch at the foot points of the source's
-        extension, σ at the foot points of the tension's extension."""
+        extension, σ at the foot points of the tension's extension, the velocity, strain and their
+        half spectra of the exact stretch (vesiclecore.spectral_stretch)."""
         sharpened = not self.uses_direct_stokes and self.viscosity_width_ratio != 1.0
         return (4 * sharpened + 2 * (self.tension_grid_damping > 0.0)
                 + 4 * (self.tension_normal_relaxation_time is not None)
                 + (self.tension_source_extension == "normal")
-                + (self.tension_extension_strain is not None))
+                + (self.tension_extension_strain is not None)
+                + 12 * (self.tension_stretch_gradient == "spectral"))
 
     @property
     def snapshot_count(self) -> int:

@@ -84,6 +84,9 @@ def test_memory_estimate_grows_with_the_grid_the_snapshots_and_the_krylov_basis(
     sharpened = contrast.replace(viscosity_width_ratio=0.5)
     assert sharpened.estimated_memory_bytes() - contrast.estimated_memory_bytes() == 4 * 8 * n3
     assert base.replace(viscosity_width_ratio=0.5).option_field_count == 0
+    # the exact stretch: velocity and strain (three components each) and their half spectra
+    exact = base.replace(tension_stretch_gradient="spectral")
+    assert exact.estimated_memory_bytes() - base.estimated_memory_bytes() == 12 * 8 * n3
 
 
 # ---- silent surprises and tracebacks: each now one line with exit 2
