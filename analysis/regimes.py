@@ -17,8 +17,9 @@ Regimes and how each is decided (docs/analysis.md, "Conventions"), in this order
     symmetric), from the level crossings of the unwrapped angle
     (:func:`analysis.timeseries.half_turn_period`).
 ``vacillating_breathing`` (swinging)
-    θ stays bounded and oscillates coherently in the candidate window: a fitted sinusoid explains
-    at least ``min_r_squared`` of the variance, its amplitude exceeds ``amplitude_tolerance``, the
+    θ stays bounded and oscillates coherently in the candidate window: a fitted periodic series
+    (the fundamental and its overtones, :data:`analysis.timeseries.OSCILLATION_HARMONICS`)
+    explains at least ``min_r_squared`` of the variance, its amplitude exceeds ``amplitude_tolerance``, the
     window holds at least ``min_periods`` periods, and the amplitude is stationary (first and second
     halves of the window within ``amplitude_stationarity``, both the fundamental's amplitude and
     half the range of θ). A fit with less than one cycle in the
@@ -66,7 +67,8 @@ class ClassifierSettings:
     settle_fraction : the candidate settled window is this last fraction of the run.
     drift_tolerance : largest drift of θ across a tank-treading window (0.5°).
     amplitude_tolerance : smaller oscillations of θ count as tank-treading wobble (0.5°).
-    min_r_squared : variance fraction a sinusoid must explain to be an oscillation.
+    min_r_squared : variance fraction a periodic fit (fundamental and overtones) must explain to be
+        an oscillation.
     min_periods : oscillation periods needed inside the window to call it swinging.
     amplitude_stationarity : largest relative change of the amplitude between window halves.
     energy_rate_tolerance : largest |dE_b/dt|/E_b (1/τ_κ) of a settled equilibrium shape.
@@ -238,7 +240,7 @@ def classify_series(
     oscillating = (
         fit is not None
         and fit.n_periods >= 1.0  # less than one cycle is a trend, not evidence of oscillation
-        and fit.r_squared >= settings.min_r_squared
+        and fit.harmonic_r_squared >= settings.min_r_squared
         and fit.amplitude > settings.amplitude_tolerance
     )
     if oscillating:
@@ -274,7 +276,8 @@ def classify_series(
             "vacillating_breathing",
             f"theta oscillates about {math.degrees(wrap_angle(fit.mean)):.3g} deg with amplitude "
             f"{math.degrees(fit.amplitude):.3g} deg and period {fit.period:.4g} tau_kappa "
-            f"({fit.n_periods:.3g} periods, R^2 = {fit.r_squared:.2f}), no full turn",
+            f"({fit.n_periods:.3g} periods, R^2 = {fit.harmonic_r_squared:.2f} with its "
+            f"overtones), no full turn",
             mean_angle=float(wrap_angle(fit.mean)),
             oscillation_amplitude=fit.amplitude,
             oscillation_period=fit.period,

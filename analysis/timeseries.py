@@ -28,6 +28,10 @@ at each trial ω (variable projection), starting from the peak of the zero-padde
 periodogram and refining ω by a bounded 1-D minimisation of the residual. The amplitude
 √(a² + b²) is that of the fundamental harmonic; R² is the variance fraction it explains beyond the
 linear trend, and separates a coherent oscillation (R² near 1) from noise (R² ~ 2 ln n / n).
+``harmonic_r_squared`` is the same fraction for the fundamental with its overtones up to
+:data:`OSCILLATION_HARMONICS` at the fitted ω: a periodic series far from a sinusoid (a slow
+swing with a quick return, whose fundamental explains about 0.4) is as coherent to it as a
+sinusoid.
 """
 
 from __future__ import annotations
@@ -83,6 +87,7 @@ class OscillationFit:
     r_squared: float
     n_periods: float
     residual_std: float
+    harmonic_r_squared: float = math.nan
 
 
 def unwrap_angle(theta, period: float = math.pi) -> np.ndarray:
@@ -209,8 +214,13 @@ def _uniform(time, values):
     return tu, np.interp(tu, t, y)
 
 
-def _projection(t, y, omega):
-    design = np.column_stack([np.ones_like(t), t, np.cos(omega * t), np.sin(omega * t)])
+#: harmonics of the fundamental (itself included) in ``OscillationFit.harmonic_r_squared``
+OSCILLATION_HARMONICS = 3
+
+
+def _projection(t, y, omega, harmonics: int = 1):
+    waves = [f(k * omega * t) for k in range(1, harmonics + 1) for f in (np.cos, np.sin)]
+    design = np.column_stack([np.ones_like(t), t] + waves)
     coef, *_ = np.linalg.lstsq(design, y, rcond=None)
     resid = y - design @ coef
     return coef, float(resid @ resid)
@@ -257,6 +267,7 @@ def fit_oscillation(time, values, min_periods: float = 0.5) -> OscillationFit | 
     coef, rss = _projection(tc, y, 2.0 * math.pi * freq)
     amplitude = float(math.hypot(coef[2], coef[3]))
     r_squared = max(0.0, 1.0 - rss / tss)
+    _coef, rss_harmonics = _projection(tc, y, 2.0 * math.pi * freq, OSCILLATION_HARMONICS)
     return OscillationFit(
         amplitude=amplitude,
         period=1.0 / freq,
@@ -266,6 +277,7 @@ def fit_oscillation(time, values, min_periods: float = 0.5) -> OscillationFit | 
         r_squared=float(r_squared),
         n_periods=duration * freq,
         residual_std=math.sqrt(rss / max(1, n - 5)),
+        harmonic_r_squared=float(max(0.0, 1.0 - rss_harmonics / tss)),
     )
 
 

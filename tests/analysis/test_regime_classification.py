@@ -74,7 +74,7 @@ def test_swinging_amplitude_and_period():
     result = classify_series(T, theta, capillary_number=3.0, semi_axes=axes)
     assert result.regime == "vacillating_breathing", result.reason
     assert result.oscillation_amplitude == pytest.approx(amplitude, rel=0.02)
-    assert result.oscillation_period == pytest.approx(period, rel=0.02)
+    assert result.oscillation_period == pytest.approx(period, rel=0.05)  # the fundamental's fit
     assert result.shape_oscillation_amplitude == pytest.approx(0.05, rel=0.05)
     assert result.shape_oscillation_period == pytest.approx(period, rel=0.02)
     assert math.degrees(result.mean_angle) == pytest.approx(4.0, abs=0.3)
@@ -147,6 +147,25 @@ def test_an_irregular_swing_without_a_trend_is_not_a_steady_angle():
     wobble = (10 * DEG + 0.2 * DEG * np.sin(2 * np.pi * t / 3.0)
               + 1.0 * DEG * rng.normal(size=t.size))
     assert classify_series(t, wobble, capillary_number=0.5).regime == "tank_treading"
+
+
+def test_a_periodic_swing_far_from_a_sinusoid_is_swinging():
+    """The λ = 10, ε = 0.2, C_κ = 0.5 run of docs/physics.md, every 47 τ_κ: θ returns to +23°
+    within 3 τ_κ, relaxes to ≈ +10° within a few τ_κ, then falls ever faster to −27°. Its
+    fundamental explains about a third of the variance (the run's: 0.36), the fundamental with
+    its overtones most of it (0.70), so four periods make it swinging."""
+    t = np.arange(0.0, 200.0, 0.05)
+    period, swing = 47.0, 3.0
+    phase = np.mod(t, period)
+    fall = phase / (period - swing)
+    theta = np.where(phase < period - swing,
+                     10 * DEG - 37 * DEG * fall**8 + 13 * DEG * np.exp(-phase / 2.0),
+                     -27 * DEG + 50 * DEG * (phase - period + swing) / swing)
+    fit = fit_oscillation(t[t >= 100.0], theta[t >= 100.0])
+    assert fit.r_squared < 0.5 < fit.harmonic_r_squared, fit
+    result = classify_series(t, theta, capillary_number=0.5)
+    assert result.regime == "vacillating_breathing", result.reason
+    assert result.oscillation_period == pytest.approx(period, rel=0.05)  # the fundamental's fit
 
 
 def test_less_than_a_half_turn_is_not_called_tumbling():
