@@ -308,8 +308,8 @@ def classify_series(
     noise_variance = 0.5 * float(np.mean(np.diff(sample) ** 2))
     systematic = math.sqrt(max(0.0, std * std - noise_variance))
     if systematic > settings.amplitude_tolerance:
-        # no trend, but no steady angle either: an oscillation too irregular (or too few
-        # periods) for the sinusoid fit, e.g. a slow swing with a quick return
+        # no trend, but no steady angle either: an oscillation too irregular, or with too few
+        # periods in the window, for the periodic fit above
         return RegimeResult(
             "undetermined",
             f"theta has no trend over t >= {window.start_time:.4g} but varies slowly by "

@@ -401,7 +401,7 @@ def _tension_budget(args) -> int:
         return 0
     print(f"{args.run_file} at t = {report['time']:g}: ∂σ/∂t on the φ = 0 surface "
           f"({report['vertices']} vertices), in units of {report['unit']}; the stretches ∇_s·v "
-          f"(the model's stencil gradient; the flow's exact, spectral one) in units of "
+          f"(with the stencil of Appendix C; with the flow's exact, spectral gradient) in units of "
           f"{'the shear rate' if parameters.shear_rate > 0.0 else '1/τ_κ'}")
     for name, values in report["terms"].items():
         print(f"  {name:<20} max {values['max']:.4f}  rms {values['rms']:.4f}")

@@ -97,8 +97,8 @@ TENSION_BUDGET_TERMS = ("source", "advection", "diffusion", "grid_damping",
                         "normal_relaxation", "extension", "relaxation_stretch", "area_constraint")
 
 
-#: the stretches ∇_s·v (1/τ_κ) that :func:`tension_budget` returns beside the terms: the model's own
-#: (stencil gradient, what the source reads) and that of the flow's exact gradient
+#: the stretches ∇_s·v (1/τ_κ) that :func:`tension_budget` returns beside the terms: with the
+#: stencil gradient of Appendix C and with the flow's exact gradient (:func:`membrane_stretches`)
 TENSION_BUDGET_STRETCHES = ("stretch", "stretch_spectral")
 
 
@@ -109,11 +109,10 @@ def tension_budget(phi: np.ndarray, sigma: np.ndarray, model: VesicleModel) -> d
     [+ f (σ(x₀) − σ)/τ_e] [+ T f ε̇_φ] [+ area constraint]
     (Eq. 12 with the options of :mod:`vesiclecore.model`), each term under its name in
     :data:`TENSION_BUDGET_TERMS` (absent options as zeros), ``total`` the model's own ∂σ/∂t and
-    ``stretch`` ∇_s·v (1/τ_κ) as the model computes it (the stencil gradient of Appendix C,
-    what the source reads), ``stretch_spectral`` the same with the exact gradient of the computed
-    flow (:func:`spectral_surface_divergence`). Where σ is steady the source, and so the
-    membrane's stretch ∇_s·v, balances the others: the budget says which one sets the residual
-    stretch.
+    ``stretch`` ∇_s·v (1/τ_κ) with the stencil gradient of Appendix C, ``stretch_spectral`` the
+    same with the exact gradient of the computed flow (the source reads the one that
+    ``tension_stretch_gradient`` names). Where σ is steady the source, and so the membrane's
+    stretch ∇_s·v, balances the others: the budget says which one sets the residual stretch.
     Evaluates the rates of (φ, σ) once (the model then holds that state's geometry and flow).
     """
     p = model.parameters
@@ -149,8 +148,8 @@ def tension_budget(phi: np.ndarray, sigma: np.ndarray, model: VesicleModel) -> d
             add(term)
         terms[name] = term
     terms["total"] = total
-    terms["stretch"] = model.surface_divergence
-    terms["stretch_spectral"] = spectral_surface_divergence(u, model.normal, p.shear_rate, grid)
+    stretches = _stretch_fields(model)
+    terms["stretch"], terms["stretch_spectral"] = stretches["stencil"], stretches["spectral"]
     vertices, _faces = membrane_mesh(phi, h)
     return {name: values_on_membrane(field, vertices, h) for name, field in terms.items()}
 
@@ -173,12 +172,18 @@ def membrane_stretches(phi: np.ndarray, sigma: np.ndarray, model: VesicleModel) 
     ``spectral``, with the exact gradient of the flow (:func:`spectral_surface_divergence`),
     whatever ``tension_stretch_gradient`` the model has. Evaluates the rates once."""
     model.rates(phi, sigma, np.zeros_like(phi), np.zeros_like(sigma))
+    h = model.grid.spacing
+    vertices, _faces = membrane_mesh(phi, h)
+    return {name: values_on_membrane(field, vertices, h)
+            for name, field in _stretch_fields(model).items()}
+
+
+def _stretch_fields(model: VesicleModel) -> dict[str, np.ndarray]:
+    """∇_s·v (1/τ_κ) on the grid of the model's last rate evaluation, ``stencil`` and ``spectral``."""
     p, grid = model.parameters, model.grid
-    applied = p.shear_rate * model.normal[0] * model.normal[1]
     stencil = np.empty(grid.shape)
     projected_divergence(model.velocity, model.normal, grid.spacing, stencil)
-    vertices, _faces = membrane_mesh(phi, grid.spacing)
-    fields = {"stencil": stencil - applied,
-              "spectral": spectral_surface_divergence(model.velocity, model.normal, p.shear_rate,
-                                                      grid)}
-    return {name: values_on_membrane(field, vertices, grid.spacing) for name, field in fields.items()}
+    stencil -= p.shear_rate * model.normal[0] * model.normal[1]  # the imposed shear's part
+    return {"stencil": stencil,
+            "spectral": spectral_surface_divergence(model.velocity, model.normal, p.shear_rate,
+                                                    grid)}

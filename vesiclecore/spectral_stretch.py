@@ -37,6 +37,8 @@ class SpectralStretch:
         self._spectrum = pyfftw.empty_aligned((3,) + spectral_shape, dtype="complex128")
         self._strain_spectrum = pyfftw.empty_aligned((3,) + spectral_shape, dtype="complex128")
         self._strain = pyfftw.empty_aligned((3,) + shape, dtype="float64")
+        # the solver's plan factory pairs each r2c with a c2r on the same spectrum: the forward
+        # plans of the first pair and the backward plans of the second are the ones used
         self._forward, _unused, _ = make_plans(self._velocity, self._spectrum, self._strain,
                                                threads=threads, planning=planning)
         _unused, self._backward, _ = make_plans(self._velocity, self._strain_spectrum,
